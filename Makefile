@@ -1,0 +1,27 @@
+# Two-command quick start: `make demo` and `make test` (see README).
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+
+.PHONY: demo test install clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[test]'
+	touch $(STAMP)
+
+install: $(STAMP)
+
+# The most complete study available on the TBW-I: validate, design structure matrix + N2, analysis.
+demo: $(STAMP)
+	$(BIN)/mdao check configs/tbw
+	$(BIN)/mdao dsm configs/tbw --out results/tbw/n2.html
+	$(BIN)/mdao analyze configs/tbw --plot results/tbw
+
+test: $(STAMP)
+	$(BIN)/python -m pytest -q
+
+clean:
+	rm -rf $(VENV) results .pytest_cache
