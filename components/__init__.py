@@ -1,0 +1,1 @@
+"""Disciplines: plain-numpy kernels, each wrapped by OpenMDAO components with units and partials."""

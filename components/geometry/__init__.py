@@ -1,0 +1,1 @@
+"""Geometry discipline: airfoil shapes, planform properties, design changes, attachments, meshes, stations."""

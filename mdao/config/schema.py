@@ -1,0 +1,254 @@
+"""Typed schema of the aircraft and study YAML files.
+
+The keys here are a contract that other stages and outside checks rely on: extend, never rename.
+Lengths, masses and derived units are in the file's own `units` (m|ft, kg|slug); angles are in
+degrees everywhere. Geometry axes: x aft, y right (starboard), z up, as in AVL and OpenVSP.
+
+Field-level rules (types, signs, enumerations, unknown keys) live here; rules that need more than one
+field (folding sections, strut ends meeting another surface, airfoil files) live in
+`mdao.config.checks`, so that a file reports every problem at once.
+"""
+from __future__ import annotations
+
+from typing import Annotated, Literal, Optional
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+Vector3 = Annotated[list[FiniteFloat], Field(min_length=3, max_length=3)]
+
+
+class StrictModel(BaseModel):
+    """Unknown keys are rejected, values are not coerced from strings."""
+
+    model_config = ConfigDict(extra="forbid", strict=False, validate_default=True)
+
+
+class Units(StrictModel):
+    length: Literal["m", "ft"] = Field(description="Unit of every length in the file.")
+    mass: Literal["kg", "slug"] = Field(description="Unit of every mass in the file.")
+
+
+class Reference(StrictModel):
+    area: PositiveFloat = Field(description="Reference area S_ref, length^2.")
+    chord: PositiveFloat = Field(description="Reference chord c_ref (pitching moment, q), length.")
+    span: PositiveFloat = Field(description="Reference span b_ref (rolling/yawing moment, p, r), length.")
+    cg: Vector3 = Field(description="Moment reference point [x, y, z], geometry axes, length.")
+
+
+class Section(StrictModel):
+    le: Vector3 = Field(description="Leading-edge point [x, y, z], geometry axes, length.")
+    chord: PositiveFloat = Field(description="Section chord, length.")
+    twist: FiniteFloat = Field(0.0, description="Incidence about the spanwise axis, deg, positive nose up.")
+    airfoil: str = Field(
+        "naca0012",
+        description="NACA 4/5-digit designation (naca2412, naca23015), or a Selig/Lednicer coordinate "
+        "file, or a polar-table CSV (alpha, cl[, cd, cm]); paths relative to the YAML file.",
+    )
+
+
+class Panels(StrictModel):
+    chordwise: int = Field(ge=1, description="Chordwise vortex panels (uniform in x/c).")
+    spanwise: int = Field(ge=1, description="Spanwise strips on one half, over all segments.")
+    spacing: Literal["cosine", "uniform"] = Field("cosine", description="Spanwise strip distribution.")
+
+
+class Control(StrictModel):
+    name: str = Field(min_length=1)
+    eta: Annotated[list[Annotated[float, Field(ge=0, le=1)]], Field(min_length=2, max_length=2)] = Field(
+        description="[start, end] spanwise extent as fractions of the surface's (semi)span."
+    )
+    hinge: Annotated[float, Field(gt=0, lt=1)] = Field(description="Hinge line position x/c.")
+    gain: FiniteFloat = Field(1.0, description="Deflection per unit control variable, deg/deg (AVL gain).")
+    sign_dup: Literal[-1, 1] = Field(
+        1, description="Sign of the mirrored half's deflection (AVL SgnDup): -1 for ailerons, +1 for elevators."
+    )
+
+    @model_validator(mode="after")
+    def _eta_ordered(self):
+        if self.eta[1] <= self.eta[0]:
+            raise ValueError(f"eta end {self.eta[1]} must be greater than eta start {self.eta[0]}")
+        return self
+
+
+class Attachment(StrictModel):
+    """An end of a strut or jury that lies on another surface and follows it when it changes."""
+
+    end: Literal["root", "tip"] = Field(description="Which end of this member.")
+    surface: str = Field(min_length=1, description="Name of the host surface.")
+    eta: Annotated[float, Field(ge=0, le=1)] = Field(
+        description="Host station: fraction of the host's semispan length (y-z arclength of its leading edge)."
+    )
+    xc: Annotated[float, Field(ge=0, le=1)] = Field(
+        0.0, description="Host chord fraction at which this member's leading edge meets the host."
+    )
+
+
+class Surface(StrictModel):
+    name: str = Field(min_length=1)
+    role: Literal["wing", "htail", "vtail", "canard", "strut", "jury", "fin"]
+    symmetric: bool = Field(description="true: sections describe the right half (y >= 0), mirrored about y = 0.")
+    sections: list[Section] = Field(min_length=2, description="Root to tip.")
+    panels: Panels
+    controls: list[Control] = Field(default_factory=list)
+    attach: list[Attachment] = Field(
+        default_factory=list,
+        description="Strut/jury ends that lie on another surface; the member follows its host.",
+    )
+
+
+class Body(StrictModel):
+    name: str = Field(min_length=1)
+    role: Literal["fuselage", "pod", "nacelle"]
+    length: PositiveFloat
+    max_diameter: PositiveFloat
+    nose_length: NonNegativeFloat
+    tail_length: NonNegativeFloat
+    position: Vector3 = Field(description="Nose point [x, y, z], geometry axes, length.")
+    symmetric: bool = Field(False, description="true: a mirrored twin at -y.")
+
+    @model_validator(mode="after")
+    def _nose_tail_fit(self):
+        if self.nose_length + self.tail_length > self.length:
+            raise ValueError(
+                f"nose_length + tail_length = {self.nose_length + self.tail_length:g} exceeds length {self.length:g}"
+            )
+        return self
+
+
+class Inertia(StrictModel):
+    Ixx: PositiveFloat
+    Iyy: PositiveFloat
+    Izz: PositiveFloat
+    Ixz: FiniteFloat = 0.0
+
+    @model_validator(mode="after")
+    def _triangle(self):
+        # Principal-axis triangle inequalities hold for any real mass distribution (body axes: Iyy is principal).
+        if self.Ixx + self.Izz < self.Iyy or self.Ixx + self.Iyy < self.Izz or self.Iyy + self.Izz < self.Ixx:
+            raise ValueError("moments of inertia violate the triangle inequality (Ixx + Iyy >= Izz etc.)")
+        if self.Ixz**2 >= self.Ixx * self.Izz:
+            raise ValueError("Ixz^2 >= Ixx*Izz: the inertia tensor is not positive definite")
+        return self
+
+
+class Mass(StrictModel):
+    mass: PositiveFloat
+    cg: Vector3
+    inertia: Inertia = Field(description="Body-axis inertia about the cg, mass*length^2.")
+
+
+class Flight(StrictModel):
+    mach: Annotated[float, Field(ge=0, allow_inf_nan=False)] = 0.0
+    altitude: Optional[FiniteFloat] = Field(None, description="Geopotential altitude (ISA 1976), length.")
+    speed: Optional[PositiveFloat] = Field(None, description="True airspeed, length/s.")
+    density: Optional[PositiveFloat] = Field(None, description="Air density, mass/length^3.")
+    alpha: FiniteFloat = Field(0.0, description="Angle of attack, deg.")
+    beta: FiniteFloat = Field(0.0, description="Sideslip angle, deg, positive wind from the right.")
+
+    @model_validator(mode="after")
+    def _one_way_to_the_air(self):
+        has_alt = self.altitude is not None
+        has_sd = self.speed is not None or self.density is not None
+        if has_alt and has_sd:
+            raise ValueError("give either altitude, or speed and density, not both")
+        if not has_alt and not (self.speed is not None and self.density is not None):
+            raise ValueError("give altitude, or both speed and density")
+        if has_alt and self.mach == 0:
+            raise ValueError("with altitude, mach must be > 0 to define the speed")
+        return self
+
+
+class Fidelity(StrictModel):
+    aero: Literal["vlm", "lifting_line"] = "vlm"
+    airfoil: Literal["tbvor", "table"] = "table"
+    compressibility: Literal["none", "pg", "kt"] = Field(
+        "pg", description="none | pg (Prandtl-Glauert/Goethert) | kt (Karman-Tsien), for the VLM."
+    )
+
+
+class Aircraft(StrictModel):
+    name: str = Field(min_length=1)
+    units: Units
+    reference: Reference
+    surfaces: list[Surface] = Field(min_length=1)
+    bodies: list[Body] = Field(default_factory=list)
+    mass: Optional[Mass] = None
+    flight: Flight
+    fidelity: Fidelity = Field(default_factory=Fidelity)
+
+
+# ----------------------------------------------------------------------------- studies
+
+
+class AnalysisPoint(StrictModel):
+    name: str = Field(min_length=1)
+    mach: Optional[Annotated[float, Field(ge=0)]] = None
+    alpha: Optional[FiniteFloat] = None
+    beta: Optional[FiniteFloat] = None
+    altitude: Optional[FiniteFloat] = None
+
+
+class DesignVariable(StrictModel):
+    name: str = Field(min_length=1, description="Promoted geometry input, e.g. wing.twist or strut.attach_eta.")
+    lower: FiniteFloat
+    upper: FiniteFloat
+    ref: Optional[PositiveFloat] = Field(None, description="Scaling: the driver sees value/ref.")
+    indices: Optional[list[int]] = None
+
+    @model_validator(mode="after")
+    def _bounds(self):
+        if self.upper <= self.lower:
+            raise ValueError(f"upper {self.upper} must be greater than lower {self.lower}")
+        return self
+
+
+class Constraint(StrictModel):
+    name: str = Field(min_length=1)
+    equals: Optional[FiniteFloat] = None
+    lower: Optional[FiniteFloat] = None
+    upper: Optional[FiniteFloat] = None
+    point: Optional[str] = None
+
+    @model_validator(mode="after")
+    def _one_kind(self):
+        if self.equals is None and self.lower is None and self.upper is None:
+            raise ValueError("give equals, lower or upper")
+        if self.equals is not None and (self.lower is not None or self.upper is not None):
+            raise ValueError("equals excludes lower/upper")
+        return self
+
+
+class Objective(StrictModel):
+    name: str = Field(min_length=1)
+    point: Optional[str] = None
+    ref: Optional[PositiveFloat] = None
+
+
+class Driver(StrictModel):
+    type: Literal["optimize", "doe"] = "optimize"
+    optimizer: Literal["SLSQP", "COBYLA", "L-BFGS-B"] = "SLSQP"
+    maxiter: int = Field(100, ge=1)
+    tol: PositiveFloat = 1e-6
+    doe: Literal["lhs", "full_factorial"] = "lhs"
+    samples: int = Field(10, ge=1, description="LHS samples, or levels per variable for full factorial.")
+
+
+class Recorder(StrictModel):
+    file: str = "cases.sql"
+    record_derivatives: bool = False
+
+
+class Study(StrictModel):
+    name: str = Field(min_length=1)
+    aircraft: str = Field(description="Aircraft YAML, relative to the study file.")
+    fidelity: Optional[Fidelity] = None
+    points: list[AnalysisPoint] = Field(min_length=1)
+    design_variables: list[DesignVariable] = Field(default_factory=list)
+    constraints: list[Constraint] = Field(default_factory=list)
+    objective: Optional[Objective] = None
+    driver: Driver = Field(default_factory=Driver)
+    recorder: Recorder = Field(default_factory=Recorder)
+    results: str = Field("results", description="Results folder, relative to the study file.")
