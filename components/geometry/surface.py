@@ -95,10 +95,12 @@ def planform_properties(le: np.ndarray, chord: np.ndarray, symmetric: bool) -> P
     factor = 2.0 if symmetric else 1.0
     span = factor * np.sum(seg)
     area = factor * half_area
-    dx_le = np.diff(le[:, 0])
-    dx_c4 = np.diff(le[:, 0] + 0.25 * chord)
-    dy, dz = np.diff(le[:, 1]), np.diff(le[:, 2])
-    projected = (2.0 * le[-1, 1] if symmetric else np.max(le[:, 1]) - np.min(le[:, 1]))
+    # Angles are reported, never differentiated: take them from the real parts.
+    le_r, chord_r, seg_r = np.real(le), np.real(chord), np.real(seg)
+    dx_le = np.diff(le_r[:, 0])
+    dx_c4 = np.diff(le_r[:, 0] + 0.25 * chord_r)
+    dy, dz = np.diff(le_r[:, 1]), np.diff(le_r[:, 2])
+    projected = 2.0 * le[-1, 1] if symmetric else le[np.argmax(le_r[:, 1]), 1] - le[np.argmin(le_r[:, 1]), 1]
     return PlanformProperties(
         span=span,
         projected_span=projected,
@@ -106,8 +108,8 @@ def planform_properties(le: np.ndarray, chord: np.ndarray, symmetric: bool) -> P
         aspect_ratio=span * span / area,
         mac=c2_integral / half_area,
         mac_le=moment / half_area,
-        sweep_le=np.degrees(np.arctan2(dx_le, seg)),
-        sweep_c4=np.degrees(np.arctan2(dx_c4, seg)),
+        sweep_le=np.degrees(np.arctan2(dx_le, seg_r)),
+        sweep_c4=np.degrees(np.arctan2(dx_c4, seg_r)),
         dihedral=np.degrees(np.arctan2(dz, dy)),
         taper=chord[-1] / chord[0],
     )
@@ -147,8 +149,8 @@ def apply_design(
         le = le[0] + (le - le[0]) * (span / span0)
     s = spanwise_coordinate(le)
     shift = np.zeros_like(le)
-    shift[:, 0] = np.tan(np.radians(delta_sweep)) * s
-    shift[:, 2] = np.tan(np.radians(delta_dihedral)) * (le[:, 1] - le[0, 1])
+    shift[:, 0] = np.tan(delta_sweep * (np.pi / 180.0)) * s
+    shift[:, 2] = np.tan(delta_dihedral * (np.pi / 180.0)) * (le[:, 1] - le[0, 1])
     return replace(
         base,
         le=le + shift,

@@ -5,7 +5,7 @@ name: asw24
 units: {length: m, mass: kg}
 reference:
   area: 10.0         # [S20] [S21] wing area, consistent with 15^2 / 22.5
-  chord: 0.6868      # derived: MAC of the trapezoid below (mdao check reports it)
+  chord: 0.6986      # derived: MAC of the trapezoid below, 2/3 c_r (1 + l + l^2)/(1 + l) (mdao check reports it)
   span: 15.0         # [S0] span
   cg: [2.41, 0.0, 0.0]    # estimate: 30 % of the MAC behind the wing root LE
 surfaces:

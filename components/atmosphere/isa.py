@@ -1,0 +1,105 @@
+"""International Standard Atmosphere (U.S. Standard Atmosphere 1976, identical to ISA below 47 km).
+
+Input: geopotential altitude h in metres, -610 m .. 47 km. Outputs SI: temperature K, pressure Pa,
+density kg/m^3, speed of sound m/s, dynamic viscosity Pa s (Sutherland's law, as in the 1976 standard).
+Layer constants: U.S. Standard Atmosphere 1976, NOAA-S/T 76-1562, Table 4 (lapse rates) and eq. 33a/33b.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+R_AIR = 287.05287  # J/(kg K)
+GAMMA = 1.4
+G0 = 9.80665  # m/s^2
+SUTHERLAND_BETA = 1.458e-6  # kg/(m s K^0.5)
+SUTHERLAND_S = 110.4  # K
+
+# Layer bases: geopotential altitude m, lapse rate K/m, base temperature K, base pressure Pa.
+_H = np.array([0.0, 11000.0, 20000.0, 32000.0, 47000.0])
+_LAPSE = np.array([-0.0065, 0.0, 0.001, 0.0028])
+_T = np.array([288.15, 216.65, 216.65, 228.65])
+_P = np.array([101325.0, 22632.06, 5474.889, 868.0187])
+
+H_MIN, H_MAX = -610.0, 47000.0
+
+
+class AtmosphereError(ValueError):
+    """Altitude or speed outside the model's range."""
+
+
+@dataclass(frozen=True)
+class Atmosphere:
+    temperature: float
+    pressure: float
+    density: float
+    speed_of_sound: float
+    viscosity: float
+
+
+def isa(altitude_m: float) -> Atmosphere:
+    h = float(altitude_m)
+    if not np.isfinite(h) or h < H_MIN or h > H_MAX:
+        raise AtmosphereError(f"altitude {h:g} m outside the ISA model's range {H_MIN:g} .. {H_MAX:g} m")
+    i = int(np.clip(np.searchsorted(_H, h, side="right") - 1, 0, 3))
+    dh = h - _H[i]
+    lapse = _LAPSE[i]
+    T = _T[i] + lapse * dh
+    if lapse == 0.0:
+        p = _P[i] * np.exp(-G0 * dh / (R_AIR * _T[i]))
+    else:
+        p = _P[i] * (T / _T[i]) ** (-G0 / (R_AIR * lapse))
+    rho = p / (R_AIR * T)
+    a = np.sqrt(GAMMA * R_AIR * T)
+    mu = SUTHERLAND_BETA * T**1.5 / (T + SUTHERLAND_S)
+    return Atmosphere(T, p, rho, a, mu)
+
+
+@dataclass(frozen=True)
+class FlightState:
+    """A flight condition in SI: Mach, true airspeed m/s, density kg/m^3, dynamic pressure Pa,
+    kinematic viscosity m^2/s (ISA at the given or the density-equivalent altitude), angles in deg."""
+
+    mach: float
+    speed: float
+    density: float
+    dynamic_pressure: float
+    kinematic_viscosity: float
+    alpha: float
+    beta: float
+    altitude: float | None
+
+    def reynolds(self, length_m: float) -> float:
+        return self.speed * length_m / self.kinematic_viscosity
+
+
+def density_altitude(density: float) -> float:
+    """ISA geopotential altitude at which the density equals `density` (m), by bisection-free root find."""
+    from scipy.optimize import brentq
+
+    lo, hi = H_MIN, H_MAX
+    f = lambda h: isa(h).density - density  # noqa: E731
+    if f(lo) < 0 or f(hi) > 0:
+        raise AtmosphereError(f"density {density:g} kg/m^3 outside the ISA range")
+    return brentq(f, lo, hi, xtol=1e-6)
+
+
+def flight_state(mach: float, alpha: float = 0.0, beta: float = 0.0, altitude: float | None = None,
+                 speed: float | None = None, density: float | None = None) -> FlightState:
+    """Flight condition from Mach and altitude (ISA), or from speed and density (Mach as given).
+
+    With speed and density, viscosity comes from the ISA at the density altitude (as VSPAERO's
+    Re input would need it); Mach is kept as given, since it sets compressibility.
+    """
+    if altitude is not None:
+        atm = isa(altitude)
+        speed = mach * atm.speed_of_sound
+        density = atm.density
+        nu = atm.viscosity / atm.density
+    else:
+        if speed is None or density is None:
+            raise AtmosphereError("give altitude, or speed and density")
+        atm = isa(density_altitude(density))
+        nu = atm.viscosity / density
+    return FlightState(mach, speed, density, 0.5 * density * speed**2, nu, alpha, beta, altitude)

@@ -1,0 +1,109 @@
+"""OpenMDAO wrapper of the geometry kernel: planform design variables in, sections, meshes and
+derived planform quantities out, for every surface of one aircraft.
+
+Promoted inputs, per surface `<s>` (units convertible by OpenMDAO):
+  <s>:span (m)           total span along the surface in the y-z plane (free surfaces only)
+  <s>:chord (m, n_sec)   section chords, root to tip
+  <s>:twist (deg, n_sec) section incidence, nose up
+  <s>:delta_sweep (deg)  leading-edge shear added to the baseline (free surfaces only)
+  <s>:delta_dihedral (deg) dihedral added to the baseline (free surfaces only)
+  <s>:attach_eta (n_attach) host stations of a strut/jury's attached ends, in the order of `attach:`
+Promoted outputs, per surface:
+  <s>:sections_le (m, n_sec x 3), <s>:mesh (m, (nc+1) x (ns+1) x 3, full span), <s>:incidence (deg, ns),
+  <s>:area (m**2), <s>:aspect_ratio, <s>:mac (m), <s>:projected_span (m)
+A strut or jury whose ends are attached has no span/sweep/dihedral inputs: it follows its hosts.
+
+Partials by complex step through the complex-safe kernel: exact to round-off. The strip layout is
+frozen at the baseline (nodes at fixed fractions of each segment) so the mesh is smooth in the inputs.
+"""
+from __future__ import annotations
+
+import numpy as np
+import openmdao.api as om
+
+from .surface import (
+    SurfaceGeometry, apply_design, follow_hosts, planform_properties, resolve_order, span_distribution, surface_mesh,
+)
+
+
+def is_follower(surf: SurfaceGeometry) -> bool:
+    return bool(surf.attach)
+
+
+class GeometryComp(om.ExplicitComponent):
+    """All lifting surfaces of one aircraft, so members can follow hosts inside one evaluation."""
+
+    def initialize(self):
+        self.options.declare("surfaces", types=dict, desc="name -> SurfaceGeometry (SI baseline)")
+
+    def setup(self):
+        self._base: dict[str, SurfaceGeometry] = self.options["surfaces"]
+        self._order = resolve_order(self._base)
+        self._dist = {n: span_distribution(s.le, s.spanwise, s.spacing) for n, s in self._base.items()}
+        for name, surf in self._base.items():
+            n_sec = surf.n_sections
+            props = planform_properties(surf.le, surf.chord, surf.symmetric)
+            self.add_input(f"{name}:chord", val=surf.chord, units="m", desc="section chords, root to tip")
+            self.add_input(f"{name}:twist", val=surf.twist, units="deg", desc="section incidence, nose up")
+            if is_follower(surf):
+                self.add_input(f"{name}:attach_eta", val=np.array([a.eta for a in surf.attach]),
+                               desc="host spanwise fractions of the attached ends")
+            else:
+                self.add_input(f"{name}:span", val=props.span, units="m", desc="span along the surface (y-z plane)")
+                self.add_input(f"{name}:delta_sweep", val=0.0, units="deg", desc="leading-edge sweep added")
+                self.add_input(f"{name}:delta_dihedral", val=0.0, units="deg", desc="dihedral added")
+            mesh = surface_mesh(surf, self._dist[name])
+            self.add_output(f"{name}:sections_le", val=surf.le, units="m", shape=(n_sec, 3))
+            self.add_output(f"{name}:mesh", val=mesh.points, units="m", desc="vortex-lattice mesh, full span")
+            self.add_output(f"{name}:incidence", val=mesh.incidence, units="deg", desc="strip incidence")
+            self.add_output(f"{name}:area", val=props.area, units="m**2")
+            self.add_output(f"{name}:aspect_ratio", val=props.aspect_ratio)
+            self.add_output(f"{name}:mac", val=props.mac, units="m")
+            self.add_output(f"{name}:projected_span", val=props.projected_span, units="m")
+        for name, surf in self._base.items():
+            shape_inputs = [f"{host}:{var}" for host in self._hosts_of(name) for var in self._shape_inputs(host)]
+            for out in ("sections_le", "mesh", "area", "aspect_ratio", "mac", "projected_span"):
+                self.declare_partials(f"{name}:{out}", shape_inputs, method="cs")
+            self.declare_partials(f"{name}:incidence", f"{name}:twist", method="cs")
+
+    def _shape_inputs(self, name: str) -> list[str]:
+        if is_follower(self._base[name]):
+            return ["chord", "attach_eta"]
+        return ["chord", "span", "delta_sweep", "delta_dihedral"]
+
+    def _hosts_of(self, name: str) -> list[str]:
+        """The surface itself and every surface it hangs from, directly or through another member."""
+        found, stack = [], [name]
+        while stack:
+            current = stack.pop()
+            if current not in found:
+                found.append(current)
+                stack.extend(a.host for a in self._base[current].attach)
+        return found
+
+    def surfaces_from_inputs(self, inputs) -> dict[str, SurfaceGeometry]:
+        """The aircraft's surfaces with the current design applied, hosts before members."""
+        out: dict[str, SurfaceGeometry] = {}
+        for name in self._order:
+            base = self._base[name]
+            chord, twist = inputs[f"{name}:chord"], inputs[f"{name}:twist"]
+            if is_follower(base):
+                designed = apply_design(base, chord=chord, twist=twist)
+                out[name] = follow_hosts(designed, base, out, etas=inputs[f"{name}:attach_eta"])
+            else:
+                out[name] = apply_design(base, span=inputs[f"{name}:span"][0], chord=chord, twist=twist,
+                                         delta_sweep=inputs[f"{name}:delta_sweep"][0],
+                                         delta_dihedral=inputs[f"{name}:delta_dihedral"][0])
+        return out
+
+    def compute(self, inputs, outputs):
+        for name, surf in self.surfaces_from_inputs(inputs).items():
+            props = planform_properties(surf.le, surf.chord, surf.symmetric)
+            mesh = surface_mesh(surf, self._dist[name])
+            outputs[f"{name}:sections_le"] = surf.le
+            outputs[f"{name}:mesh"] = mesh.points
+            outputs[f"{name}:incidence"] = mesh.incidence
+            outputs[f"{name}:area"] = props.area
+            outputs[f"{name}:aspect_ratio"] = props.aspect_ratio
+            outputs[f"{name}:mac"] = props.mac
+            outputs[f"{name}:projected_span"] = props.projected_span

@@ -1,0 +1,227 @@
+"""The `mdao` command.
+
+Verbs: check, schema, dsm, run, analyze, stability, compare, polar. Every error prints one line on
+stderr (a configuration file prints one line per problem found) and exits with status 2.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+
+from .config import ConfigError, load_aircraft
+
+EXIT_ERROR = 2
+
+
+class CliError(Exception):
+    """A user-facing error: printed as one line, exit status 2."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, status 2 (argparse would print the usage block first)
+        raise CliError(f"{self.prog}: {message}")
+
+
+def _load(config: str):
+    return load_aircraft(config)
+
+
+# ----------------------------------------------------------------------------- check
+
+
+def cmd_check(args) -> int:
+    from components.geometry.surface import planform_properties
+
+    failed = False
+    for config in args.configs:
+        try:
+            ac = _load(config)
+        except ConfigError as exc:
+            failed = True
+            for problem in exc.problems:
+                print(problem, file=sys.stderr)
+            continue
+        print(check_report(ac, planform_properties))
+    return EXIT_ERROR if failed else 0
+
+
+def check_report(ac, planform_properties) -> str:
+    """Derived planform quantities of every surface, in the file's own units."""
+    from .config.loader import length_factor
+
+    L = length_factor(ac.config)
+    u = ac.config.units.length
+    lines = [f"{ac.path}: {ac.name}: OK (lengths in {u}, masses in {ac.config.units.mass}, angles in deg)"]
+    head = f"  {'surface':<11}{'role':<7}{'span':>9}{'proj.span':>10}{'area':>10}{'AR':>7}{'MAC':>8}{'taper':>7}{'sweep c/4':>10}{'dihedral':>9}"
+    lines.append(head)
+    for name, s in ac.surfaces.items():
+        p = planform_properties(s.le, s.chord, s.symmetric)
+        lines.append(
+            f"  {name:<11}{s.role:<7}{p.span / L:9.3f}{p.projected_span / L:10.3f}{p.area / L**2:10.3f}"
+            f"{p.aspect_ratio:7.2f}{p.mac / L:8.4f}{p.taper:7.3f}{p.sweep_c4[0]:10.2f}{p.dihedral[0]:9.2f}"
+        )
+    for b in ac.config.bodies:
+        twin = " (pair)" if b.symmetric else ""
+        lines.append(f"  body {b.name:<10}{b.role:<9} length {b.length:g}, max diameter {b.max_diameter:g}{twin}")
+    r = ac.config.reference
+    lines.append(f"  reference: area {r.area:g}, chord {r.chord:g}, span {r.span:g}, point {r.cg}")
+    return "\n".join(lines)
+
+
+# ----------------------------------------------------------------------------- schema
+
+
+def cmd_schema(args) -> int:
+    from .config.schema import Aircraft, Study
+
+    model = Study if args.study else Aircraft
+    schema = model.model_json_schema()
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    text = json.dumps(schema, indent=2)
+    if args.out:
+        Path(args.out).write_text(text + "\n")
+    else:
+        print(text)
+    return 0
+
+
+# ----------------------------------------------------------------------------- dsm
+
+
+def cmd_dsm(args) -> int:
+    import openmdao.api as om
+
+    from .dsm import build_group, matrix_text
+
+    ac = _load(args.config)
+    override = {"aero": args.fidelity} if args.fidelity else None
+    print(matrix_text(ac, override))
+    out = Path(args.out) if args.out else Path("results") / ac.name / "n2.html"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    prob = om.Problem(build_group(ac, override), reports=False)
+    prob.setup()
+    prob.final_setup()
+    om.n2(prob, outfile=str(out), show_browser=False, title=f"{ac.name}: design structure matrix")
+    print(f"\nN2 page written to {out}")
+    return 0
+
+
+# ----------------------------------------------------------------------------- verbs of later stages
+
+
+def _not_built(verb: str, what: str):
+    def handler(args) -> int:
+        if getattr(args, "config", None):
+            _load(args.config)  # a bad config is still reported as such
+        raise CliError(f"mdao {verb}: {what}")
+
+    return handler
+
+
+cmd_analyze = _not_built("analyze", "needs the aero discipline (VLM, issue 3 / lifting line, issue 6), which is not built yet")
+cmd_stability = _not_built("stability", "needs the stability stage (issue 4), which is not built yet")
+cmd_compare = _not_built("compare", "needs the stability stage (issue 4), which is not built yet")
+cmd_polar = _not_built("polar", "needs the airfoil discipline (TBVOR, issue 5), which is not built yet")
+
+
+def cmd_run(args) -> int:
+    from .config import load_study
+
+    loaded = load_study(args.study)
+    raise CliError(f"mdao run: {loaded.path}: study is valid, but running it needs the aero discipline "
+                   "(issue 3) and the study driver (issue 7), which are not built yet")
+
+
+# ----------------------------------------------------------------------------- parser
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="mdao", description="Multi-fidelity aircraft aerodynamics and flight dynamics on OpenMDAO.")
+    parser.add_argument("--version", action="version", version="mdao 0.1.0")
+    sub = parser.add_subparsers(dest="verb", required=True, parser_class=_Parser)
+
+    p = sub.add_parser("check", help="validate aircraft configs and print derived planform quantities")
+    p.add_argument("configs", nargs="+", metavar="CONFIG", help="aircraft.yaml or its folder")
+    p.set_defaults(func=cmd_check)
+
+    p = sub.add_parser("schema", help="print the JSON Schema of aircraft (or study) YAML")
+    p.add_argument("--study", action="store_true", help="the study schema instead of the aircraft schema")
+    p.add_argument("--out", help="write to this file instead of stdout")
+    p.set_defaults(func=cmd_schema)
+
+    p = sub.add_parser("dsm", help="print the design structure matrix and write the N2 page")
+    p.add_argument("config")
+    p.add_argument("--fidelity", choices=["vlm", "lifting_line"], help="override fidelity.aero")
+    p.add_argument("--out", help="N2 HTML file (default results/<name>/n2.html)")
+    p.set_defaults(func=cmd_dsm)
+
+    p = sub.add_parser("run", help="run a study YAML (optimisation, DOE)")
+    p.add_argument("study")
+    p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("analyze", help="aerodynamic analysis at one condition")
+    p.add_argument("config")
+    p.add_argument("--alpha", type=float, required=True, help="deg")
+    p.add_argument("--beta", type=float, default=None, help="deg")
+    p.add_argument("--mach", type=float, default=None)
+    p.add_argument("--fidelity", choices=["vlm", "lifting_line"])
+    p.add_argument("--compressibility", choices=["none", "pg", "kt"])
+    p.add_argument("--json", action="store_true")
+    p.add_argument("--plot", metavar="DIR")
+    p.set_defaults(func=cmd_analyze)
+
+    p = sub.add_parser("stability", help="stability derivatives at one condition")
+    p.add_argument("config")
+    p.add_argument("--alpha", type=float, required=True)
+    p.add_argument("--mach", type=float, required=True)
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_stability)
+
+    p = sub.add_parser("compare", help="compare configurations over alphas and Mach numbers")
+    p.add_argument("configs", nargs="+", metavar="CONFIG")
+    p.add_argument("--alpha", type=float, nargs="+")
+    p.add_argument("--mach", type=float, nargs="+")
+    p.set_defaults(func=cmd_compare)
+
+    p = sub.add_parser("polar", help="airfoil polar")
+    p.add_argument("airfoil")
+    p.add_argument("--re", type=float, required=True)
+    p.add_argument("--alpha", type=float, nargs=3, required=True, metavar=("START", "STOP", "STEP"))
+    p.add_argument("--ncrit", type=float, default=11.0)
+    p.add_argument("--xtr", type=float, nargs=2, metavar=("UPPER", "LOWER"))
+    fmt = p.add_mutually_exclusive_group()
+    fmt.add_argument("--json", action="store_true")
+    fmt.add_argument("--csv", action="store_true")
+    fmt.add_argument("--plot", metavar="FILE")
+    p.set_defaults(func=cmd_polar)
+    return parser
+
+
+def main(argv=None) -> int:
+    try:
+        args = build_parser().parse_args(argv)
+        return args.func(args)
+    except SystemExit as exc:  # --help / --version
+        return int(exc.code or 0)
+    except ConfigError as exc:
+        for problem in exc.problems:
+            print(problem, file=sys.stderr)
+        return EXIT_ERROR
+    except CliError as exc:
+        print(str(exc), file=sys.stderr)
+        return EXIT_ERROR
+    except (ValueError, OSError) as exc:
+        if os.environ.get("MDAO_DEBUG"):
+            raise
+        print(f"mdao: {type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}", file=sys.stderr)
+        return EXIT_ERROR
+    except KeyboardInterrupt:
+        print("mdao: interrupted", file=sys.stderr)
+        return EXIT_ERROR
+
+
+if __name__ == "__main__":
+    sys.exit(main())
