@@ -14,11 +14,10 @@ $(STAMP): pyproject.toml
 
 install: $(STAMP)
 
-# The most complete study available on the TBW-I: validate, design structure matrix + N2, analysis.
+# The most complete study available on the TBW-I: validate, design structure matrix + N2 page.
 demo: $(STAMP)
 	$(BIN)/mdao check configs/tbw
 	$(BIN)/mdao dsm configs/tbw --out results/tbw/n2.html
-	$(BIN)/mdao analyze configs/tbw --plot results/tbw
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q

@@ -40,9 +40,13 @@ class Airfoil:
     name: str
     x: np.ndarray
     y: np.ndarray
+    mean_line: tuple[np.ndarray, np.ndarray] | None = None  # (x/c, z/c) where the shape is defined by one
 
     def camber_line(self, x_over_c: np.ndarray) -> np.ndarray:
-        """Mean camber height z/c at the given x/c (average of upper and lower surfaces)."""
+        """Mean camber height z/c at the given x/c: the defining mean line of generated sections, else
+        the average of the upper and lower surfaces at equal x/c (as AVL does for coordinate files)."""
+        if self.mean_line is not None:
+            return np.interp(x_over_c, *self.mean_line)
         upper, lower = split_surfaces(self.x, self.y)
         return 0.5 * (np.interp(x_over_c, *upper) + np.interp(x_over_c, *lower))
 
@@ -91,7 +95,7 @@ def naca(designation: str, n_points: int = 161) -> Airfoil:
     xl, yl = xc + yt * np.sin(theta), yc - yt * np.cos(theta)
     x = np.concatenate([xu[::-1], xl[1:]])
     y = np.concatenate([yu[::-1], yl[1:]])
-    return Airfoil(name=f"NACA {digits}", x=x, y=y)
+    return Airfoil(name=f"NACA {digits}", x=x, y=y, mean_line=(xc, yc))
 
 
 def _four_digit_camber(xc, m, p, designation):

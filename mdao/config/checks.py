@@ -43,8 +43,8 @@ def check_aircraft(ac: Aircraft, surfaces: dict[str, SurfaceGeometry], line: Cal
     for j, body in enumerate(ac.bodies):
         if names.index(body.name) != len(ac.surfaces) + j:
             add(("bodies", j, "name"), f"name '{body.name}' is used twice; surface and body names must be unique")
-    if not surfaces:
-        return problems
+    if not surfaces or problems:
+        return problems  # attachments and overlaps are only meaningful on well-formed surfaces
     _check_coincident(ac, surfaces, b_ref, add)
     _check_attachments(ac, surfaces, add)
     return problems

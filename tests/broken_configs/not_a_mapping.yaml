@@ -1,0 +1,3 @@
+# Broken on purpose: not a mapping. Expected: <file>: must hold a mapping
+- name: broken
+- units: m
