@@ -226,8 +226,12 @@ class SpanDistribution:
     cp_t: np.ndarray
 
 
-def span_distribution(le: np.ndarray, n_strips: int, spacing: str) -> SpanDistribution:
+def span_distribution(le: np.ndarray, n_strips: int, spacing: str, extra_breaks=()) -> SpanDistribution:
     """Place n_strips strips over all segments, every section break on a strip edge.
+
+    extra_breaks: further stations (fractions of the half-span arclength) that must be strip edges,
+    e.g. where a strut or jury meets this surface, so the member's end trailing vortex coincides with
+    one of this surface's and never passes close to one of its control points.
 
     Cosine: nodes at t = (1 - cos(theta))/2 with theta uniform over the half-span, the nearest node
     snapped to each break; the control point of each strip sits at its cosine-angle midpoint, as AVL
@@ -236,13 +240,13 @@ def span_distribution(le: np.ndarray, n_strips: int, spacing: str) -> SpanDistri
     s = np.real(spanwise_coordinate(le))
     breaks = s / s[-1]
     n_seg = len(s) - 1
-    n_strips = max(n_strips, n_seg)
+    interior = sorted(set(np.round(np.concatenate([breaks[1:-1], np.asarray(extra_breaks, float)]), 12)) - {0.0, 1.0})
+    n_strips = max(n_strips, len(interior) + 1)
     theta = np.linspace(0.0, np.pi, n_strips + 1)
     t = 0.5 * (1 - np.cos(theta)) if spacing == "cosine" else np.linspace(0.0, 1.0, n_strips + 1)
     # Snap: every interior break takes the nearest free interior node.
-    t = t.copy()
     taken = {0, n_strips}
-    for b in breaks[1:-1]:
+    for b in interior:
         order = np.argsort(np.abs(t - b))
         k = next(int(j) for j in order if int(j) not in taken)
         t[k] = b
@@ -251,8 +255,9 @@ def span_distribution(le: np.ndarray, n_strips: int, spacing: str) -> SpanDistri
     # A segment left with no strip (many short segments) gets one by re-spacing uniformly per segment.
     counts = np.histogram(0.5 * (t[1:] + t[:-1]), bins=breaks)[0]
     if np.any(counts == 0):
-        alloc = np.maximum(1, np.round(np.diff(breaks) * n_strips).astype(int))
-        t = np.concatenate([np.linspace(breaks[i], breaks[i + 1], alloc[i] + 1)[:-1] for i in range(n_seg)] + [[1.0]])
+        edges = np.concatenate([[0.0], interior, [1.0]])
+        alloc = np.maximum(1, np.round(np.diff(edges) * n_strips).astype(int))
+        t = np.concatenate([np.linspace(edges[i], edges[i + 1], alloc[i] + 1)[:-1] for i in range(len(alloc))] + [[1.0]])
     if spacing == "cosine":
         th = np.arccos(1 - 2 * t)
         t_cp = 0.5 * (1 - np.cos(0.5 * (th[1:] + th[:-1])))
@@ -299,6 +304,14 @@ class SurfaceMesh:
     control_names: tuple[str, ...]
     mirrored: np.ndarray
     hinge: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (n_controls,) x/c
+    strip_left: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))  # (ns,) left node of each strip
+
+    @property
+    def strip_right(self) -> np.ndarray:
+        return self.strip_left + 1
+
+
+ROOT_ON_PLANE = 1e-9  # a symmetric surface whose root y is within this (x chord) shares its root edge
 
 
 def surface_mesh(surf: SurfaceGeometry, dist: SpanDistribution | None = None) -> SurfaceMesh:
@@ -310,6 +323,8 @@ def surface_mesh(surf: SurfaceGeometry, dist: SpanDistribution | None = None) ->
     c_nodes = _interp_sections(surf.chord, dist.node_segment, dist.node_u)
     xi = np.linspace(0.0, 1.0, nc + 1)
     points = le_nodes[None, :, :] + (xi[:, None] * c_nodes[None, :])[:, :, None] * np.array([1.0, 0.0, 0.0])
+    n_half = points.shape[1] - 1
+    strip_left = np.arange(n_half)
     incidence = _interp_sections(surf.twist, dist.cp_segment, dist.cp_u)
     xi_cp = (np.arange(nc) + 0.75) / nc
     slopes = np.array([af.camber_slope(xi_cp) for af in surf.airfoils]) if surf.airfoils else np.zeros((surf.n_sections, nc))
@@ -326,7 +341,12 @@ def surface_mesh(surf: SurfaceGeometry, dist: SpanDistribution | None = None) ->
     if surf.symmetric:
         mirror = np.array([1.0, -1.0, 1.0])
         left = (points * mirror)[:, ::-1, :]
-        points = np.concatenate([left[:, :-1, :], points], axis=1)
+        if abs(np.real(surf.le[0, 1])) <= ROOT_ON_PLANE * (1.0 + abs(np.real(surf.chord[0]))):
+            points = np.concatenate([left[:, :-1, :], points], axis=1)  # halves share the root edge
+            strip_left = np.arange(2 * n_half)
+        else:  # root off the plane of symmetry (struts, pods): two separate halves, no strip between them
+            points = np.concatenate([left, points], axis=1)
+            strip_left = np.concatenate([np.arange(n_half), n_half + 1 + np.arange(n_half)])
         cp_frac = np.concatenate([(1 - cp_frac)[::-1], cp_frac])
         incidence = np.concatenate([incidence[::-1], incidence])
         camber = np.concatenate([camber[:, ::-1], camber], axis=1)
@@ -344,6 +364,7 @@ def surface_mesh(surf: SurfaceGeometry, dist: SpanDistribution | None = None) ->
         control_names=tuple(c.name for c in surf.controls),
         mirrored=mirrored,
         hinge=np.array([c.hinge for c in surf.controls]),
+        strip_left=strip_left,
     )
 
 
@@ -354,14 +375,15 @@ def surface_mesh(surf: SurfaceGeometry, dist: SpanDistribution | None = None) ->
 class Stations:
     """Lifting-line stations of one surface (full span for symmetric ones), SI.
 
-    quarter_chord: (n, 3) control point on the quarter-chord line; edges: (n+1, 3) quarter-chord
-    strip edges (the trailing-vortex roots); chord (n,) m; twist (n,) deg; width (n,) m in the y-z plane;
+    quarter_chord: (n, 3) control point on the quarter-chord line; left_edge, right_edge: (n, 3)
+    quarter-chord strip edges (the trailing-vortex roots); chord (n,) m; twist (n,) deg; width (n,) m in y-z;
     section_index/weight: each station interpolates the airfoils of sections i and i+1 with weight w.
     """
 
     name: str
     quarter_chord: np.ndarray
-    edges: np.ndarray
+    left_edge: np.ndarray
+    right_edge: np.ndarray
     chord: np.ndarray
     twist: np.ndarray
     width: np.ndarray
@@ -378,15 +400,17 @@ def lifting_line_stations(surf: SurfaceGeometry, dist: SpanDistribution | None =
     chord = _interp_sections(surf.chord, dist.cp_segment, dist.cp_u)
     twist = _interp_sections(surf.twist, dist.cp_segment, dist.cp_u)
     index, weight = dist.cp_segment, dist.cp_u
+    left_edge, right_edge = edges[:-1], edges[1:]
     if surf.symmetric:
         mirror = np.array([1.0, -1.0, 1.0])
-        edges = np.concatenate([(edges * mirror)[::-1][:-1], edges])
+        left_edge, right_edge = (np.concatenate([(right_edge * mirror)[::-1], left_edge]),
+                                 np.concatenate([(left_edge * mirror)[::-1], right_edge]))
         points = np.concatenate([(points * mirror)[::-1], points])
         chord, twist = (np.concatenate([a[::-1], a]) for a in (chord, twist))
         index, weight = (np.concatenate([a[::-1], a]) for a in (index, weight))
-    d = np.diff(edges[:, 1:], axis=0)
+    d = (right_edge - left_edge)[:, 1:]
     width = np.sqrt(np.sum(d * d, axis=1))
-    return Stations(surf.name, points, edges, chord, twist, width, index, weight)
+    return Stations(surf.name, points, left_edge, right_edge, chord, twist, width, index, weight)
 
 
 def airfoil_names(surf: SurfaceGeometry) -> list[str]:

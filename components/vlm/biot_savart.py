@@ -1,0 +1,173 @@
+"""Induced velocity of horseshoe vortices (Biot-Savart), vectorised, with a vortex core.
+
+A horseshoe of unit circulation is a bound segment a -> b plus two semi-infinite trailing legs
+parallel to the +x geometry axis (body x axis, as AVL does): one arriving from +inf at a, one leaving
+b to +inf. Positive circulation along a -> b with a on the left (smaller y for a wing) makes lift.
+
+Vortex core (the junction rule, part 1): every segment's induced velocity is multiplied by
+h^2 / (h^2 + delta^2), h the distance from the segment's line, delta the core radius of the segment's
+horseshoe (CORE_FRACTION x its panel's chordwise length). The forms below are written so that points
+on a vortex line give zero instead of 0/0. Part 2 lives in the geometry: a host surface gets a strip
+edge wherever a strut or jury meets it, so a member's trailing leg coincides with one of the host's.
+Reference: Katz & Plotkin, Low-Speed Aerodynamics, 2nd ed., sec. 10.4.5 (segment formula).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+CORE_FRACTION = 0.01
+FOUR_PI = 4.0 * np.pi
+CHUNK_PAIRS = 16384  # point-horseshoe pairs per block: small enough to stay in cache (measured best)
+
+
+def horseshoe_velocity(points: np.ndarray, a: np.ndarray, b: np.ndarray, core: np.ndarray,
+                       bound: bool = True) -> np.ndarray:
+    """Velocity (N, M, 3) induced at `points` (N, 3) by M unit horseshoes (a, b: (M, 3); core: (M,) m).
+
+    bound=False leaves out the bound segments.
+    """
+    n = len(points)
+    out = np.empty((n, len(a), 3))
+    for rows in _row_blocks(n, len(a)):
+        vx, vy, vz = _block(points[rows], a, b, core, bound)
+        out[rows, :, 0], out[rows, :, 1], out[rows, :, 2] = vx, vy, vz
+    return out
+
+
+def normal_wash(points: np.ndarray, normals: np.ndarray, a, b, core) -> np.ndarray:
+    """(N, M) velocity along `normals` at `points`: the aerodynamic influence matrix."""
+    n = len(points)
+    out = np.empty((n, len(a)))
+    for rows in _row_blocks(n, len(a)):
+        vx, vy, vz = _block(points[rows], a, b, core, True)
+        nx, ny, nz = (normals[rows, k][:, None] for k in range(3))
+        out[rows] = vx * nx + vy * ny + vz * nz
+    return out
+
+
+def induced_contracted(points: np.ndarray, a, b, core, weights: np.ndarray) -> np.ndarray:
+    """(N, 3, R) = sum over horseshoes of velocity x weights (M, R): induced velocity of R solutions,
+    without storing the (N, M, 3) influence tensor."""
+    n = len(points)
+    out = np.empty((n, 3, weights.shape[1]))
+    for rows in _row_blocks(n, len(a)):
+        for k, v in enumerate(_block(points[rows], a, b, core, True)):
+            out[rows, k, :] = v @ weights
+    return out
+
+
+def _row_blocks(n: int, m: int):
+    step = max(1, CHUNK_PAIRS // max(1, m))
+    for start in range(0, n, step):
+        yield slice(start, min(n, start + step))
+
+
+def _block(p, a, b, core, bound):
+    """Velocity components (each (n, m)) at points p (n, 3) of m unit horseshoes.
+
+    Written with in-place operations: the cost is memory traffic over n x m arrays, so fewer
+    temporaries is what makes it fast.
+    """
+    core2 = (core * core)[None, :]
+    px, py, pz = p[:, 0:1], p[:, 1:2], p[:, 2:3]
+    x1 = px - a[None, :, 0]
+    y1 = py - a[None, :, 1]
+    z1 = pz - a[None, :, 2]
+    x2 = px - b[None, :, 0]
+    y2 = py - b[None, :, 1]
+    z2 = pz - b[None, :, 2]
+    vy, vz = _legs_minus(x1, y1, z1, x2, y2, z2, core2)
+    if not bound:
+        return np.zeros_like(vy), vy, vz
+    cx = y1 * z2
+    cx -= z1 * y2
+    cy = z1 * x2
+    cy -= x1 * z2
+    cz = x1 * y2
+    cz -= y1 * x2
+    n1 = x1 * x1
+    n1 += y1 * y1
+    n1 += z1 * z1
+    np.sqrt(n1, out=n1)
+    n2 = x2 * x2
+    n2 += y2 * y2
+    n2 += z2 * z2
+    np.sqrt(n2, out=n2)
+    dot = x1 * x2
+    dot += y1 * y2
+    dot += z1 * z2
+    r0 = b - a
+    # (1/|r1| + 1/|r2|) / (|r1||r2| + r1.r2) = (|r1| + |r2|)(|r1||r2| - r1.r2) / (|r1||r2| |r1 x r2|^2)
+    n12 = n1 * n2
+    np.maximum(n12, 1e-300, out=n12)
+    num = n1
+    num += n2
+    dot *= -1.0
+    dot += n12
+    num *= dot
+    den = cx * cx
+    den += cy * cy
+    den += cz * cz
+    den += core2 * (r0 * r0).sum(axis=1)[None, :]
+    den *= n12
+    den *= FOUR_PI
+    num /= den
+    cx *= num
+    cy *= num
+    cz *= num
+    vy += cy
+    vz += cz
+    return cx, vy, vz
+
+
+def _legs_minus(x1, y1, z1, x2, y2, z2, core2):
+    """(vy, vz) of the leg leaving b along +x minus the leg leaving a (the arriving leg reversed)."""
+    f2 = _leg_factor(x2, y2, z2, core2)
+    f1 = _leg_factor(x1, y1, z1, core2)
+    vy = z1 * f1
+    vy -= z2 * f2
+    vz = y2 * f2
+    vz -= y1 * f1
+    return vy, vz
+
+
+def _leg_factor(x, y, z, core2):
+    """(|r| + x) / (4 pi |r| (h^2 + core^2)) for a semi-infinite leg along +x from the origin of r."""
+    h2 = y * y
+    h2 += z * z
+    r = x * x
+    r += h2
+    np.sqrt(r, out=r)
+    np.maximum(r, 1e-300, out=r)
+    num = r + x
+    h2 += core2
+    h2 *= r
+    h2 *= FOUR_PI
+    num /= h2
+    return num
+
+
+def trefftz_normal_wash(a, b, core, weights: np.ndarray, span_fraction: np.ndarray | None = None) -> np.ndarray:
+    """Trefftz-plane normal wash times strip width, (M, R), for R circulation solutions (M, R).
+
+    The wake of horseshoe j is the strip between its legs' (y, z) positions; each leg is a 2D point
+    vortex (+gamma at b, -gamma at a, vorticity along +x). The normal wash is evaluated on each strip
+    at `span_fraction` between a and b (the cosine-angle midpoint the control points use) and returned
+    as w . n |ds| with n = (-dz, dy)/|ds|, so induced drag = -rho/2 sum gamma (w . n |ds|).
+    """
+    f = 0.5 if span_fraction is None else span_fraction
+    ya, za, yb, zb = a[:, 1], a[:, 2], b[:, 1], b[:, 2]
+    ym, zm = ya + f * (yb - ya), za + f * (zb - za)
+    dyn, dzn = yb - ya, zb - za
+    core2 = (core * core)[None, :]
+    out = np.empty((len(a), weights.shape[1]))
+    for rows in _row_blocks(len(a), len(a)):
+        wn = np.zeros((rows.stop - rows.start, len(a)))
+        for y0, z0, sign in ((yb, zb, 1.0), (ya, za, -1.0)):
+            dy = ym[rows, None] - y0[None, :]
+            dz = zm[rows, None] - z0[None, :]
+            r2 = dy * dy + dz * dz + core2
+            # point vortex: (vy, vz) = gamma/(2 pi r^2) (-dz, dy); dotted with (-dzn, dyn)
+            wn += sign * (dz * dzn[rows, None] + dy * dyn[rows, None]) / (2 * np.pi * r2)
+        out[rows] = wn @ weights
+    return out

@@ -1,0 +1,143 @@
+"""Assemble the vortex lattice of a whole aircraft from surface meshes.
+
+Per panel (horseshoe): bound vortex on the quarter-chord line of the panel, control point at its
+three-quarter chord, at the strip's cosine-angle midpoint spanwise; normal from the panel's diagonals,
+rotated about the strip's span direction by (incidence - atan(camber slope)), the small-angle
+treatment of twist and camber that AVL uses (the panels stay flat, the normals tilt).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from components.geometry.surface import SurfaceMesh
+
+from .biot_savart import CORE_FRACTION
+
+
+class LatticeError(ValueError):
+    """Geometry the lattice cannot solve: zero-area panels, coincident surfaces, non-finite points."""
+
+
+@dataclass(frozen=True)
+class Lattice:
+    """All horseshoes of an aircraft, SI, geometry axes (x aft, y right, z up).
+
+    Panel arrays (n,): a, b bound-vortex ends; cp control point; mid bound midpoint; normal unit normal
+    with incidence and camber; tilt = d(normal)/d(deflection) per radian (span_dir x normal);
+    area; core (m); strip (global strip index); surface (index into `surfaces`); span_fraction: the
+    control point's spanwise position between a and b.
+    control_gain: (n_controls, n) gain of each panel for each named control.
+    Strip arrays (n_strips,): strip_surface, strip_chord, strip_width (y-z), strip_centre (3),
+    strip_span_dir (3).
+    """
+
+    surfaces: tuple[str, ...]
+    roles: tuple[str, ...]
+    a: np.ndarray
+    b: np.ndarray
+    cp: np.ndarray
+    mid: np.ndarray
+    normal: np.ndarray
+    tilt: np.ndarray
+    area: np.ndarray
+    core: np.ndarray
+    strip: np.ndarray
+    surface: np.ndarray
+    span_fraction: np.ndarray
+    control_names: tuple[str, ...]
+    control_gain: np.ndarray
+    strip_surface: np.ndarray
+    strip_chord: np.ndarray
+    strip_width: np.ndarray
+    strip_centre: np.ndarray
+    strip_span_dir: np.ndarray
+
+    @property
+    def n_panels(self) -> int:
+        return len(self.area)
+
+
+def _unit(v):
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def build_lattice(meshes: list[SurfaceMesh]) -> Lattice:
+    control_names: list[str] = []
+    for m in meshes:
+        for name in m.control_names:
+            if name not in control_names:
+                control_names.append(name)
+    parts = {k: [] for k in ("a", "b", "cp", "mid", "normal", "tilt", "area", "core", "strip", "surface", "gain",
+                             "fraction")}
+    strips = {k: [] for k in ("surface", "chord", "width", "centre", "span")}
+    strip_offset = 0
+    for s_index, m in enumerate(meshes):
+        P = np.asarray(m.points, dtype=float)
+        if not np.all(np.isfinite(P)):
+            raise LatticeError(f"surface '{m.name}': non-finite mesh coordinates")
+        L, R = m.strip_left, m.strip_right
+        p00, p01 = P[:-1][:, L], P[:-1][:, R]  # (nc, ns, 3): leading corners of each panel
+        p10, p11 = P[1:][:, L], P[1:][:, R]
+        a = p00 + 0.25 * (p10 - p00)
+        b = p01 + 0.25 * (p11 - p01)
+        left3, right3 = p00 + 0.75 * (p10 - p00), p01 + 0.75 * (p11 - p01)
+        f = m.cp_fraction[None, :, None]
+        cp = left3 + f * (right3 - left3)
+        diag = np.cross(p11 - p00, p01 - p10)
+        area = 0.5 * np.linalg.norm(diag, axis=-1)
+        if np.any(area <= 1e-12 * max(1.0, float(np.max(area)))):
+            i, k = np.argwhere(area <= 1e-12 * max(1.0, float(np.max(area))))[0]
+            raise LatticeError(f"surface '{m.name}': zero-area panel (chordwise {i}, strip {k})")
+        n_geo = diag / (2.0 * area[..., None])
+        span = _unit(b - a)
+        theta = np.radians(m.incidence)[None, :] - np.arctan(m.camber_slope)
+        n_rot = (n_geo * np.cos(theta)[..., None] + np.cross(span, n_geo) * np.sin(theta)[..., None]
+                 + span * np.einsum("ijk,ijk->ij", span, n_geo)[..., None] * (1 - np.cos(theta))[..., None])
+        tilt = np.cross(span, n_rot)
+        chord_len = np.linalg.norm(0.5 * ((p10 - p00) + (p11 - p01)), axis=-1)
+        nc, ns = area.shape
+        gains = np.zeros((len(control_names), nc, ns))
+        for k, name in enumerate(m.control_names):
+            gains[control_names.index(name)] += m.control_gain[k]
+        for key, val in (("a", a), ("b", b), ("cp", cp), ("mid", 0.5 * (a + b)), ("normal", n_rot), ("tilt", tilt)):
+            parts[key].append(val.reshape(-1, 3))
+        parts["area"].append(area.ravel())
+        parts["core"].append(CORE_FRACTION * chord_len.ravel())
+        parts["strip"].append((strip_offset + np.broadcast_to(np.arange(ns), (nc, ns))).ravel())
+        parts["surface"].append(np.full(nc * ns, s_index))
+        parts["fraction"].append(np.broadcast_to(m.cp_fraction, (nc, ns)).ravel())
+        parts["gain"].append(gains.reshape(len(control_names), nc * ns))
+        le_l, le_r = P[0][L], P[0][R]
+        te_l, te_r = P[-1][L], P[-1][R]
+        fr = m.cp_fraction[:, None]
+        strips["surface"].append(np.full(ns, s_index))
+        strips["chord"].append(np.linalg.norm((1 - fr) * (te_l - le_l) + fr * (te_r - le_r), axis=-1))
+        strips["width"].append(np.linalg.norm((le_r - le_l)[:, 1:], axis=-1))
+        strips["centre"].append((1 - fr) * (0.75 * le_l + 0.25 * te_l) + fr * (0.75 * le_r + 0.25 * te_r))
+        strips["span"].append(_unit(le_r - le_l))
+        strip_offset += ns
+    cat = {k: np.concatenate(v, axis=-1 if k == "gain" else 0) for k, v in parts.items()}
+    lattice = Lattice(
+        surfaces=tuple(m.name for m in meshes), roles=tuple(m.role for m in meshes),
+        a=cat["a"], b=cat["b"], cp=cat["cp"], mid=cat["mid"], normal=cat["normal"], tilt=cat["tilt"],
+        area=cat["area"], core=cat["core"], strip=cat["strip"], surface=cat["surface"], span_fraction=cat["fraction"],
+        control_names=tuple(control_names), control_gain=cat["gain"],
+        strip_surface=np.concatenate(strips["surface"]), strip_chord=np.concatenate(strips["chord"]),
+        strip_width=np.concatenate(strips["width"]), strip_centre=np.concatenate(strips["centre"]),
+        strip_span_dir=np.concatenate(strips["span"]),
+    )
+    _check_coincident(lattice)
+    return lattice
+
+
+def _check_coincident(lat: Lattice):
+    """Two surfaces sharing control points make the influence matrix singular: say which."""
+    scale = float(np.sqrt(np.median(lat.area)))
+    key = np.round(lat.cp / (1e-6 * scale)).astype(np.int64)
+    _, first, counts = np.unique(key, axis=0, return_index=True, return_counts=True)
+    if np.any(counts > 1):
+        dup = np.argwhere(np.all(key == key[first[np.argmax(counts)]], axis=1)).ravel()
+        names = sorted({lat.surfaces[lat.surface[i]] for i in dup})
+        raise LatticeError(f"coincident surfaces: {' and '.join(names)} share control points")

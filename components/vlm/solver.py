@@ -1,0 +1,225 @@
+"""Vortex-lattice solve: one factorisation per geometry and Mach, all right-hand sides together.
+
+Conventions
+- Geometry axes: x aft, y right, z up. Body axes (outputs): x forward, y right, z down.
+- Free stream in geometry axes: V (cos a cos b, -sin b, sin a cos b); positive beta = wind from the right.
+- Body rates p, q, r (body axes) about the reference point, non-dimensional p b/2V, q c/2V, r b/2V.
+  In geometry axes Omega = (-p, q, -r); the air seen by a point r moves at V_inf - Omega x (r - r_ref).
+- Control deflection positive = trailing edge down on the right-hand side (AVL-like: right-hand
+  rotation of the normal about the strip's span direction), the mirrored side x sign_dup.
+- Coefficients: stability axes CL, CD, CY, Cl, Cm, Cn (AVL's); body axes CX, CY, CZ, Cl_b, Cm_b, Cn_b.
+  Forces by Kutta-Joukowski on every bound segment with the local velocity (free stream, rotation,
+  induced); induced drag CDi in the Trefftz plane (the y-z plane, wake along +x).
+
+Compressibility (Mach < 1):
+- 'pg': Prandtl-Glauert-Goethert. Influence is computed on the geometry stretched by 1/beta in x,
+  beta = sqrt(1 - M^2); flow tangency uses the physical normals with the induced velocity
+  (u'/beta, v', w'); the resulting circulation is the compressible one (Drela, Flight Vehicle
+  Aerodynamics, sec. 8.3; AVL's treatment).
+- 'kt': 'pg', then on each panel the Karman-Tsien rule Cp = Cp0 / (beta + M^2/(1+beta) Cp0/2)
+  (von Karman, J. Aeronaut. Sci. 8, 1941) applied to each face's share of the loading: the
+  incompressible-equivalent face pressures are -/+ beta dCp_pg / 2, and the panel force scales by
+  dCp_kt / dCp_pg. The loading-dependent part makes this nonlinear in alpha.
+- 'none': incompressible.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.linalg import lu_factor, lu_solve
+
+from .biot_savart import induced_contracted, normal_wash, trefftz_normal_wash
+from .lattice import Lattice, LatticeError
+
+MACH_LIMIT = 1.0
+MACH_WARN = 0.85
+
+
+class VLMError(ValueError):
+    """A condition or geometry outside what the VLM can solve; the message says which."""
+
+
+@dataclass(frozen=True)
+class Reference:
+    area: float  # m^2
+    chord: float  # m
+    span: float  # m
+    point: np.ndarray  # (3,) m, geometry axes
+
+
+@dataclass(frozen=True)
+class Condition:
+    alpha: float = 0.0  # deg
+    beta: float = 0.0  # deg
+    p_hat: float = 0.0  # p b / 2V
+    q_hat: float = 0.0  # q c / 2V
+    r_hat: float = 0.0  # r b / 2V
+    deflections: dict = field(default_factory=dict)  # control name -> deg
+
+
+def freestream(alpha_deg: float, beta_deg: float) -> np.ndarray:
+    a, b = np.radians(alpha_deg), np.radians(beta_deg)
+    return np.array([np.cos(a) * np.cos(b), -np.sin(b), np.sin(a) * np.cos(b)])
+
+
+class VLMSystem:
+    """The factorised lattice of one geometry at one Mach number, with its unit solutions.
+
+    Unit right-hand sides (columns): free-stream components Vx, Vy, Vz (unit speed), rotation
+    components Omega_x, Omega_y, Omega_z (rad per unit time at unit speed), and for each control the
+    three free-stream components times a unit (radian) deflection. Any condition combines them.
+    """
+
+    def __init__(self, lattice: Lattice, reference: Reference, mach: float = 0.0, compressibility: str = "pg"):
+        if not np.isfinite(mach) or mach < 0:
+            raise VLMError(f"Mach {mach} is not a valid Mach number")
+        if mach >= MACH_LIMIT:
+            raise VLMError(f"Mach {mach:g} >= 1: the vortex lattice with linearised compressibility is subsonic only")
+        if compressibility not in ("none", "pg", "kt"):
+            raise VLMError(f"compressibility '{compressibility}' is not one of none, pg, kt")
+        self.lattice, self.reference, self.mach, self.compressibility = lattice, reference, mach, compressibility
+        self.beta = np.sqrt(1.0 - mach**2) if compressibility != "none" else 1.0
+        stretch = np.array([1.0 / self.beta, 1.0, 1.0])
+        lat = lattice
+        a, b, cp, mid = lat.a * stretch, lat.b * stretch, lat.cp * stretch, lat.mid * stretch
+        core = lat.core / self.beta
+        n_scaled = lat.normal * stretch  # (u'/beta, v', w') . n == u' . (n_x/beta, n_y, n_z)
+        aic = normal_wash(cp, n_scaled, a, b, core)
+        if not np.all(np.isfinite(aic)):
+            raise LatticeError("non-finite influence coefficients: overlapping or degenerate panels")
+        self._lu = lu_factor(aic, check_finite=False)
+        diag = np.abs(np.diag(self._lu[0]))
+        if diag.min() <= 1e-12 * diag.max():
+            raise LatticeError("singular influence matrix: coincident or overlapping surfaces")
+        self.rhs_labels, rhs = self._unit_rhs()
+        self.gamma_unit = lu_solve(self._lu, rhs, check_finite=False)  # (n, n_rhs), m^2/s per unit
+        # Induced velocity at the bound midpoints, per unit solution (physical components).
+        self.induced_unit = induced_contracted(mid, a, b, core, self.gamma_unit)  # (n, 3, n_rhs), stretched
+        self.induced_unit[:, 0, :] /= self.beta
+        self.segment = lat.b - lat.a  # physical bound segments
+        self.trefftz_unit = trefftz_normal_wash(lat.a, lat.b, lat.core, self.gamma_unit, lat.span_fraction)
+
+    def _unit_rhs(self):
+        lat, ref = self.lattice, self.reference
+        r = lat.cp - ref.point
+        cols, labels = [], []
+        for k, name in enumerate(("Vx", "Vy", "Vz")):
+            e = np.eye(3)[k]
+            cols.append(-(lat.normal @ e))
+            labels.append(name)
+        for k, name in enumerate(("Wx", "Wy", "Wz")):
+            e = np.eye(3)[k]
+            cols.append(np.einsum("ij,ij->i", np.cross(e, r), lat.normal))
+            labels.append(name)
+        for c, ctl in enumerate(lat.control_names):
+            for k, comp in enumerate(("Vx", "Vy", "Vz")):
+                cols.append(-(lat.tilt[:, k]) * lat.control_gain[c])
+                labels.append(f"{ctl}:{comp}")
+        return labels, np.column_stack(cols)
+
+    # ------------------------------------------------------------------ a condition
+
+    def combination(self, cond: Condition) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Unit-solution weights, free stream and geometry-axis rotation vector of a condition."""
+        ref = self.reference
+        v = freestream(cond.alpha, cond.beta)
+        omega = np.array([-cond.p_hat * 2 / ref.span, cond.q_hat * 2 / ref.chord, -cond.r_hat * 2 / ref.span])
+        unknown = set(cond.deflections) - set(self.lattice.control_names)
+        if unknown:
+            raise VLMError(f"unknown control(s) {', '.join(sorted(unknown))}; this aircraft has "
+                           f"{', '.join(self.lattice.control_names) or 'none'}")
+        weights = [*v, *omega]
+        for ctl in self.lattice.control_names:
+            delta = np.radians(cond.deflections.get(ctl, 0.0))
+            weights.extend(v * delta)
+        return np.array(weights), v, omega
+
+    def solve(self, cond: Condition) -> "VLMResult":
+        weights, v, omega = self.combination(cond)
+        lat, ref = self.lattice, self.reference
+        gamma = self.gamma_unit @ weights
+        v_local = v - np.cross(omega, lat.mid - ref.point) + self.induced_unit @ weights
+        force = gamma[:, None] * np.cross(v_local, self.segment)  # rho = 1, |V| = 1: q = 1/2
+        if self.compressibility == "kt" and self.mach > 0:
+            force = force * self._karman_tsien_factor(force)[:, None]
+        if not np.all(np.isfinite(force)):
+            raise VLMError("the solution is not finite: check the geometry for degenerate panels")
+        return VLMResult.from_forces(self, cond, v, gamma, force, weights)
+
+    def _karman_tsien_factor(self, force: np.ndarray) -> np.ndarray:
+        lat = self.lattice
+        dcp_pg = np.einsum("ij,ij->i", force, lat.normal) / (0.5 * lat.area)
+        dcp0 = self.beta * dcp_pg
+        kappa = self.mach**2 / (1.0 + self.beta)
+        lower = (0.5 * dcp0) / (self.beta + kappa * 0.25 * dcp0)
+        upper = (-0.5 * dcp0) / (self.beta - kappa * 0.25 * dcp0)
+        denominator_ok = np.abs(self.beta - kappa * 0.25 * np.abs(dcp0)) > 1e-3
+        if not np.all(denominator_ok):
+            raise VLMError("Karman-Tsien rule singular on some panels (local loading too high for this Mach)")
+        with np.errstate(divide="ignore", invalid="ignore"):
+            factor = np.where(np.abs(dcp_pg) > 1e-12, (lower - upper) / dcp_pg, 1.0)
+        return factor
+
+    def trefftz_drag(self, gamma: np.ndarray, weights: np.ndarray) -> tuple[float, np.ndarray]:
+        """Induced drag (rho = 1, V = 1) and its share per panel, in the Trefftz plane (y-z)."""
+        share = -0.5 * gamma * (self.trefftz_unit @ weights)
+        return float(share.sum()), share
+
+
+@dataclass
+class VLMResult:
+    """Coefficients, breakdowns and distributions of one solved condition (see module docstring)."""
+
+    condition: Condition
+    mach: float
+    compressibility: str
+    coefficients: dict  # CL, CD, CDi, CD_nearfield, CY, CS, Cl, Cm, Cn, CX, CZ, Cl_b, Cm_b, Cn_b
+    surface_CL: dict  # surface name -> its share of CL
+    surface_CY: dict
+    strips: dict  # arrays per strip: surface, y, z, chord, cl, ccl_cref, cdi
+    delta_cp: np.ndarray  # per panel
+    gamma: np.ndarray  # per panel, m^2/s at unit speed
+
+    @classmethod
+    def from_forces(cls, system: VLMSystem, cond: Condition, v, gamma, force, weights):
+        lat, ref = system.lattice, system.reference
+        S, c, b = ref.area, ref.chord, ref.span
+        q = 0.5
+        total = force.sum(axis=0)
+        moment = np.cross(lat.mid - ref.point, force).sum(axis=0)
+        # Body axes (x fwd, y right, z down) = geometry axes with x and z reversed.
+        fb = np.array([-total[0], total[1], -total[2]]) / (q * S)
+        mb = np.array([-moment[0], moment[1], -moment[2]]) / (q * S)
+        al, be = np.radians(cond.alpha), np.radians(cond.beta)
+        CX, CY, CZ = fb
+        CL = CX * np.sin(al) - CZ * np.cos(al)
+        CD_near = -CX * np.cos(al) - CZ * np.sin(al)
+        CS = -CX * np.cos(al) * np.sin(be) + CY * np.cos(be) - CZ * np.sin(al) * np.sin(be)
+        Cl_b, Cm_b, Cn_b = mb[0] / b, mb[1] / c, mb[2] / b
+        Cl = Cl_b * np.cos(al) + Cn_b * np.sin(al)
+        Cn = -Cl_b * np.sin(al) + Cn_b * np.cos(al)
+        di, di_share = system.trefftz_drag(gamma, weights)
+        CDi = di / (q * S)
+        coefficients = dict(CL=CL, CD=CDi, CDi=CDi, CD_nearfield=CD_near, CY=CY, CS=CS, Cl=Cl, Cm=Cm_b, Cn=Cn,
+                            CX=CX, CZ=CZ, Cl_b=Cl_b, Cm_b=Cm_b, Cn_b=Cn_b)
+        lift_dir = np.array([-np.sin(al), 0.0, np.cos(al)])  # geometry axes
+        surface_CL, surface_CY = {}, {}
+        for k, name in enumerate(lat.surfaces):
+            f = force[lat.surface == k].sum(axis=0)
+            surface_CL[name] = float(f @ lift_dir / (q * S))
+            surface_CY[name] = float(f[1] / (q * S))
+        n_strips = len(lat.strip_chord)
+        f_strip = np.stack([np.bincount(lat.strip, force[:, k], n_strips) for k in range(3)], axis=1)
+        d_strip = np.bincount(lat.strip, di_share, n_strips)
+        strip_lift_dir = np.cross(v, lat.strip_span_dir)
+        strip_lift_dir /= np.linalg.norm(strip_lift_dir, axis=1, keepdims=True)
+        ds = lat.strip_width
+        with np.errstate(divide="ignore", invalid="ignore"):
+            cl = np.einsum("ij,ij->i", f_strip, strip_lift_dir) / (q * lat.strip_chord * ds)
+            cdi = d_strip / (q * lat.strip_chord * ds)
+        strips = dict(surface=lat.strip_surface, y=lat.strip_centre[:, 1], z=lat.strip_centre[:, 2],
+                      chord=lat.strip_chord, cl=cl, ccl_cref=cl * lat.strip_chord / c, cdi=cdi)
+        delta_cp = np.einsum("ij,ij->i", force, lat.normal) / (q * lat.area)
+        return cls(cond, system.mach, system.compressibility, {k: float(v_) for k, v_ in coefficients.items()},
+                   surface_CL, surface_CY, strips, delta_cp, gamma)
