@@ -14,10 +14,11 @@ $(STAMP): pyproject.toml
 
 install: $(STAMP)
 
-# The most complete study available on the TBW-I: validate, design structure matrix + N2 page.
+# The most complete study available on the TBW-I: validate, design structure matrix + N2 page, VLM analysis.
 demo: $(STAMP)
 	$(BIN)/mdao check configs/tbw
 	$(BIN)/mdao dsm configs/tbw --out results/tbw/n2.html
+	$(BIN)/mdao analyze configs/tbw --alpha 2.5 --plot results/tbw
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q

@@ -121,7 +121,42 @@ def _not_built(verb: str, what: str):
     return handler
 
 
-cmd_analyze = _not_built("analyze", "needs the aero discipline (VLM, issue 3 / lifting line, issue 6), which is not built yet")
+def cmd_analyze(args) -> int:
+    from .config.loader import length_factor
+    from .studies.analyze import analyze, summary
+
+    ac = _load(args.config)
+    an = analyze(ac, alpha=args.alpha, beta=args.beta, mach=args.mach, fidelity=args.fidelity,
+                 compressibility=args.compressibility)
+    out = summary(an)
+    if args.plot:
+        from .report.plots import delta_cp_plot, spanwise_plot
+
+        folder = Path(args.plot)
+        folder.mkdir(parents=True, exist_ok=True)
+        L, unit = length_factor(ac.config), ac.config.units.length
+        title = f"{ac.name}: alpha {out['alpha']:g} deg, Mach {out['mach']:g}, {out['fidelity']} ({out['compressibility']})"
+        tag = f"{ac.name}_a{out['alpha']:g}_m{out['mach']:g}"
+        out["plots"] = [str(spanwise_plot(an.result, an.system.lattice, folder / f"{tag}_spanwise.png", title, unit, L)),
+                        str(delta_cp_plot(an.result, an.system.lattice, folder / f"{tag}_dcp.png", title, unit, L))]
+        (folder / f"{tag}.json").write_text(json.dumps(out, indent=2) + "\n")
+    if args.json:
+        print(json.dumps(out))
+    else:
+        print(analysis_text(out))
+    return 0
+
+
+def analysis_text(out: dict) -> str:
+    lines = [f"{out['aircraft']}: {out['fidelity']} ({out['compressibility']}), alpha {out['alpha']:g} deg, "
+             f"beta {out['beta']:g} deg, Mach {out['mach']:g}, {out['panels']} panels"]
+    lines.append("  " + "  ".join(f"{k} {out[k]: .5f}" for k in ("CL", "CD", "CDi", "CY", "Cl", "Cm", "Cn")))
+    lines.append("  share of CL: " + ", ".join(f"{k} {v:.4f}" for k, v in out["surface_CL"].items()))
+    for p in out.get("plots", []):
+        lines.append(f"  plot: {p}")
+    return "\n".join(lines)
+
+
 cmd_stability = _not_built("stability", "needs the stability stage (issue 4), which is not built yet")
 cmd_compare = _not_built("compare", "needs the stability stage (issue 4), which is not built yet")
 cmd_polar = _not_built("polar", "needs the airfoil discipline (TBVOR, issue 5), which is not built yet")
@@ -164,7 +199,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("analyze", help="aerodynamic analysis at one condition")
     p.add_argument("config")
-    p.add_argument("--alpha", type=float, required=True, help="deg")
+    p.add_argument("--alpha", type=float, default=None, help="deg (default: the config's flight.alpha)")
     p.add_argument("--beta", type=float, default=None, help="deg")
     p.add_argument("--mach", type=float, default=None)
     p.add_argument("--fidelity", choices=["vlm", "lifting_line"])

@@ -167,6 +167,9 @@ class Fidelity(StrictModel):
     compressibility: Literal["none", "pg", "kt"] = Field(
         "pg", description="none | pg (Prandtl-Glauert/Goethert) | kt (Karman-Tsien), for the VLM."
     )
+    bodies: Literal["none", "plates"] = Field(
+        "plates", description="Bodies in the VLM: none, or cruciform flat lifting plates (as VSPAERO / the GT AVL model)."
+    )
 
 
 class Aircraft(StrictModel):

@@ -1,0 +1,1 @@
+"""Reports: tables and plots of study results."""

@@ -1,0 +1,1 @@
+"""Studies: the workflow verbs (analyze, ...) built on the disciplines; no physics here."""

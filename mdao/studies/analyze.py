@@ -1,0 +1,68 @@
+"""One aerodynamic analysis of a configuration at one flight condition (the `mdao analyze` verb)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from components.atmosphere import flight_state
+from components.geometry.aircraft import aircraft_meshes
+from components.vlm import Condition, Reference, VLMResult, VLMSystem, build_lattice
+
+from ..config.loader import LoadedAircraft
+
+
+@dataclass
+class Analysis:
+    aircraft: LoadedAircraft
+    system: VLMSystem
+    result: VLMResult
+    fidelity: str
+    flight: object  # FlightState
+
+
+def reference_of(ac: LoadedAircraft) -> Reference:
+    r = ac.si.reference
+    return Reference(r.area, r.chord, r.span, np.array(r.cg, dtype=float))
+
+
+def vlm_system(ac: LoadedAircraft, mach: float, compressibility: str, bodies: str | None = None,
+               surfaces: list[str] | None = None) -> VLMSystem:
+    """The factorised lattice of a configuration (optionally a subset of its surfaces)."""
+    chosen = {k: v for k, v in ac.surfaces.items() if surfaces is None or k in surfaces}
+    body_model = bodies or ac.config.fidelity.bodies
+    meshes = aircraft_meshes(chosen, ac.si.bodies, body_model)
+    return VLMSystem(build_lattice(meshes), reference_of(ac), mach, compressibility)
+
+
+def analyze(ac: LoadedAircraft, alpha: float | None = None, beta: float | None = None, mach: float | None = None,
+            fidelity: str | None = None, compressibility: str | None = None, deflections=None) -> Analysis:
+    f = ac.si.flight
+    alpha = f.alpha if alpha is None else alpha
+    beta = f.beta if beta is None else beta
+    mach = f.mach if mach is None else mach
+    fidelity = fidelity or ac.config.fidelity.aero
+    compressibility = compressibility or ac.config.fidelity.compressibility
+    if fidelity != "vlm":
+        raise ValueError(f"fidelity '{fidelity}' (the lifting line, issue 6) is not built yet; use --fidelity vlm")
+    state = flight_state(mach, alpha, beta, altitude=f.altitude,
+                         speed=None if f.altitude is not None else f.speed,
+                         density=None if f.altitude is not None else f.density)
+    system = vlm_system(ac, mach, compressibility)
+    result = system.solve(Condition(alpha=alpha, beta=beta, deflections=deflections or {}))
+    return Analysis(ac, system, result, "vlm", state)
+
+
+def summary(an: Analysis) -> dict:
+    """The JSON object of `mdao analyze --json`."""
+    r, ac = an.result, an.aircraft
+    out = {k: r.coefficients[k] for k in ("CL", "CD", "CDi", "CY", "Cl", "Cm", "Cn")}
+    out.update(
+        aircraft=ac.name, fidelity=an.fidelity, compressibility=r.compressibility, mach=r.mach,
+        alpha=r.condition.alpha, beta=r.condition.beta,
+        dynamic_pressure_Pa=an.flight.dynamic_pressure, reynolds_per_ref_chord=an.flight.reynolds(ac.si.reference.chord),
+        body_axes={k: r.coefficients[k] for k in ("CX", "CY", "CZ", "Cl_b", "Cm_b", "Cn_b")},
+        CS=r.coefficients["CS"], CD_nearfield=r.coefficients["CD_nearfield"],
+        surface_CL=r.surface_CL, panels=an.system.lattice.n_panels,
+    )
+    return out
