@@ -68,6 +68,8 @@ def _block(p, a, b, core, bound):
     Written with in-place operations: the cost is memory traffic over n x m arrays, so fewer
     temporaries is what makes it fast.
     """
+    dtype = np.result_type(p, a, b, core)  # complex when differentiating by complex step
+    p, a, b, core = (np.asarray(arr, dtype=dtype) for arr in (p, a, b, core))
     core2 = (core * core)[None, :]
     px, py, pz = p[:, 0:1], p[:, 1:2], p[:, 2:3]
     x1 = px - a[None, :, 0]

@@ -27,7 +27,9 @@ class Lattice:
     Panel arrays (n,): a, b bound-vortex ends; cp control point; mid bound midpoint; normal unit normal
     with incidence and camber; tilt = d(normal)/d(deflection) per radian (span_dir x normal);
     area; core (m); strip (global strip index); surface (index into `surfaces`); span_fraction: the
-    control point's spanwise position between a and b.
+    control point's spanwise position between a and b; camber: camber slope at the control point;
+    corners (n, 4): indices of the panel's p00, p01, p10, p11 among all surfaces' mesh nodes (each
+    mesh flattened row-major, surfaces in order); incidence_index: the panel's strip among all strips.
     control_gain: (n_controls, n) gain of each panel for each named control.
     Strip arrays (n_strips,): strip_surface, strip_chord, strip_width (y-z), strip_centre (3),
     strip_span_dir (3).
@@ -46,6 +48,9 @@ class Lattice:
     strip: np.ndarray
     surface: np.ndarray
     span_fraction: np.ndarray
+    camber: np.ndarray
+    corners: np.ndarray
+    incidence_index: np.ndarray
     control_names: tuple[str, ...]
     control_gain: np.ndarray
     strip_surface: np.ndarray
@@ -59,8 +64,33 @@ class Lattice:
         return len(self.area)
 
 
-def _unit(v):
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+def _norm(v):
+    """Euclidean norm over the last axis, complex-step safe (no abs)."""
+    return np.sqrt(np.sum(v * v, axis=-1))
+
+
+def panel_geometry(p00, p01, p10, p11, fraction, incidence_deg, camber_slope):
+    """Horseshoe geometry of panels from their corners (each (..., 3)); complex-step safe.
+
+    p00/p01: leading corners (left/right), p10/p11: trailing corners. fraction: spanwise position of
+    the control point between the left and right edges; incidence_deg, camber_slope: per panel.
+    Returns a, b (bound-vortex ends), cp, mid, normal (tilted by incidence and camber), tilt
+    (d normal / d rotation about the span direction), area.
+    """
+    a = p00 + 0.25 * (p10 - p00)
+    b = p01 + 0.25 * (p11 - p01)
+    left3, right3 = p00 + 0.75 * (p10 - p00), p01 + 0.75 * (p11 - p01)
+    f = fraction[..., None]
+    cp = left3 + f * (right3 - left3)
+    diag = np.cross(p11 - p00, p01 - p10)
+    area = 0.5 * _norm(diag)
+    n_geo = diag / (2.0 * area[..., None])
+    span = (b - a) / _norm(b - a)[..., None]
+    theta = incidence_deg * (np.pi / 180.0) - np.arctan(camber_slope)
+    cos_t, sin_t = np.cos(theta)[..., None], np.sin(theta)[..., None]
+    normal = n_geo * cos_t + np.cross(span, n_geo) * sin_t + span * np.sum(span * n_geo, axis=-1)[..., None] * (1 - cos_t)
+    tilt = np.cross(span, normal)
+    return dict(a=a, b=b, cp=cp, mid=0.5 * (a + b), normal=normal, tilt=tilt, area=area)
 
 
 def build_lattice(meshes: list[SurfaceMesh]) -> Lattice:
@@ -69,45 +99,44 @@ def build_lattice(meshes: list[SurfaceMesh]) -> Lattice:
         for name in m.control_names:
             if name not in control_names:
                 control_names.append(name)
-    parts = {k: [] for k in ("a", "b", "cp", "mid", "normal", "tilt", "area", "core", "strip", "surface", "gain",
-                             "fraction")}
+    keys = ("a", "b", "cp", "mid", "normal", "tilt", "area", "core", "strip", "surface", "gain", "fraction",
+            "camber", "corners", "incidence_index")
+    parts = {k: [] for k in keys}
     strips = {k: [] for k in ("surface", "chord", "width", "centre", "span")}
-    strip_offset = 0
+    strip_offset = node_offset = 0
     for s_index, m in enumerate(meshes):
         P = np.asarray(m.points, dtype=float)
         if not np.all(np.isfinite(P)):
             raise LatticeError(f"surface '{m.name}': non-finite mesh coordinates")
         L, R = m.strip_left, m.strip_right
+        n_nodes = P.shape[1]
         p00, p01 = P[:-1][:, L], P[:-1][:, R]  # (nc, ns, 3): leading corners of each panel
         p10, p11 = P[1:][:, L], P[1:][:, R]
-        a = p00 + 0.25 * (p10 - p00)
-        b = p01 + 0.25 * (p11 - p01)
-        left3, right3 = p00 + 0.75 * (p10 - p00), p01 + 0.75 * (p11 - p01)
-        f = m.cp_fraction[None, :, None]
-        cp = left3 + f * (right3 - left3)
-        diag = np.cross(p11 - p00, p01 - p10)
-        area = 0.5 * np.linalg.norm(diag, axis=-1)
+        nc, ns = p00.shape[:2]
+        fraction = np.broadcast_to(m.cp_fraction, (nc, ns))
+        incidence = np.broadcast_to(m.incidence, (nc, ns))
+        geo = panel_geometry(p00, p01, p10, p11, fraction, incidence, m.camber_slope)
+        area = geo["area"]
         if np.any(area <= 1e-12 * max(1.0, float(np.max(area)))):
             i, k = np.argwhere(area <= 1e-12 * max(1.0, float(np.max(area))))[0]
             raise LatticeError(f"surface '{m.name}': zero-area panel (chordwise {i}, strip {k})")
-        n_geo = diag / (2.0 * area[..., None])
-        span = _unit(b - a)
-        theta = np.radians(m.incidence)[None, :] - np.arctan(m.camber_slope)
-        n_rot = (n_geo * np.cos(theta)[..., None] + np.cross(span, n_geo) * np.sin(theta)[..., None]
-                 + span * np.einsum("ijk,ijk->ij", span, n_geo)[..., None] * (1 - np.cos(theta))[..., None])
-        tilt = np.cross(span, n_rot)
         chord_len = np.linalg.norm(0.5 * ((p10 - p00) + (p11 - p01)), axis=-1)
-        nc, ns = area.shape
         gains = np.zeros((len(control_names), nc, ns))
         for k, name in enumerate(m.control_names):
             gains[control_names.index(name)] += m.control_gain[k]
-        for key, val in (("a", a), ("b", b), ("cp", cp), ("mid", 0.5 * (a + b)), ("normal", n_rot), ("tilt", tilt)):
-            parts[key].append(val.reshape(-1, 3))
+        for key in ("a", "b", "cp", "mid", "normal", "tilt"):
+            parts[key].append(geo[key].reshape(-1, 3))
+        rows = np.arange(nc)[:, None]
+        corners = np.stack([rows * n_nodes + L[None, :], rows * n_nodes + R[None, :],
+                            (rows + 1) * n_nodes + L[None, :], (rows + 1) * n_nodes + R[None, :]], axis=-1)
+        parts["corners"].append(node_offset + corners.reshape(-1, 4))
+        parts["incidence_index"].append((strip_offset + np.broadcast_to(np.arange(ns), (nc, ns))).ravel())
         parts["area"].append(area.ravel())
         parts["core"].append(CORE_FRACTION * chord_len.ravel())
         parts["strip"].append((strip_offset + np.broadcast_to(np.arange(ns), (nc, ns))).ravel())
         parts["surface"].append(np.full(nc * ns, s_index))
-        parts["fraction"].append(np.broadcast_to(m.cp_fraction, (nc, ns)).ravel())
+        parts["fraction"].append(fraction.ravel())
+        parts["camber"].append(np.asarray(m.camber_slope, dtype=float).ravel())
         parts["gain"].append(gains.reshape(len(control_names), nc * ns))
         le_l, le_r = P[0][L], P[0][R]
         te_l, te_r = P[-1][L], P[-1][R]
@@ -116,13 +145,15 @@ def build_lattice(meshes: list[SurfaceMesh]) -> Lattice:
         strips["chord"].append(np.linalg.norm((1 - fr) * (te_l - le_l) + fr * (te_r - le_r), axis=-1))
         strips["width"].append(np.linalg.norm((le_r - le_l)[:, 1:], axis=-1))
         strips["centre"].append((1 - fr) * (0.75 * le_l + 0.25 * te_l) + fr * (0.75 * le_r + 0.25 * te_r))
-        strips["span"].append(_unit(le_r - le_l))
+        strips["span"].append((le_r - le_l) / np.linalg.norm(le_r - le_l, axis=-1, keepdims=True))
         strip_offset += ns
+        node_offset += P.shape[0] * n_nodes
     cat = {k: np.concatenate(v, axis=-1 if k == "gain" else 0) for k, v in parts.items()}
     lattice = Lattice(
         surfaces=tuple(m.name for m in meshes), roles=tuple(m.role for m in meshes),
         a=cat["a"], b=cat["b"], cp=cat["cp"], mid=cat["mid"], normal=cat["normal"], tilt=cat["tilt"],
         area=cat["area"], core=cat["core"], strip=cat["strip"], surface=cat["surface"], span_fraction=cat["fraction"],
+        camber=cat["camber"], corners=cat["corners"], incidence_index=cat["incidence_index"],
         control_names=tuple(control_names), control_gain=cat["gain"],
         strip_surface=np.concatenate(strips["surface"]), strip_chord=np.concatenate(strips["chord"]),
         strip_width=np.concatenate(strips["width"]), strip_centre=np.concatenate(strips["centre"]),

@@ -58,9 +58,37 @@ class Condition:
     deflections: dict = field(default_factory=dict)  # control name -> deg
 
 
-def freestream(alpha_deg: float, beta_deg: float) -> np.ndarray:
-    a, b = np.radians(alpha_deg), np.radians(beta_deg)
+DEG = np.pi / 180.0
+
+# Scalar outputs of a condition, in this order wherever a vector of them is used (derivatives).
+OUTPUTS = ("CL", "CDi", "CY", "Cl", "Cm", "Cn", "CX", "CZ", "Cl_b", "Cm_b", "Cn_b")
+
+
+def freestream(alpha_deg, beta_deg) -> np.ndarray:
+    """Unit free stream in geometry axes (complex-step safe)."""
+    a, b = alpha_deg * DEG, beta_deg * DEG
     return np.array([np.cos(a) * np.cos(b), -np.sin(b), np.sin(a) * np.cos(b)])
+
+
+def output_directions(ref: "Reference", alpha_deg) -> tuple[np.ndarray, np.ndarray]:
+    """Force and moment weight vectors (m, 3) such that y_o = sum_i F_i . (f_o + m_o x (mid_i - r_ref)),
+    geometry axes, for the near-field outputs of OUTPUTS (CDi, from the Trefftz plane, gets zeros)."""
+    qS = 0.5 * ref.area
+    sa, ca = np.sin(alpha_deg * DEG), np.cos(alpha_deg * DEG)
+    f = np.zeros((len(OUTPUTS), 3), dtype=np.result_type(sa, float))
+    m = np.zeros_like(f)
+    b, c = ref.span, ref.chord
+    f[OUTPUTS.index("CL")] = np.array([-sa, 0.0, ca]) / qS
+    f[OUTPUTS.index("CY")] = np.array([0.0, 1.0, 0.0]) / qS
+    f[OUTPUTS.index("CX")] = np.array([-1.0, 0.0, 0.0]) / qS
+    f[OUTPUTS.index("CZ")] = np.array([0.0, 0.0, -1.0]) / qS
+    m[OUTPUTS.index("Cl_b")] = np.array([-1.0, 0.0, 0.0]) / (qS * b)
+    m[OUTPUTS.index("Cm_b")] = np.array([0.0, 1.0, 0.0]) / (qS * c)
+    m[OUTPUTS.index("Cn_b")] = np.array([0.0, 0.0, -1.0]) / (qS * b)
+    m[OUTPUTS.index("Cm")] = m[OUTPUTS.index("Cm_b")]
+    m[OUTPUTS.index("Cl")] = np.array([-ca, 0.0, -sa]) / (qS * b)
+    m[OUTPUTS.index("Cn")] = np.array([sa, 0.0, -ca]) / (qS * b)
+    return f, m
 
 
 class VLMSystem:
@@ -131,18 +159,32 @@ class VLMSystem:
                            f"{', '.join(self.lattice.control_names) or 'none'}")
         weights = [*v, *omega]
         for ctl in self.lattice.control_names:
-            delta = np.radians(cond.deflections.get(ctl, 0.0))
-            weights.extend(v * delta)
+            weights.extend(v * (cond.deflections.get(ctl, 0.0) * DEG))
         return np.array(weights), v, omega
 
-    def solve(self, cond: Condition) -> "VLMResult":
+    def panel_forces(self, cond: Condition):
+        """Circulation and Kutta-Joukowski force of every panel (rho = 1, |V| = 1); complex-step safe."""
         weights, v, omega = self.combination(cond)
         lat, ref = self.lattice, self.reference
         gamma = self.gamma_unit @ weights
         v_local = v - np.cross(omega, lat.mid - ref.point) + self.induced_unit @ weights
-        force = gamma[:, None] * np.cross(v_local, self.segment)  # rho = 1, |V| = 1: q = 1/2
+        force = gamma[:, None] * np.cross(v_local, self.segment)
         if self.compressibility == "kt" and self.mach > 0:
             force = force * self._karman_tsien_factor(force)[:, None]
+        return weights, v, omega, gamma, force
+
+    def output_vector(self, cond: Condition) -> np.ndarray:
+        """The OUTPUTS of a condition as one vector (complex-step safe in the condition)."""
+        weights, v, omega, gamma, force = self.panel_forces(cond)
+        f, m = output_directions(self.reference, cond.alpha)
+        r = self.lattice.mid - self.reference.point
+        total, moment = force.sum(axis=0), np.cross(r, force).sum(axis=0)
+        y = f @ total + m @ moment
+        y[OUTPUTS.index("CDi")] = self.trefftz_drag(gamma, weights)[0] / (0.5 * self.reference.area)
+        return y
+
+    def solve(self, cond: Condition) -> "VLMResult":
+        weights, v, omega, gamma, force = self.panel_forces(cond)
         if not np.all(np.isfinite(force)):
             raise VLMError("the solution is not finite: check the geometry for degenerate panels")
         return VLMResult.from_forces(self, cond, v, gamma, force, weights)
@@ -164,7 +206,7 @@ class VLMSystem:
     def trefftz_drag(self, gamma: np.ndarray, weights: np.ndarray) -> tuple[float, np.ndarray]:
         """Induced drag (rho = 1, V = 1) and its share per panel, in the Trefftz plane (y-z)."""
         share = -0.5 * gamma * (self.trefftz_unit @ weights)
-        return float(share.sum()), share
+        return share.sum(), share
 
 
 @dataclass
@@ -191,7 +233,7 @@ class VLMResult:
         # Body axes (x fwd, y right, z down) = geometry axes with x and z reversed.
         fb = np.array([-total[0], total[1], -total[2]]) / (q * S)
         mb = np.array([-moment[0], moment[1], -moment[2]]) / (q * S)
-        al, be = np.radians(cond.alpha), np.radians(cond.beta)
+        al, be = cond.alpha * DEG, cond.beta * DEG
         CX, CY, CZ = fb
         CL = CX * np.sin(al) - CZ * np.cos(al)
         CD_near = -CX * np.cos(al) - CZ * np.sin(al)
@@ -200,7 +242,7 @@ class VLMResult:
         Cl = Cl_b * np.cos(al) + Cn_b * np.sin(al)
         Cn = -Cl_b * np.sin(al) + Cn_b * np.cos(al)
         di, di_share = system.trefftz_drag(gamma, weights)
-        CDi = di / (q * S)
+        CDi = float(di) / (q * S)
         coefficients = dict(CL=CL, CD=CDi, CDi=CDi, CD_nearfield=CD_near, CY=CY, CS=CS, Cl=Cl, Cm=Cm_b, Cn=Cn,
                             CX=CX, CZ=CZ, Cl_b=Cl_b, Cm_b=Cm_b, Cn_b=Cn_b)
         lift_dir = np.array([-np.sin(al), 0.0, np.cos(al)])  # geometry axes
