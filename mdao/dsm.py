@@ -42,6 +42,20 @@ def _build_flight(ac: LoadedAircraft) -> om.System:
     return FlightConditionComp(mode="altitude" if ac.si.flight.altitude is not None else "speed_density")
 
 
+def _build_vlm(ac: LoadedAircraft) -> om.System:
+    from components.geometry.aircraft import aircraft_distributions, aircraft_meshes
+    from components.vlm.component import VLMComp
+
+    from .studies.analyze import reference_of
+
+    meshes = aircraft_meshes(ac.surfaces, distributions=aircraft_distributions(ac.surfaces))
+    plates = aircraft_meshes({}, ac.si.bodies, ac.config.fidelity.bodies)
+    compressibility = ac.config.fidelity.compressibility
+    if compressibility == "kt":
+        compressibility = "pg"  # the component's partials cover pg; kt runs from `mdao analyze`
+    return VLMComp(meshes=meshes, fixed_meshes=plates, reference=reference_of(ac), compressibility=compressibility)
+
+
 def _build_geometry(ac: LoadedAircraft) -> om.System:
     from components.geometry.group import GeometryComp
 
@@ -72,10 +86,10 @@ DISCIPLINES: tuple[Discipline, ...] = (
     ),
     Discipline(
         "aero", "forces, moments and spanwise loads", "aero",
-        {"vlm": Implementation(None, "not built yet: vortex-lattice method (issue 3)"),
+        {"vlm": Implementation(_build_vlm, "vortex lattice, Prandtl-Glauert-Goethert, adjoint partials"),
          "lifting_line": Implementation(None, "not built yet: nonlinear lifting line NLWING (issue 6)")},
-        inputs=("<s>:mesh", "<s>:incidence", "flight:mach", "flight:alpha", "flight:beta", "flight:dynamic_pressure",
-                "flight:kinematic_viscosity", "polar:cl"),
+        inputs=("<s>:mesh", "<s>:incidence", "flight:mach", "flight:alpha", "flight:beta", "flight:p_hat",
+                "flight:q_hat", "flight:r_hat", "control:<c>", "polar:cl"),
         outputs=("aero:CL", "aero:CD", "aero:CDi", "aero:CY", "aero:Cl", "aero:Cm", "aero:Cn"),
     ),
     Discipline(
@@ -122,6 +136,10 @@ def build_group(ac: LoadedAircraft, fidelity: Optional[dict] = None) -> om.Group
     for row in rows_for(ac, fidelity):
         if row.built:
             group.add_subsystem(row.discipline.name, row.implementation.builder(ac), promotes=["*"])
+    f = ac.si.flight
+    group.set_input_defaults("flight:mach", f.mach)
+    group.set_input_defaults("flight:alpha", f.alpha, units="deg")
+    group.set_input_defaults("flight:beta", f.beta, units="deg")
     return group
 
 

@@ -21,9 +21,8 @@ from __future__ import annotations
 import numpy as np
 import openmdao.api as om
 
-from .surface import (
-    SurfaceGeometry, apply_design, follow_hosts, planform_properties, resolve_order, span_distribution, surface_mesh,
-)
+from .aircraft import aircraft_distributions
+from .surface import SurfaceGeometry, apply_design, follow_hosts, planform_properties, resolve_order, surface_mesh
 
 
 def is_follower(surf: SurfaceGeometry) -> bool:
@@ -39,7 +38,7 @@ class GeometryComp(om.ExplicitComponent):
     def setup(self):
         self._base: dict[str, SurfaceGeometry] = self.options["surfaces"]
         self._order = resolve_order(self._base)
-        self._dist = {n: span_distribution(s.le, s.spanwise, s.spacing) for n, s in self._base.items()}
+        self._dist = aircraft_distributions(self._base)  # strip edges where members attach, as the VLM uses
         for name, surf in self._base.items():
             n_sec = surf.n_sections
             props = planform_properties(surf.le, surf.chord, surf.symmetric)

@@ -64,11 +64,13 @@ def _pair_gradients(fields, a, b, core, field_weights, source_weights):
                 shifted[:, k] += 1j * H
                 vx, vy, vz = _block(p, shifted, b, core, True) if which == "a" else _block(p, a, shifted, core, True)
                 # dV_ij/d(src_j,k): (rows, M, 3) -> contract with fw (rows, 3, m) over rows and components.
-                dv = np.stack([vx.imag, vy.imag, vz.imag], axis=-1) / H
-                contribution = np.einsum("rjc,rco->jo", dv, fw) * source_weights[:, None]
-                g_src[:, k, :] += contribution
+                dv = (vx.imag / H, vy.imag / H, vz.imag / H)  # dV_ij/d(src_j,k), each (rows, M)
+                # sum over field rows and components: BLAS products per component
+                contribution = sum(d.T @ fw[:, comp, :] for comp, d in enumerate(dv))
+                g_src[:, k, :] += contribution * source_weights[:, None]
                 # Translation invariance: d/d(field) = -(d/da + d/db) pairwise.
-                g_field[rows, k, :] -= np.einsum("rjc,rco,j->ro", dv, fw, source_weights)
+                summed = np.stack([d @ source_weights for d in dv], axis=1)  # (rows, 3)
+                g_field[rows, k, :] -= np.einsum("rc,rco->ro", summed, fw)
     return g_field, g_a, g_b, induced
 
 
