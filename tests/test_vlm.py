@@ -1,0 +1,192 @@
+"""Vortex-lattice checks against analytic results, published values and its own symmetries."""
+import dataclasses
+
+import numpy as np
+import openmdao.api as om
+import pytest
+from openmdao.utils.assert_utils import assert_check_partials
+
+from components.geometry.aircraft import aircraft_meshes
+from components.geometry.surface import SurfaceGeometry, surface_mesh
+from components.vlm import Condition, LatticeError, Reference, VLMError, VLMSystem, build_lattice
+from mdao.config import load_aircraft
+from mdao.dsm import build_group
+from mdao.studies.analyze import reference_of, vlm_system
+
+from .conftest import CONFIGS, ROOT
+
+
+def wing(le, chord, nc, ns, spacing="cosine", twist=None):
+    le = np.asarray(le, dtype=float)
+    return SurfaceGeometry("w", "wing", True, le, np.asarray(chord, dtype=float),
+                           np.zeros(len(le)) if twist is None else np.asarray(twist, float), (), nc, ns, spacing)
+
+
+def rectangular(aspect_ratio=6.0, nc=4, ns=12):
+    return wing([[0, 0, 0], [0, aspect_ratio / 2, 0]], [1.0, 1.0], nc, ns)
+
+
+def lift_slope(surface, mach=0.0, compressibility="none", area=None, span=None):
+    lat = build_lattice([surface_mesh(surface)])
+    area = area or float(np.sum(lat.area))
+    system = VLMSystem(lat, Reference(area, 1.0, span or 1.0, np.zeros(3)), mach, compressibility)
+    up, down = system.solve(Condition(alpha=0.5)), system.solve(Condition(alpha=-0.5))
+    return (up.coefficients["CL"] - down.coefficients["CL"]) / np.radians(1.0), system
+
+
+def elliptic_wing(aspect_ratio=8.0, nc=6, ns=40, n_sections=60):
+    """Elliptic chord c0 sqrt(1 - (2y/b)^2), straight quarter-chord line, c0 = 1."""
+    b = aspect_ratio * np.pi / 4
+    theta = np.linspace(0.0, np.pi / 2, n_sections)
+    y = b / 2 * np.sin(theta)
+    y[-1] = b / 2 * 0.9995
+    c = np.sqrt(1 - (2 * y / b) ** 2)
+    return wing(np.column_stack([-0.25 * c, y, 0 * y]), c, nc, ns), np.pi * b / 4, b
+
+
+def test_elliptic_wing_induced_drag_and_uniform_downwash():
+    """Prandtl: an elliptic planform has elliptic loading, uniform downwash and CDi = CL^2/(pi AR)
+    (Anderson, Fundamentals of Aerodynamics, sec. 5.3.1). Tolerance 1 % (issue 3)."""
+    surface, area, span = elliptic_wing()
+    lat = build_lattice([surface_mesh(surface)])
+    system = VLMSystem(lat, Reference(area, 1.0, span, np.zeros(3)), 0.0, "none")
+    result = system.solve(Condition(alpha=4.0))
+    CL, CDi = result.coefficients["CL"], result.coefficients["CDi"]
+    assert CDi == pytest.approx(CL**2 / (np.pi * 8.0), rel=0.01)
+    weights, *_ = system.combination(Condition(alpha=4.0))
+    wash = (system.trefftz_unit @ weights) / (lat.b[:, 1] - lat.a[:, 1])  # normal wash per unit width
+    inner = np.abs(lat.mid[:, 1]) < 0.9 * span / 2
+    # Lifting-surface theory unloads the tips of an elliptic planform slightly (measured here: the
+    # loading is 5 % below elliptic at 0.9 b/2 on every mesh), so "nearly uniform" means within 5 %.
+    assert np.std(wash[inner]) / abs(np.mean(wash[inner])) < 0.05
+
+
+def test_mesh_convergence_on_a_rectangular_wing():
+    """AR 6 flat rectangular wing: CL at ~100 panels within 0.3 % of CL at 6400 panels (issue 3)."""
+    coarse, _ = lift_slope(rectangular(nc=4, ns=12))  # 96 panels
+    fine, _ = lift_slope(rectangular(nc=32, ns=100))  # 6400 panels
+    assert coarse == pytest.approx(fine, rel=0.003)
+
+
+def test_rectangular_wing_lift_slope_matches_avl():
+    """AR 6 rectangular wing: AVL gives CL_alpha = 4.18 /rad on this machine (issue 6 text); a
+    lifting-surface method should agree within 1.5 % (the lifting line gives 4.52)."""
+    value, _ = lift_slope(rectangular(nc=8, ns=25))
+    assert value == pytest.approx(4.18, rel=0.015)
+
+
+def test_prandtl_glauert_equals_stretched_incompressible_wing():
+    """Goethert's rule: at Mach M the lift equals that of the wing stretched by 1/beta in x in
+    incompressible flow at the same alpha and q (Drela, Flight Vehicle Aerodynamics, sec. 8.3)."""
+    mach = 0.6
+    beta = np.sqrt(1 - mach**2)
+    base = wing([[0, 0, 0], [0.8, 3.0, 0]], [1.2, 0.5], 6, 16)  # swept, tapered
+    stretched = dataclasses.replace(base, le=base.le / np.array([beta, 1, 1]), chord=base.chord / beta)
+    area = float(np.sum(build_lattice([surface_mesh(base)]).area))
+    compressible, _ = lift_slope(base, mach, "pg", area=area)
+    incompressible_stretched, _ = lift_slope(stretched, 0.0, "none", area=area)
+    assert compressible == pytest.approx(incompressible_stretched, rel=1e-3)
+    incompressible, _ = lift_slope(base, 0.0, "none", area=area)
+    assert compressible > incompressible  # and the correction goes the right way
+
+
+@pytest.fixture(scope="module")
+def tbw_system():
+    return vlm_system(load_aircraft(CONFIGS / "tbw"), 0.7, "pg")
+
+
+def test_zero_sideslip_gives_no_lateral_loads(tbw_system):
+    result = tbw_system.solve(Condition(alpha=2.5))
+    for name in ("CY", "Cl", "Cn"):
+        assert abs(result.coefficients[name]) < 1e-12
+
+
+def test_mirrored_input_gives_mirrored_loads(tbw_system):
+    plus = tbw_system.solve(Condition(alpha=2.5, beta=3.0, p_hat=0.02, r_hat=0.01)).coefficients
+    minus = tbw_system.solve(Condition(alpha=2.5, beta=-3.0, p_hat=-0.02, r_hat=-0.01)).coefficients
+    for name in ("CL", "CDi", "Cm"):
+        assert plus[name] == pytest.approx(minus[name], rel=1e-9, abs=1e-12)
+    for name in ("CY", "Cl", "Cn"):
+        assert plus[name] == pytest.approx(-minus[name], rel=1e-9, abs=1e-12)
+        assert abs(plus[name]) > 1e-4
+    right = tbw_system.solve(Condition(alpha=2.5, deflections={"aileron": 5.0})).coefficients
+    left = tbw_system.solve(Condition(alpha=2.5, deflections={"aileron": -5.0})).coefficients
+    assert right["Cl"] == pytest.approx(-left["Cl"], rel=1e-9)
+    assert right["Cl"] < 0  # right trailing edge down lifts the right wing: roll to the left
+
+
+def test_struts_and_jury_carry_lift(tbw_system):
+    result = tbw_system.solve(Condition(alpha=2.5))
+    for member in ("strut", "jury"):
+        assert abs(result.surface_CL[member]) > 1e-3 * result.coefficients["CL"]
+    assert sum(result.surface_CL.values()) == pytest.approx(result.coefficients["CL"], rel=1e-12)
+
+
+def test_tbw_lift_curve_slope_breakdown():
+    """TBW-I, alpha 2.5 deg, Mach 0.7, per radian on 1588.79 ft^2. Issue 3 quotes an AVL-class solver
+    (OptVL, Prandtl-Glauert) on a TBW-I derived from the same sources: about 8.2-8.5 without body lift,
+    with the strut adding about 0.3 and the tails about 0.7 and the jury negligible. FUN3D gives 9.8225
+    (Ting et al., via the seed thesis); the gap is in bodies and compressibility (see mdao compare)."""
+    ac = load_aircraft(CONFIGS / "tbw")
+
+    def cla(surfaces, bodies):
+        system = vlm_system(ac, 0.7, "pg", bodies=bodies, surfaces=surfaces)
+        up = system.solve(Condition(alpha=2.55)).coefficients["CL"]
+        down = system.solve(Condition(alpha=2.45)).coefficients["CL"]
+        return (up - down) / np.radians(0.1)
+
+    wing_only = cla(["wing"], "none")
+    with_strut = cla(["wing", "strut"], "none")
+    with_jury = cla(["wing", "strut", "jury"], "none")
+    with_tails = cla(["wing", "strut", "jury", "htail", "vtail"], "none")
+    with_bodies = cla(None, "plates")
+    assert with_strut - wing_only == pytest.approx(0.3, abs=0.1)
+    assert abs(with_jury - with_strut) < 0.05
+    assert with_tails - with_jury == pytest.approx(0.7, abs=0.15)
+    assert 8.0 < with_tails < 8.7
+    assert with_bodies > with_tails
+
+
+def test_bad_inputs_are_refused(tbw_system):
+    with pytest.raises(VLMError, match="subsonic"):
+        VLMSystem(tbw_system.lattice, tbw_system.reference, 1.0, "pg")
+    with pytest.raises(VLMError, match="unknown control"):
+        tbw_system.solve(Condition(deflections={"flaperon": 1.0}))
+    flat = rectangular()
+    collapsed = surface_mesh(flat)
+    collapsed.points[:, -1] = collapsed.points[:, -2]  # a strip of zero width
+    with pytest.raises(LatticeError, match="zero-area"):
+        build_lattice([collapsed])
+    with pytest.raises(LatticeError, match="coincident"):
+        build_lattice([surface_mesh(flat), surface_mesh(dataclasses.replace(flat, name="copy"))])
+    nan_mesh = surface_mesh(flat)
+    nan_mesh.points[0, 0, 0] = np.nan
+    with pytest.raises(LatticeError, match="non-finite"):
+        build_lattice([nan_mesh])
+
+
+def test_component_partials_and_totals():
+    """Adjoint partials of the VLM component (mesh, incidence, flight condition, controls) and total
+    derivatives through the geometry, against central finite differences."""
+    ac = load_aircraft(ROOT / "tests" / "data" / "minimal_valid.yaml")
+    prob = om.Problem(build_group(ac), reports=False)
+    for dv in ("wing:span", "wing:twist", "wing:chord", "strut:attach_eta", "flight:alpha"):
+        prob.model.add_design_var(dv)
+    prob.model.add_objective("aero:CDi")
+    prob.model.add_constraint("aero:CL", equals=0.3)
+    prob.model.add_constraint("aero:Cm", upper=0.0)
+    prob.model.add_constraint("aero:Cl", upper=0.0)
+    prob.setup()
+    prob.set_val("flight:alpha", 3.0)
+    prob.set_val("flight:beta", 2.0)
+    prob.set_val("flight:p_hat", 0.01)
+    prob.set_val("control:aileron", 2.0)
+    prob.run_model()
+    data = prob.check_partials(out_stream=None, form="central", step=1e-6, includes=["aero"])
+    # The Mach partials are declared as finite differences: nothing analytic to check there.
+    data = {comp: {k: v for k, v in pairs.items() if k[1] != "flight:mach"} for comp, pairs in data.items()}
+    assert_check_partials(data, atol=1e-6, rtol=1e-5)
+    totals = prob.check_totals(out_stream=None, form="central", step=1e-6)
+    for key, entry in totals.items():
+        fd, analytic = entry["J_fd"], entry["J_rev"]
+        assert np.max(np.abs(analytic - fd)) <= 1e-5 * max(1.0, np.max(np.abs(fd))), key
