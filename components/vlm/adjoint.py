@@ -19,7 +19,6 @@ compressibility 'kt', whose per-panel rule is not differentiated here.
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import lu_solve
 
 from .biot_savart import _block, _row_blocks
 from .lattice import panel_geometry
@@ -151,7 +150,7 @@ def geometry_sensitivities(system: VLMSystem, cond: Condition):
     g["a"] += ga * S[None, :, None]
     g["b"] += gb * S[None, :, None]
     # --- adjoint of the circulation equations
-    psi = lu_solve(system._lu, dy_dgamma, trans=1, check_finite=False)  # (n, m)
+    psi = system.solve_linear(dy_dgamma, trans=1)  # (n, m)
     n_scaled = lat.normal * S
     fw = -(psi[:, None, :] * n_scaled[:, :, None])  # field weights of -psi^T (A gamma)
     gc, ga, gb, induced_cp = _pair_gradients(lat.cp * S, stretch_a, stretch_b, core, fw, gamma)

@@ -13,11 +13,15 @@ Reference: Katz & Plotkin, Low-Speed Aerodynamics, 2nd ed., sec. 10.4.5 (segment
 """
 from __future__ import annotations
 
+import os
+from concurrent.futures import ThreadPoolExecutor
+
 import numpy as np
 
 CORE_FRACTION = 0.01
 FOUR_PI = 4.0 * np.pi
-CHUNK_PAIRS = 16384  # point-horseshoe pairs per block: small enough to stay in cache (measured best)
+THREADS = max(1, int(os.environ.get("MDAO_THREADS", os.cpu_count() or 1)))
+CHUNK_PAIRS = 32768  # point-horseshoe pairs per block: small enough to stay in cache (measured best)
 
 
 def horseshoe_velocity(points: np.ndarray, a: np.ndarray, b: np.ndarray, core: np.ndarray,
@@ -26,33 +30,39 @@ def horseshoe_velocity(points: np.ndarray, a: np.ndarray, b: np.ndarray, core: n
 
     bound=False leaves out the bound segments.
     """
-    n = len(points)
-    out = np.empty((n, len(a), 3))
-    for rows in _row_blocks(n, len(a)):
+    out = np.empty((len(points), len(a), 3))
+
+    def work(rows):
         vx, vy, vz = _block(points[rows], a, b, core, bound)
         out[rows, :, 0], out[rows, :, 1], out[rows, :, 2] = vx, vy, vz
+
+    _for_row_blocks(len(points), len(a), work)
     return out
 
 
 def normal_wash(points: np.ndarray, normals: np.ndarray, a, b, core) -> np.ndarray:
     """(N, M) velocity along `normals` at `points`: the aerodynamic influence matrix."""
-    n = len(points)
-    out = np.empty((n, len(a)))
-    for rows in _row_blocks(n, len(a)):
+    out = np.empty((len(points), len(a)))
+
+    def work(rows):
         vx, vy, vz = _block(points[rows], a, b, core, True)
         nx, ny, nz = (normals[rows, k][:, None] for k in range(3))
         out[rows] = vx * nx + vy * ny + vz * nz
+
+    _for_row_blocks(len(points), len(a), work)
     return out
 
 
 def induced_contracted(points: np.ndarray, a, b, core, weights: np.ndarray) -> np.ndarray:
     """(N, 3, R) = sum over horseshoes of velocity x weights (M, R): induced velocity of R solutions,
     without storing the (N, M, 3) influence tensor."""
-    n = len(points)
-    out = np.empty((n, 3, weights.shape[1]))
-    for rows in _row_blocks(n, len(a)):
+    out = np.empty((len(points), 3, weights.shape[1]))
+
+    def work(rows):
         for k, v in enumerate(_block(points[rows], a, b, core, True)):
             out[rows, k, :] = v @ weights
+
+    _for_row_blocks(len(points), len(a), work)
     return out
 
 
@@ -60,6 +70,27 @@ def _row_blocks(n: int, m: int):
     step = max(1, CHUNK_PAIRS // max(1, m))
     for start in range(0, n, step):
         yield slice(start, min(n, start + step))
+
+
+_POOL: ThreadPoolExecutor | None = None
+
+
+def _for_row_blocks(n: int, m: int, work):
+    """Run work(rows) over cache-sized row blocks on all cores (numpy releases the GIL in ufuncs)."""
+    global _POOL
+    blocks = list(_row_blocks(n, m))
+    threads = min(THREADS, len(blocks))
+    if threads <= 1:
+        for rows in blocks:
+            work(rows)
+        return
+    if _POOL is None:
+        _POOL = ThreadPoolExecutor(max_workers=THREADS)
+    # Contiguous groups of blocks per thread keep each thread's writes apart.
+    groups = [blocks[k::threads] for k in range(threads)]
+    futures = [_POOL.submit(lambda g=g: [work(rows) for rows in g]) for g in groups]
+    for fut in futures:
+        fut.result()
 
 
 def _block(p, a, b, core, bound):
@@ -78,7 +109,23 @@ def _block(p, a, b, core, bound):
     x2 = px - b[None, :, 0]
     y2 = py - b[None, :, 1]
     z2 = pz - b[None, :, 2]
-    vy, vz = _legs_minus(x1, y1, z1, x2, y2, z2, core2)
+    h2_1 = y1 * y1
+    h2_1 += z1 * z1
+    h2_2 = y2 * y2
+    h2_2 += z2 * z2
+    n1 = x1 * x1
+    n1 += h2_1
+    np.sqrt(n1, out=n1)
+    n2 = x2 * x2
+    n2 += h2_2
+    np.sqrt(n2, out=n2)
+    f1 = _leg_factor(x1, n1, h2_1, core2)
+    f2 = _leg_factor(x2, n2, h2_2, core2)
+    # Trailing legs: the one leaving b along +x minus the one leaving a (the arriving leg reversed).
+    vy = z1 * f1
+    vy -= z2 * f2
+    vz = y2 * f2
+    vz -= y1 * f1
     if not bound:
         return np.zeros_like(vy), vy, vz
     cx = y1 * z2
@@ -87,21 +134,14 @@ def _block(p, a, b, core, bound):
     cy -= x1 * z2
     cz = x1 * y2
     cz -= y1 * x2
-    n1 = x1 * x1
-    n1 += y1 * y1
-    n1 += z1 * z1
-    np.sqrt(n1, out=n1)
-    n2 = x2 * x2
-    n2 += y2 * y2
-    n2 += z2 * z2
-    np.sqrt(n2, out=n2)
     dot = x1 * x2
     dot += y1 * y2
     dot += z1 * z2
     r0 = b - a
     # (1/|r1| + 1/|r2|) / (|r1||r2| + r1.r2) = (|r1| + |r2|)(|r1||r2| - r1.r2) / (|r1||r2| |r1 x r2|^2)
     n12 = n1 * n2
-    np.maximum(n12, 1e-300, out=n12)
+    if n12.dtype.kind != "c":
+        np.maximum(n12, 1e-300, out=n12)
     num = n1
     num += n2
     dot *= -1.0
@@ -122,48 +162,37 @@ def _block(p, a, b, core, bound):
     return cx, vy, vz
 
 
-def _legs_minus(x1, y1, z1, x2, y2, z2, core2):
-    """(vy, vz) of the leg leaving b along +x minus the leg leaving a (the arriving leg reversed)."""
-    f2 = _leg_factor(x2, y2, z2, core2)
-    f1 = _leg_factor(x1, y1, z1, core2)
-    vy = z1 * f1
-    vy -= z2 * f2
-    vz = y2 * f2
-    vz -= y1 * f1
-    return vy, vz
-
-
-def _leg_factor(x, y, z, core2):
-    """(|r| + x) / (4 pi |r| (h^2 + core^2)) for a semi-infinite leg along +x from the origin of r."""
-    h2 = y * y
-    h2 += z * z
-    r = x * x
-    r += h2
-    np.sqrt(r, out=r)
-    np.maximum(r, 1e-300, out=r)
+def _leg_factor(x, r, h2, core2):
+    """(|r| + x) / (4 pi |r| (h^2 + core^2)) of a semi-infinite leg along +x (h2 is overwritten)."""
+    safe_r = np.maximum(r, 1e-300) if r.dtype.kind != "c" else r
     num = r + x
     h2 += core2
-    h2 *= r
+    h2 *= safe_r
     h2 *= FOUR_PI
     num /= h2
     return num
 
 
-def trefftz_normal_wash(a, b, core, weights: np.ndarray, span_fraction: np.ndarray | None = None) -> np.ndarray:
+def trefftz_normal_wash(a, b, core, weights: np.ndarray, span_fraction: np.ndarray | None = None,
+                        rows: np.ndarray | None = None) -> np.ndarray:
     """Trefftz-plane normal wash times strip width, (M, R), for R circulation solutions (M, R).
 
     The wake of horseshoe j is the strip between its legs' (y, z) positions; each leg is a 2D point
     vortex (+gamma at b, -gamma at a, vorticity along +x). The normal wash is evaluated on each strip
     at `span_fraction` between a and b (the cosine-angle midpoint the control points use) and returned
     as w . n |ds| with n = (-dz, dy)/|ds|, so induced drag = -rho/2 sum gamma (w . n |ds|).
+    rows: evaluate on these strips only (default all).
     """
     f = 0.5 if span_fraction is None else span_fraction
     ya, za, yb, zb = a[:, 1], a[:, 2], b[:, 1], b[:, 2]
     ym, zm = ya + f * (yb - ya), za + f * (zb - za)
     dyn, dzn = yb - ya, zb - za
+    if rows is not None:
+        ym, zm, dyn, dzn = ym[rows], zm[rows], dyn[rows], dzn[rows]
     core2 = (core * core)[None, :]
-    out = np.empty((len(a), weights.shape[1]))
-    for rows in _row_blocks(len(a), len(a)):
+    out = np.empty((len(ym), weights.shape[1]))
+
+    def work(rows):
         wn = np.zeros((rows.stop - rows.start, len(a)))
         for y0, z0, sign in ((yb, zb, 1.0), (ya, za, -1.0)):
             dy = ym[rows, None] - y0[None, :]
@@ -172,4 +201,6 @@ def trefftz_normal_wash(a, b, core, weights: np.ndarray, span_fraction: np.ndarr
             # point vortex: (vy, vz) = gamma/(2 pi r^2) (-dz, dy); dotted with (-dzn, dyn)
             wn += sign * (dz * dzn[rows, None] + dy * dyn[rows, None]) / (2 * np.pi * r2)
         out[rows] = wn @ weights
+
+    _for_row_blocks(len(ym), len(a), work)
     return out

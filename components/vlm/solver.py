@@ -31,6 +31,7 @@ from scipy.linalg import lu_factor, lu_solve
 
 from .biot_savart import induced_contracted, normal_wash, trefftz_normal_wash
 from .lattice import Lattice, LatticeError
+from .symmetry import MIRROR, MirrorSolver, mirror_map
 
 MACH_LIMIT = 1.0
 MACH_WARN = 0.85
@@ -99,7 +100,8 @@ class VLMSystem:
     three free-stream components times a unit (radian) deflection. Any condition combines them.
     """
 
-    def __init__(self, lattice: Lattice, reference: Reference, mach: float = 0.0, compressibility: str = "pg"):
+    def __init__(self, lattice: Lattice, reference: Reference, mach: float = 0.0, compressibility: str = "pg",
+                 use_symmetry: bool = True):
         if not np.isfinite(mach) or mach < 0:
             raise VLMError(f"Mach {mach} is not a valid Mach number")
         if mach >= MACH_LIMIT:
@@ -113,20 +115,52 @@ class VLMSystem:
         a, b, cp, mid = lat.a * stretch, lat.b * stretch, lat.cp * stretch, lat.mid * stretch
         core = lat.core / self.beta
         n_scaled = lat.normal * stretch  # (u'/beta, v', w') . n == u' . (n_x/beta, n_y, n_z)
-        aic = normal_wash(cp, n_scaled, a, b, core)
+        self.mirror = mirror_map(lat) if use_symmetry else None
+        rows = self.mirror.rows if self.mirror is not None else np.arange(lat.n_panels)
+        aic = normal_wash(cp[rows], n_scaled[rows], a, b, core)
         if not np.all(np.isfinite(aic)):
             raise LatticeError("non-finite influence coefficients: overlapping or degenerate panels")
-        self._lu = lu_factor(aic, check_finite=False)
-        diag = np.abs(np.diag(self._lu[0]))
+        if self.mirror is not None:
+            self._mirror_solver = MirrorSolver(self.mirror, aic)
+            diag = self._mirror_solver.pivots()
+        else:
+            self._lu = lu_factor(aic, check_finite=False)
+            diag = np.abs(np.diag(self._lu[0]))
         if diag.min() <= 1e-12 * diag.max():
             raise LatticeError("singular influence matrix: coincident or overlapping surfaces")
         self.rhs_labels, rhs = self._unit_rhs()
-        self.gamma_unit = lu_solve(self._lu, rhs, check_finite=False)  # (n, n_rhs), m^2/s per unit
+        self.gamma_unit = self.solve_linear(rhs)  # (n, n_rhs), m^2/s per unit
         # Induced velocity at the bound midpoints, per unit solution (physical components).
-        self.induced_unit = induced_contracted(mid, a, b, core, self.gamma_unit)  # (n, 3, n_rhs), stretched
+        if self.mirror is not None:
+            # Symmetric parts induce mirror-symmetric fields, antisymmetric parts mirror-antisymmetric
+            # ones: evaluate on the kept half and reflect.
+            sym, anti = self._mirror_solver.split(self.gamma_unit)
+            k = rhs.shape[1]
+            half = induced_contracted(mid[rows], a, b, core, np.concatenate([sym, anti], axis=1))
+            self.induced_unit = np.empty((lat.n_panels, 3, k))
+            self.induced_unit[rows] = half[:, :, :k] + half[:, :, k:]
+            left = self.mirror.partner[self.mirror.right]
+            nr = len(self.mirror.right)
+            self.induced_unit[left] = MIRROR[None, :, None] * (half[:nr, :, :k] - half[:nr, :, k:])
+        else:
+            self.induced_unit = induced_contracted(mid, a, b, core, self.gamma_unit)  # (n, 3, n_rhs), stretched
         self.induced_unit[:, 0, :] /= self.beta
         self.segment = lat.b - lat.a  # physical bound segments
-        self.trefftz_unit = trefftz_normal_wash(lat.a, lat.b, lat.core, self.gamma_unit, lat.span_fraction)
+        if self.mirror is not None:  # w.n ds on a mirrored strip: same for symmetric parts, opposite for anti
+            k = rhs.shape[1]
+            half = trefftz_normal_wash(lat.a, lat.b, lat.core, np.concatenate([sym, anti], axis=1),
+                                       lat.span_fraction, rows)
+            self.trefftz_unit = np.empty((lat.n_panels, k))
+            self.trefftz_unit[rows] = half[:, :k] + half[:, k:]
+            self.trefftz_unit[left] = half[:nr, :k] - half[:nr, k:]
+        else:
+            self.trefftz_unit = trefftz_normal_wash(lat.a, lat.b, lat.core, self.gamma_unit, lat.span_fraction)
+
+    def solve_linear(self, rhs: np.ndarray, trans: int = 0) -> np.ndarray:
+        """A x = rhs (trans 0) or A^T x = rhs (trans 1) with the stored factors; rhs (n, k)."""
+        if self.mirror is not None:
+            return self._mirror_solver.solve(rhs, trans)
+        return lu_solve(self._lu, rhs, trans=trans, check_finite=False)
 
     def _unit_rhs(self):
         lat, ref = self.lattice, self.reference

@@ -1,0 +1,56 @@
+"""VLM scaling: panels against wall time and peak memory on the flat AR 6 rectangular wing (issue 3).
+
+Each row is one whole solve: lattice, influence matrix, factorisation, the unit right-hand sides
+(free stream, rotations: six, more than the five the issue counts), induced velocities at the bound
+midpoints, Trefftz plane, and the loads of one condition. Run on demand:
+
+    .venv/bin/python benchmarks/vlm_scaling.py [--panels 100 400 1600 6400]
+
+Peak memory is the process's maximum resident set size after each case (cases run in increasing
+size, so it is the peak of the largest case so far). Targets (issue 3, 2-core machine):
+1600 panels <= 0.15 s; 6400 panels <= 6 s and < 3 GB.
+"""
+from __future__ import annotations
+
+import argparse
+import resource
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from components.geometry.surface import SurfaceGeometry, surface_mesh  # noqa: E402
+from components.vlm import Condition, Reference, VLMSystem, build_lattice  # noqa: E402
+
+LAYOUTS = {100: (4, 12), 400: (8, 25), 1600: (16, 50), 6400: (32, 100)}  # chordwise, strips per half
+
+
+def one_case(panels: int, repeats: int) -> tuple[int, float, float, float]:
+    nc, ns = LAYOUTS[panels]
+    wing = SurfaceGeometry("wing", "wing", True, np.array([[0.0, 0.0, 0.0], [0.0, 3.0, 0.0]]), np.ones(2), np.zeros(2),
+                           (), nc, ns, "cosine")
+    best = np.inf
+    for _ in range(repeats):
+        start = time.perf_counter()
+        lattice = build_lattice([surface_mesh(wing)])
+        system = VLMSystem(lattice, Reference(6.0, 1.0, 6.0, np.zeros(3)), 0.0, "none")
+        result = system.solve(Condition(alpha=5.0))
+        best = min(best, time.perf_counter() - start)
+    peak_gb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024**2
+    return lattice.n_panels, best, peak_gb, result.coefficients["CL"]
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--panels", type=int, nargs="+", default=sorted(LAYOUTS), choices=sorted(LAYOUTS))
+    args = parser.parse_args(argv)
+    print(f"{'panels':>7} {'time s':>9} {'peak GB':>8} {'CL(5 deg)':>10}")
+    for panels in sorted(args.panels):
+        n, seconds, peak, cl = one_case(panels, repeats=3 if panels <= 1600 else 1)
+        print(f"{n:>7} {seconds:>9.3f} {peak:>8.2f} {cl:>10.5f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,105 @@
+"""Mirror symmetry of a lattice about y = 0: two half-size systems instead of one full one.
+
+For a geometry symmetric about y = 0, panel i has a mirror partner m(i) (itself for panels in the
+plane y = 0, e.g. a fin) and a sign s_i such that horseshoe m(i) is s_i times the mirror image of
+horseshoe i (+1 for paired panels, -1 for in-plane ones, whose mirror image is themselves reversed).
+Then A[m(i), m(j)] = s_i s_j A[i, j]. Any circulation splits into a symmetric part
+(gamma[m(j)] = s_j gamma[j]) and an antisymmetric part (gamma[m(j)] = -s_j gamma[j]); each satisfies its
+own half-size system, built from the influence rows of the right-hand and in-plane panels only. The
+transposed systems reduce the same way (used by the adjoint). Cost against the full system: half the
+influence evaluations, a quarter of the factorisation.
+
+An asymmetric geometry (no partner for some panel, or partners whose normals do not mirror) gives
+`None` and the solver factorises the full matrix.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import lu_factor, lu_solve
+
+MIRROR = np.array([1.0, -1.0, 1.0])
+
+
+@dataclass
+class MirrorMap:
+    partner: np.ndarray  # (n,) index of m(i)
+    sign: np.ndarray  # (n,) s_i
+    right: np.ndarray  # indices of paired panels on the right (y > 0)
+    plane: np.ndarray  # indices of in-plane panels (self-partners)
+
+    @property
+    def rows(self) -> np.ndarray:
+        """Panels whose equations are kept: right-hand then in-plane."""
+        return np.concatenate([self.right, self.plane])
+
+
+def mirror_map(lat, tolerance: float = 1e-9) -> MirrorMap | None:
+    scale = float(np.max(np.abs(lat.cp))) or 1.0
+    tol = tolerance * scale
+    keys = np.round(lat.cp / tol).astype(np.int64)
+    mirrored = np.round(lat.cp * MIRROR / tol).astype(np.int64)
+    index = {k: i for i, k in enumerate(map(tuple, keys))}
+    partner = np.fromiter((index.get(k, -1) for k in map(tuple, mirrored)), dtype=int, count=lat.n_panels)
+    if np.any(partner < 0):
+        return None
+    close = lambda u, v: np.all(np.abs(u - v) <= 10 * tol, axis=1)  # noqa: E731
+    same_order = close(lat.a[partner], lat.b * MIRROR) & close(lat.b[partner], lat.a * MIRROR)
+    reversed_order = close(lat.a[partner], lat.a * MIRROR) & close(lat.b[partner], lat.b * MIRROR)
+    if not np.all(same_order | reversed_order):
+        return None
+    sign = np.where(same_order, 1.0, -1.0)
+    if not np.allclose(lat.normal[partner], sign[:, None] * lat.normal * MIRROR, atol=1e-9):
+        return None
+    if not np.allclose(lat.core[partner], lat.core, rtol=1e-9):
+        return None
+    plane = partner == np.arange(lat.n_panels)
+    if np.any(sign[plane] > 0):
+        return None  # an in-plane panel that is its own mirror image unreversed (straddling y = 0)
+    return MirrorMap(partner, sign, np.flatnonzero(~plane & (lat.cp[:, 1] > 0)), np.flatnonzero(plane))
+
+
+class MirrorSolver:
+    """Factorised symmetric and antisymmetric half systems; solves full-size right-hand sides."""
+
+    def __init__(self, mm: MirrorMap, aic_rows: np.ndarray):
+        """aic_rows: influence rows of mm.rows against all n horseshoes."""
+        self.mm = mm
+        nr = len(mm.right)
+        rows_right = aic_rows[:nr]
+        rows_plane = aic_rows[nr:]
+        cols, mirror_cols, s = mm.right, mm.partner[mm.right], mm.sign[mm.right]
+        self.sym = rows_right[:, cols] + rows_right[:, mirror_cols] * s[None, :]
+        anti_rr = rows_right[:, cols] - rows_right[:, mirror_cols] * s[None, :]
+        anti_rp = rows_right[:, mm.plane]
+        anti_pr = rows_plane[:, cols] - rows_plane[:, mirror_cols] * s[None, :]
+        anti_pp = rows_plane[:, mm.plane]
+        self.anti = np.block([[anti_rr, anti_rp], [anti_pr, anti_pp]])
+        self._lu_sym = lu_factor(self.sym, check_finite=False)
+        self._lu_anti = lu_factor(self.anti, check_finite=False)
+
+    def pivots(self) -> np.ndarray:
+        return np.concatenate([np.abs(np.diag(self._lu_sym[0])), np.abs(np.diag(self._lu_anti[0]))])
+
+    def solve(self, rhs: np.ndarray, trans: int = 0) -> np.ndarray:
+        """Solve A x = rhs (trans=0) or A^T x = rhs (trans=1) for rhs (n, k)."""
+        mm = self.mm
+        r, p, s = mm.right, mm.plane, mm.sign[mm.right]
+        partner = mm.partner[r]
+        rhs_sym = 0.5 * (rhs[r] + s[:, None] * rhs[partner])
+        rhs_anti = np.concatenate([0.5 * (rhs[r] - s[:, None] * rhs[partner]), rhs[p]])
+        x_sym = lu_solve(self._lu_sym, rhs_sym, trans=trans, check_finite=False)
+        x_anti = lu_solve(self._lu_anti, rhs_anti, trans=trans, check_finite=False)
+        nr = len(r)
+        x = np.zeros(rhs.shape)
+        x[r] = x_sym + x_anti[:nr]
+        x[partner] = s[:, None] * (x_sym - x_anti[:nr])
+        x[p] = x_anti[nr:]
+        return x
+
+    def split(self, gamma: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Symmetric and antisymmetric parts of full circulation columns (n, k)."""
+        mm = self.mm
+        mirrored = mm.sign[:, None] * gamma[mm.partner]
+        return 0.5 * (gamma + mirrored), 0.5 * (gamma - mirrored)
