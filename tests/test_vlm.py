@@ -190,3 +190,25 @@ def test_component_partials_and_totals():
     for key, entry in totals.items():
         fd, analytic = entry["J_fd"], entry["J_rev"]
         assert np.max(np.abs(analytic - fd)) <= 1e-5 * max(1.0, np.max(np.abs(fd))), key
+
+
+def test_mirror_half_systems_equal_the_full_system():
+    """The symmetric/antisymmetric half systems (with in-plane fin and body-plate panels) give the full
+    system's solutions of A x = r and A^T x = r, and the same outputs, to round-off."""
+    ac = load_aircraft(CONFIGS / "tbw")
+    lattice = build_lattice(aircraft_meshes(ac.surfaces, ac.si.bodies, "plates"))
+    half = VLMSystem(lattice, reference_of(ac), 0.7, "pg", use_symmetry=True)
+    full = VLMSystem(lattice, reference_of(ac), 0.7, "pg", use_symmetry=False)
+    assert half.mirror is not None and len(half.mirror.plane) > 0
+    rhs = np.random.default_rng(0).random((lattice.n_panels, 4))
+    for trans in (0, 1):
+        assert np.allclose(half.solve_linear(rhs, trans), full.solve_linear(rhs, trans), rtol=0, atol=1e-11)
+    cond = Condition(alpha=2.5, beta=4.0, p_hat=0.02, r_hat=-0.01, deflections={"aileron": 3.0, "rudder": 2.0})
+    assert np.allclose(half.output_vector(cond), full.output_vector(cond), rtol=0, atol=1e-13)
+
+
+def test_asymmetric_geometry_uses_the_full_system():
+    flat = surface_mesh(rectangular())
+    flat.points[:, -1, 2] += 0.1  # bend one tip up
+    system = VLMSystem(build_lattice([flat]), Reference(6.0, 1.0, 6.0, np.zeros(3)), 0.0, "none")
+    assert system.mirror is None

@@ -6,8 +6,9 @@ horseshoe i (+1 for paired panels, -1 for in-plane ones, whose mirror image is t
 Then A[m(i), m(j)] = s_i s_j A[i, j]. Any circulation splits into a symmetric part
 (gamma[m(j)] = s_j gamma[j]) and an antisymmetric part (gamma[m(j)] = -s_j gamma[j]); each satisfies its
 own half-size system, built from the influence rows of the right-hand and in-plane panels only. The
-transposed systems reduce the same way (used by the adjoint). Cost against the full system: half the
-influence evaluations, a quarter of the factorisation.
+transposed systems (the adjoint's) reduce to the transposed half systems, the antisymmetric one up to
+a diagonal scaling of its in-plane rows (see MirrorSolver.solve). Cost against the full system: half
+the influence evaluations, a quarter of the factorisation.
 
 An asymmetric geometry (no partner for some panel, or partners whose normals do not mirror) gives
 `None` and the solver factorises the full matrix.
@@ -89,9 +90,16 @@ class MirrorSolver:
         partner = mm.partner[r]
         rhs_sym = 0.5 * (rhs[r] + s[:, None] * rhs[partner])
         rhs_anti = np.concatenate([0.5 * (rhs[r] - s[:, None] * rhs[partner]), rhs[p]])
-        x_sym = lu_solve(self._lu_sym, rhs_sym, trans=trans, check_finite=False)
-        x_anti = lu_solve(self._lu_anti, rhs_anti, trans=trans, check_finite=False)
         nr = len(r)
+        x_sym = lu_solve(self._lu_sym, rhs_sym, trans=trans, check_finite=False)
+        if trans:
+            # The reduced antisymmetric system of A^T is D A_anti^T D^-1 with D = diag(1 paired, 2 in-plane):
+            # a paired column counts twice in an in-plane row of A_anti but once in its transpose.
+            rhs_anti[nr:] *= 0.5
+            x_anti = lu_solve(self._lu_anti, rhs_anti, trans=1, check_finite=False)
+            x_anti[nr:] *= 2.0
+        else:
+            x_anti = lu_solve(self._lu_anti, rhs_anti, check_finite=False)
         x = np.zeros(rhs.shape)
         x[r] = x_sym + x_anti[:nr]
         x[partner] = s[:, None] * (x_sym - x_anti[:nr])
