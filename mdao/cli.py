@@ -157,7 +157,29 @@ def analysis_text(out: dict) -> str:
     return "\n".join(lines)
 
 
-cmd_stability = _not_built("stability", "needs the stability stage (issue 4), which is not built yet")
+def cmd_stability(args) -> int:
+    from .studies.stability import run_stability, stab_text, summary, write_outputs
+
+    ac = _load(args.config)
+    altitude = None if args.altitude is None else args.altitude * length_factor_of(ac)
+    st = run_stability(ac, args.alpha, args.mach, beta=args.beta, compressibility=args.compressibility,
+                       altitude=altitude)
+    out = Path(args.out) if args.out else Path("results") / ac.name
+    paths = write_outputs(st, out)
+    if args.json:
+        print(json.dumps(summary(st)))
+    else:
+        print(stab_text(st))
+        print("written: " + ", ".join(str(p) for p in paths))
+    return 0
+
+
+def length_factor_of(ac) -> float:
+    from .config.loader import length_factor
+
+    return length_factor(ac.config)
+
+
 cmd_compare = _not_built("compare", "needs the stability stage (issue 4), which is not built yet")
 cmd_polar = _not_built("polar", "needs the airfoil discipline (TBVOR, issue 5), which is not built yet")
 
@@ -210,8 +232,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("stability", help="stability derivatives at one condition")
     p.add_argument("config")
-    p.add_argument("--alpha", type=float, required=True)
+    p.add_argument("--alpha", type=float, required=True, help="deg")
     p.add_argument("--mach", type=float, required=True)
+    p.add_argument("--beta", type=float, default=0.0, help="deg")
+    p.add_argument("--altitude", type=float, help="ISA altitude in the config's length unit (default: config)")
+    p.add_argument("--compressibility", choices=["none", "pg", "kt"])
+    p.add_argument("--out", help="folder for the .stab, .csv and .json files (default results/<name>)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_stability)
 

@@ -224,18 +224,16 @@ class VLMSystem:
         return VLMResult.from_forces(self, cond, v, gamma, force, weights)
 
     def _karman_tsien_factor(self, force: np.ndarray) -> np.ndarray:
+        """Per-panel force scale dCp_kt / dCp_pg (complex-step safe: branches on real parts)."""
         lat = self.lattice
         dcp_pg = np.einsum("ij,ij->i", force, lat.normal) / (0.5 * lat.area)
         dcp0 = self.beta * dcp_pg
         kappa = self.mach**2 / (1.0 + self.beta)
-        lower = (0.5 * dcp0) / (self.beta + kappa * 0.25 * dcp0)
-        upper = (-0.5 * dcp0) / (self.beta - kappa * 0.25 * dcp0)
-        denominator_ok = np.abs(self.beta - kappa * 0.25 * np.abs(dcp0)) > 1e-3
-        if not np.all(denominator_ok):
+        if np.any(np.real(self.beta - kappa * 0.25 * np.abs(np.real(dcp0))) <= 1e-3):
             raise VLMError("Karman-Tsien rule singular on some panels (local loading too high for this Mach)")
-        with np.errstate(divide="ignore", invalid="ignore"):
-            factor = np.where(np.abs(dcp_pg) > 1e-12, (lower - upper) / dcp_pg, 1.0)
-        return factor
+        # Faces carry -/+ dCp0/2; dCp_kt = beta dCp0 / (beta^2 - (kappa dCp0 / 4)^2), so the ratio is regular.
+        x = kappa * 0.25 * dcp0
+        return self.beta**2 / (self.beta**2 - x * x)
 
     def trefftz_drag(self, gamma: np.ndarray, weights: np.ndarray) -> tuple[float, np.ndarray]:
         """Induced drag (rho = 1, V = 1) and its share per panel, in the Trefftz plane (y-z)."""
