@@ -180,7 +180,20 @@ def length_factor_of(ac) -> float:
     return length_factor(ac.config)
 
 
-cmd_compare = _not_built("compare", "needs the stability stage (issue 4), which is not built yet")
+def cmd_compare(args) -> int:
+    from .studies.compare import markdown, run_compare, write_report
+
+    configs = [_load(c) for c in args.configs]
+    names = [ac.name for ac in configs]
+    if len(set(names)) != len(names):
+        raise CliError(f"mdao compare: configuration names must differ (got {', '.join(names)})")
+    cmp = run_compare(configs, args.alpha, args.mach)
+    paths = write_report(cmp, Path(args.out))
+    print(markdown(cmp))
+    print(f"written: {', '.join(str(p) for p in paths)}")
+    return 0
+
+
 cmd_polar = _not_built("polar", "needs the airfoil discipline (TBVOR, issue 5), which is not built yet")
 
 
@@ -243,8 +256,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("compare", help="compare configurations over alphas and Mach numbers")
     p.add_argument("configs", nargs="+", metavar="CONFIG")
-    p.add_argument("--alpha", type=float, nargs="+")
-    p.add_argument("--mach", type=float, nargs="+")
+    p.add_argument("--alpha", type=float, nargs="+", default=[2.0, 2.5, 3.0], help="deg")
+    p.add_argument("--mach", type=float, nargs="+", default=[0.7, 0.8])
+    p.add_argument("--out", default="results/compare", help="report folder")
     p.set_defaults(func=cmd_compare)
 
     p = sub.add_parser("polar", help="airfoil polar")

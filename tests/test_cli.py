@@ -35,12 +35,12 @@ def test_dsm_writes_n2(tmp_path, capsys):
     out = tmp_path / "n2.html"
     assert main(["dsm", str(CONFIGS / "tbw"), "--out", str(out)]) == 0
     text = capsys.readouterr().out
-    assert "geometry" in text and "ABSENT" in text
+    assert "geometry" in text and "aero: vlm [built]" in text and "ABSENT" in text
     assert out.stat().st_size > 10_000
 
 
 def test_unbuilt_verb_is_a_one_line_error(capsys):
-    assert main(["stability", str(CONFIGS / "tbw"), "--alpha", "2", "--mach", "0.7"]) == 2
+    assert main(["polar", "naca2412", "--re", "1e6", "--alpha", "0", "5", "1"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "not built yet" in err[0]
 

@@ -124,9 +124,10 @@ def test_struts_and_jury_carry_lift(tbw_system):
 
 def test_tbw_lift_curve_slope_breakdown():
     """TBW-I, alpha 2.5 deg, Mach 0.7, per radian on 1588.79 ft^2. Issue 3 quotes an AVL-class solver
-    (OptVL, Prandtl-Glauert) on a TBW-I derived from the same sources: about 8.2-8.5 without body lift,
-    with the strut adding about 0.3 and the tails about 0.7 and the jury negligible. FUN3D gives 9.8225
-    (Ting et al., via the seed thesis); the gap is in bodies and compressibility (see mdao compare)."""
+    (OptVL, Prandtl-Glauert) on a TBW-I derived from the seed and the Georgia Tech layout: about 8.2-8.5
+    without body lift, 8.9-9.1 with fuselage and pods as lifting plates; tails add about 0.7 (same GT
+    tails here), the jury is negligible. The strut adds about 0.3 there on the GT strut (276 ft^2); the
+    seed's strut here is 448 ft^2, so only its sign and a band are checked. FUN3D gives 9.8225."""
     ac = load_aircraft(CONFIGS / "tbw")
 
     def cla(surfaces, bodies):
@@ -140,11 +141,11 @@ def test_tbw_lift_curve_slope_breakdown():
     with_jury = cla(["wing", "strut", "jury"], "none")
     with_tails = cla(["wing", "strut", "jury", "htail", "vtail"], "none")
     with_bodies = cla(None, "plates")
-    assert with_strut - wing_only == pytest.approx(0.3, abs=0.1)
+    assert 0.2 < with_strut - wing_only < 0.8
     assert abs(with_jury - with_strut) < 0.05
     assert with_tails - with_jury == pytest.approx(0.7, abs=0.15)
-    assert 8.0 < with_tails < 8.7
-    assert with_bodies > with_tails
+    assert 8.2 <= with_tails <= 8.5
+    assert 0.2 < with_bodies - with_tails < 0.8
 
 
 def test_bad_inputs_are_refused(tbw_system):

@@ -11,27 +11,37 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 
 
-def spanwise_plot(result, lattice, path: Path, title: str, length_unit: str = "m", scale: float = 1.0) -> Path:
-    """cl and c*cl/cref against span (y, or z for vertical surfaces) for every lifting surface."""
-    st = result.strips
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
-    for k, name in enumerate(lattice.surfaces):
-        if lattice.roles[k] == "body":
-            continue
-        sel = st["surface"] == k
-        y = st["y"][sel] / scale
-        order = np.argsort(y)
-        ax1.plot(y[order], st["cl"][sel][order], ".-", label=name, ms=3)
-        ax2.plot(y[order], st["ccl_cref"][sel][order], ".-", label=name, ms=3)
-    ax1.set_ylabel("section cl")
-    ax2.set_ylabel("c cl / c_ref")
-    ax2.set_xlabel(f"y ({length_unit})")
-    for ax in (ax1, ax2):
+def spanwise_plot(result, lattice, path: Path, title: str, length_unit: str = "m", scale: float = 1.0,
+                  show_cdi: bool = False) -> Path:
+    """cl, c*cl/cref (and induced cd) against span (y) for every lifting surface (not body plates)."""
+    return spanwise_plot_cases([(result.strips, lattice, "")], path, title, length_unit, scale, show_cdi)
+
+
+def spanwise_plot_cases(cases, path: Path, title: str, length_unit: str = "m", scale: float = 1.0,
+                        show_cdi: bool = False) -> Path:
+    """Several cases (strips, lattice, label) on one figure: colour per surface, line style per case."""
+    keys = [("cl", "section cl"), ("ccl_cref", "c cl / c_ref")] + ([("cdi", "section cd_i")] if show_cdi else [])
+    fig, axes = plt.subplots(len(keys), 1, figsize=(9, 3.2 * len(keys)), sharex=True)
+    styles = ["-", "--", ":", "-."]
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for c, (st, lattice, label) in enumerate(cases):
+        for k, name in enumerate(lattice.surfaces):
+            if lattice.roles[k] == "body":
+                continue
+            sel = st["surface"] == k
+            y = st["y"][sel] / scale
+            order = np.argsort(y)
+            for ax, (key, _) in zip(axes, keys):
+                ax.plot(y[order], st[key][sel][order], styles[c % len(styles)], color=colours[k % len(colours)],
+                        label=f"{name} {label}".strip(), lw=1.2)
+    for ax, (_, ylabel) in zip(axes, keys):
+        ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-    ax1.set_title(title)
+    axes[0].legend(fontsize=7, ncol=2)
+    axes[-1].set_xlabel(f"y ({length_unit})")
+    axes[0].set_title(title)
     fig.tight_layout()
-    fig.savefig(path, dpi=130)
+    fig.savefig(path, dpi=100)
     plt.close(fig)
     return path
 
