@@ -94,7 +94,9 @@ DISCIPLINES: tuple[Discipline, ...] = (
     ),
     Discipline(
         "stability", "stability derivatives, neutral point, static margin", None,
-        {"unit_solutions": Implementation(None, "not built yet: stability stage (issue 4)")},
+        {"unit_solutions": Implementation(None, "runs as the `mdao stability` / `mdao compare` stage "
+                                                "(components/stability); its OpenMDAO component with stab:* outputs "
+                                                "is not built yet")},
         inputs=("aero:CL", "aero:Cm", "aero:Cn"),
         outputs=("stab:CLa", "stab:Cma", "stab:Cnb", "stab:Xnp"),
     ),
