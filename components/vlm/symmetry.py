@@ -67,16 +67,14 @@ class MirrorSolver:
     def __init__(self, mm: MirrorMap, aic_rows: np.ndarray):
         """aic_rows: influence rows of mm.rows against all n horseshoes."""
         self.mm = mm
-        nr = len(mm.right)
-        rows_right = aic_rows[:nr]
-        rows_plane = aic_rows[nr:]
-        cols, mirror_cols, s = mm.right, mm.partner[mm.right], mm.sign[mm.right]
-        self.sym = rows_right[:, cols] + rows_right[:, mirror_cols] * s[None, :]
-        anti_rr = rows_right[:, cols] - rows_right[:, mirror_cols] * s[None, :]
-        anti_rp = rows_right[:, mm.plane]
-        anti_pr = rows_plane[:, cols] - rows_plane[:, mirror_cols] * s[None, :]
-        anti_pp = rows_plane[:, mm.plane]
-        self.anti = np.block([[anti_rr, anti_rp], [anti_pr, anti_pp]])
+        nr, s = len(mm.right), mm.sign[mm.right]
+        # One column gather into [right | their partners | in-plane], then contiguous slices.
+        ordered = np.take(aic_rows, np.concatenate([mm.right, mm.partner[mm.right], mm.plane]), axis=1)
+        direct, mirrored, plane = ordered[:, :nr], ordered[:, nr:2 * nr] * s[None, :], ordered[:, 2 * nr:]
+        self.sym = direct[:nr] + mirrored[:nr]
+        self.anti = np.empty((len(aic_rows), len(aic_rows)))
+        self.anti[:, :nr] = direct - mirrored
+        self.anti[:, nr:] = plane
         self._lu_sym = lu_factor(self.sym, check_finite=False)
         self._lu_anti = lu_factor(self.anti, check_finite=False)
 
