@@ -51,6 +51,7 @@ class SurfaceGeometry:
     spacing: str = "cosine"
     controls: tuple[ControlSpec, ...] = ()
     attach: tuple[AttachSpec, ...] = ()
+    section_polars: tuple = ()  # per section: tuple of (PolarTable, reynolds)
 
     @property
     def n_sections(self) -> int:

@@ -12,7 +12,7 @@ from typing import Any
 import yaml
 from pydantic import BaseModel, ValidationError
 
-from components.geometry.airfoils import AirfoilError, load_airfoil
+from components.geometry.airfoils import AirfoilError, load_airfoil, read_polar_table
 from components.geometry.surface import AttachSpec, ControlSpec, SurfaceGeometry, follow_hosts, resolve_order
 
 from .schema import Aircraft, Study
@@ -217,6 +217,15 @@ def _airfoil_problems(data: dict, base_dir: Path, locator: _Locator, file: str) 
                 except AirfoilError as exc:
                     loc = ("surfaces", i, "sections", j, "airfoil")
                     problems.append(Problem(file, format_path(loc, data), locator.line(loc), str(exc)))
+            polars = sec.get("polars") if isinstance(sec, dict) else None
+            for k, ref in enumerate(polars if isinstance(polars, list) else []):
+                name = ref.get("file") if isinstance(ref, dict) else None
+                if isinstance(name, str):
+                    try:
+                        _cached_polar(name, base_dir)
+                    except AirfoilError as exc:
+                        loc = ("surfaces", i, "sections", j, "polars", k, "file")
+                        problems.append(Problem(file, format_path(loc, data), locator.line(loc), str(exc)))
     return problems
 
 
@@ -227,6 +236,16 @@ def _cached_airfoil(spec: str, base_dir: Path):
     key = (spec, str(base_dir.resolve()))
     if key not in _AIRFOIL_CACHE:
         _AIRFOIL_CACHE[key] = load_airfoil(spec, base_dir)
+    return _AIRFOIL_CACHE[key]
+
+
+def _cached_polar(name: str, base_dir: Path):
+    path = Path(name) if Path(name).is_absolute() else base_dir / name
+    key = ("polar:" + name, str(base_dir.resolve()))
+    if key not in _AIRFOIL_CACHE:
+        if not path.is_file():
+            raise AirfoilError(f"polar table '{name}' not found (looked for {path})")
+        _AIRFOIL_CACHE[key] = read_polar_table(path)
     return _AIRFOIL_CACHE[key]
 
 
@@ -246,6 +265,7 @@ def _surface_geometry(surf, base_dir: Path) -> SurfaceGeometry:
         spacing=surf.panels.spacing,
         controls=tuple(ControlSpec(c.name, c.eta[0], c.eta[1], c.hinge, c.gain, c.sign_dup) for c in surf.controls),
         attach=tuple(AttachSpec(a.end, a.surface, a.eta, a.xc) for a in surf.attach),
+        section_polars=tuple(tuple((_cached_polar(p.file, base_dir), p.re) for p in s.polars) for s in surf.sections),
     )
 
 

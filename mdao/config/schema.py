@@ -47,6 +47,15 @@ class Section(StrictModel):
         description="NACA 4/5-digit designation (naca2412, naca23015), or a Selig/Lednicer coordinate "
         "file, or a polar-table CSV (alpha, cl[, cd, cm]); paths relative to the YAML file.",
     )
+    polars: list["PolarRef"] = Field(
+        default_factory=list,
+        description="Section polar tables at one or more Reynolds numbers, for the lifting line.",
+    )
+
+
+class PolarRef(StrictModel):
+    file: str = Field(min_length=1, description="Polar table CSV (columns alpha deg, cl, cd[, cm]), relative to the YAML file.")
+    re: PositiveFloat = Field(description="Reynolds number of the table.")
 
 
 class Panels(StrictModel):

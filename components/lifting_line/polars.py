@@ -1,0 +1,143 @@
+"""Section polars for the lifting line: tables over alpha and Reynolds number, extended past stall.
+
+A table (alpha deg, cl, cd[, cm]) at one Reynolds number is extended to +/-90 deg with the
+Viterna-Corrigan flat-plate model (Viterna & Corrigan, "Fixed pitch rotor performance of large
+horizontal axis wind turbines", NASA CP-2230, 1982), matched in cl and cd at the table's ends, with
+CD_max = 1.11 + 0.018 AR (AR capped at 50). cm beyond the table follows the flat-plate centre of
+pressure moving from c/4 towards mid-chord (cm = cm_end - cn (x_cp - 0.25), x_cp rising linearly to
+0.5 at 90 deg). Several tables at different Re are blended linearly in log Re; outside their Re range
+the nearest table is used and `reynolds_clipped` says so.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import make_interp_spline
+
+from components.geometry.airfoils import PolarTable
+
+GRID = np.arange(-90.0, 90.0001, 0.25)  # deg
+
+
+@dataclass
+class ExtendedPolar:
+    """One Reynolds number: splines of cl, cd, cm over GRID, and the table's own stall point."""
+
+    reynolds: float
+    cl_spline: object
+    cd_spline: object
+    cm_spline: object
+    alpha_clmax: float  # deg, the table's maximum-cl angle (positive stall)
+    clmax: float
+    alpha_range: tuple[float, float]  # what the table itself covered
+
+
+def viterna(alpha_deg, alpha_end, cl_end, cd_end, cd_max):
+    a = np.radians(alpha_deg)
+    s = np.radians(alpha_end)
+    A1 = cd_max / 2.0
+    A2 = (cl_end - cd_max * np.sin(s) * np.cos(s)) * np.sin(s) / np.cos(s) ** 2
+    B2 = (cd_end - cd_max * np.sin(s) ** 2) / np.cos(s)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cl = A1 * np.sin(2 * a) + A2 * np.cos(a) ** 2 / np.sin(a)
+    cd = cd_max * np.sin(a) ** 2 + B2 * np.cos(a)
+    return cl, cd
+
+
+def extend_table(alpha, cl, cd, cm, aspect_ratio: float = 10.0):
+    """(GRID, cl, cd, cm) covering -90..90 deg from a table covering part of it."""
+    order = np.argsort(alpha)
+    alpha, cl, cd, cm = (np.asarray(v, float)[order] for v in (alpha, cl, cd, cm))
+    cd_max = 1.11 + 0.018 * min(aspect_ratio, 50.0)
+    out_cl = np.interp(GRID, alpha, cl)
+    out_cd = np.interp(GRID, alpha, cd)
+    out_cm = np.interp(GRID, alpha, cm)
+    hi, lo = GRID > alpha[-1], GRID < alpha[0]
+    # Positive side from the last table point; negative side mirrored from the first one.
+    cl_hi, cd_hi = viterna(GRID[hi], alpha[-1], cl[-1], cd[-1], cd_max)
+    cl_lo, cd_lo = viterna(-GRID[lo], -alpha[0], -cl[0], cd[0], cd_max)
+    out_cl[hi], out_cd[hi] = cl_hi, cd_hi
+    out_cl[lo], out_cd[lo] = -cl_lo, cd_lo
+    for sel, a_end, cm_end, cl_e, cd_e in ((hi, alpha[-1], cm[-1], None, None), (lo, alpha[0], cm[0], None, None)):
+        a = np.radians(GRID[sel])
+        cn = out_cl[sel] * np.cos(a) + out_cd[sel] * np.sin(a)
+        frac = (np.abs(GRID[sel]) - abs(a_end)) / (90.0 - abs(a_end))
+        out_cm[sel] = cm_end - cn * 0.25 * frac
+    return GRID, out_cl, out_cd, out_cm
+
+
+def extended_polar(table: PolarTable, reynolds: float, aspect_ratio: float = 10.0) -> ExtendedPolar:
+    cols = table.columns
+    alpha, cl = cols["alpha"], cols["cl"]
+    cd = cols.get("cd", np.full_like(alpha, 0.01))
+    cm = cols.get("cm", np.zeros_like(alpha))
+    grid, ecl, ecd, ecm = extend_table(alpha, cl, cd, cm, aspect_ratio)
+    i = int(np.argmax(cl))
+    return ExtendedPolar(reynolds, make_interp_spline(grid, ecl, k=3), make_interp_spline(grid, ecd, k=3),
+                         make_interp_spline(grid, ecm, k=3), float(alpha[i]), float(cl[i]),
+                         (float(alpha.min()), float(alpha.max())))
+
+
+class SectionPolar:
+    """Polar of one section over alpha (deg) and Re: values and d/dalpha (per deg)."""
+
+    def __init__(self, polars: list[ExtendedPolar], name: str = ""):
+        self.polars = sorted(polars, key=lambda p: p.reynolds)
+        self.name = name
+        self.log_re = np.log([p.reynolds for p in self.polars])
+        self._dcl = [p.cl_spline.derivative() for p in self.polars]
+        self._dcd = [p.cd_spline.derivative() for p in self.polars]
+
+    def weights(self, reynolds) -> tuple[np.ndarray, np.ndarray]:
+        """(n_tables, n) blending weights in log Re, and which stations fall outside the tables' Re."""
+        log_re = np.log(np.maximum(np.asarray(reynolds, float), 1.0))
+        m = len(self.polars)
+        W = np.zeros((m, log_re.size))
+        if m == 1:
+            W[0] = 1.0
+            return W, np.zeros(log_re.size, dtype=bool)
+        clipped = (log_re < self.log_re[0]) | (log_re > self.log_re[-1])
+        x = np.clip(log_re, self.log_re[0], self.log_re[-1])
+        k = np.clip(np.searchsorted(self.log_re, x) - 1, 0, m - 2)
+        w = (x - self.log_re[k]) / (self.log_re[k + 1] - self.log_re[k])
+        cols = np.arange(log_re.size)
+        W[k, cols] = 1 - w
+        W[k + 1, cols] += w
+        return W, clipped
+
+    def evaluate(self, alpha_deg, reynolds):
+        """cl, cd, cm, dcl/dalpha, dcd/dalpha (per deg) at each (alpha, Re), and the Re-clipped flag."""
+        alpha = np.clip(np.asarray(alpha_deg, float), GRID[0], GRID[-1])
+        W, clipped = self.weights(reynolds)
+        out = [np.zeros(alpha.shape) for _ in range(5)]
+        for j, p in enumerate(self.polars):
+            w = W[j].reshape(alpha.shape)
+            if not np.any(w):
+                continue
+            for k, f in enumerate((p.cl_spline, p.cd_spline, p.cm_spline, self._dcl[j], self._dcd[j])):
+                out[k] += w * f(alpha)
+        return (*out, clipped)
+
+    def clmax(self, reynolds):
+        """(alpha at cl_max in deg, cl_max) of the tables, blended in Re like the polar."""
+        W, _ = self.weights(reynolds)
+        return (W.T @ np.array([p.alpha_clmax for p in self.polars]), W.T @ np.array([p.clmax for p in self.polars]))
+
+
+class LinearPolar:
+    """cl = a0 (alpha - alpha0), constant cd and cm: thin-airfoil checks and quick studies."""
+
+    def __init__(self, a0_per_rad: float = 2 * np.pi, alpha0_deg: float = 0.0, cd: float = 0.0, cm: float = 0.0):
+        self.a0, self.alpha0, self.cd, self.cm = a0_per_rad, alpha0_deg, cd, cm
+        self.name = "linear"
+
+    def evaluate(self, alpha_deg, reynolds):
+        alpha = np.asarray(alpha_deg, float)
+        slope = self.a0 * np.pi / 180.0
+        z = np.zeros_like(alpha)
+        return slope * (alpha - self.alpha0), z + self.cd, z + self.cm, z + slope, z, np.zeros(alpha.shape, dtype=bool)
+
+    def clmax(self, reynolds):
+        r = np.asarray(reynolds, float)
+        return np.full(r.shape, np.inf), np.full(r.shape, np.inf)
