@@ -190,7 +190,7 @@ def test_geometry_component_partials_and_following():
     prob.model.add_subsystem("geometry", GeometryComp(surfaces=ac.surfaces), promotes=["*"])
     prob.setup(force_alloc_complex=True)
     prob.set_val("wing:delta_sweep", 2.0)
-    prob.set_val("strut:attach_eta", 0.7)
+    prob.set_val("strut:attach_eta", 0.74)  # within the wing segment 0.705-0.956 (GT aileron sections)
     prob.run_model()
     data = prob.check_partials(out_stream=None, form="central", step=1e-6)
     assert_check_partials(data, atol=1e-6, rtol=1e-6)
@@ -200,4 +200,11 @@ def test_geometry_component_partials_and_following():
     strut_tip = prob.get_val("strut:sections_le", units="m")[-1]
     wing_le = prob.get_val("wing:sections_le", units="m")
     chords = prob.get_val("wing:chord", units="m")
-    assert strut_tip == pytest.approx(point_on_surface(wing_le, chords, 0.7, 0.23), abs=1e-9)
+    assert strut_tip == pytest.approx(point_on_surface(wing_le, chords, 0.74, 0.23), abs=1e-9)
+    # The wing keeps a strip edge exactly where the strut now meets it (the VLM junction rule).
+    mesh = prob.get_val("wing:mesh", units="m")
+    le_nodes = mesh[0]
+    assert np.min(np.linalg.norm(le_nodes - point_on_surface(wing_le, chords, 0.74, 0.0), axis=1)) < 1e-9
+    prob.set_val("strut:attach_eta", 0.65)  # across the section break at 0.705
+    with pytest.raises(Exception, match="moved past a section break"):
+        prob.run_model()

@@ -22,7 +22,9 @@ import numpy as np
 import openmdao.api as om
 
 from .aircraft import aircraft_distributions
-from .surface import SurfaceGeometry, apply_design, follow_hosts, planform_properties, resolve_order, surface_mesh
+from .surface import (
+    SurfaceGeometry, apply_design, follow_hosts, follow_stations, planform_properties, resolve_order, surface_mesh,
+)
 
 
 def is_follower(surf: SurfaceGeometry) -> bool:
@@ -61,9 +63,12 @@ class GeometryComp(om.ExplicitComponent):
             self.add_output(f"{name}:projected_span", val=props.projected_span, units="m")
         for name, surf in self._base.items():
             shape_inputs = [f"{host}:{var}" for host in self._hosts_of(name) for var in self._shape_inputs(host)]
+            shape_inputs += [f"{m}:attach_eta" for m, ms in self._base.items()
+                             if any(a.host == name for a in ms.attach) and f"{m}:attach_eta" not in shape_inputs]
             for out in ("sections_le", "mesh", "area", "aspect_ratio", "mac", "projected_span"):
                 self.declare_partials(f"{name}:{out}", shape_inputs, method="cs")
-            self.declare_partials(f"{name}:incidence", f"{name}:twist", method="cs")
+            # Strip stations follow the current arclength and attachment stations, so incidence does too.
+            self.declare_partials(f"{name}:incidence", [f"{name}:twist"] + shape_inputs, method="cs")
 
     def _shape_inputs(self, name: str) -> list[str]:
         if is_follower(self._base[name]):
@@ -95,10 +100,22 @@ class GeometryComp(om.ExplicitComponent):
                                          delta_dihedral=inputs[f"{name}:delta_dihedral"][0])
         return out
 
+    def _stations(self, inputs) -> dict[str, tuple[list, list]]:
+        """Host -> (baseline, current) attachment stations, in the order aircraft_distributions used."""
+        out = {name: ([], []) for name in self._base}
+        for name, surf in self._base.items():
+            for k, spec in enumerate(surf.attach):
+                if spec.host in out:
+                    out[spec.host][0].append(spec.eta)
+                    out[spec.host][1].append(inputs[f"{name}:attach_eta"][k])
+        return out
+
     def compute(self, inputs, outputs):
+        stations = self._stations(inputs)
         for name, surf in self.surfaces_from_inputs(inputs).items():
             props = planform_properties(surf.le, surf.chord, surf.symmetric)
-            mesh = surface_mesh(surf, self._dist[name])
+            base_st, now_st = stations[name]
+            mesh = surface_mesh(surf, follow_stations(surf, self._dist[name], base_st, now_st))
             outputs[f"{name}:sections_le"] = surf.le
             outputs[f"{name}:mesh"] = mesh.points
             outputs[f"{name}:incidence"] = mesh.incidence

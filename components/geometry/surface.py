@@ -315,6 +315,44 @@ class SurfaceMesh:
 ROOT_ON_PLANE = 1e-9  # a symmetric surface whose root y is within this (x chord) shares its root edge
 
 
+def _piecewise_linear(t, knots_from, knots_to):
+    """Map t through the piecewise-linear function knots_from -> knots_to (complex-step safe in knots_to)."""
+    k = np.clip(np.searchsorted(np.real(knots_from), np.real(t), side="right") - 1, 0, len(knots_from) - 2)
+    w = (t - knots_from[k]) / (knots_from[k + 1] - knots_from[k])
+    return knots_to[k] + w * (knots_to[k + 1] - knots_to[k])
+
+
+def follow_stations(surf: SurfaceGeometry, dist: SpanDistribution, base_stations=(), stations=()) -> SpanDistribution:
+    """The baseline strip layout mapped onto the current geometry, with strip edges kept on moving stations.
+
+    Knots are the section breaks (as fractions of the *current* arclength) and the attachment stations;
+    `base_stations` are where the baseline put them, `stations` where they are now. Nodes and control
+    stations move piecewise-linearly between knots, so a member's end always meets a host strip edge and
+    the mesh stays smooth in the design variables. A station may not cross a section break.
+    """
+    s_now = spanwise_coordinate(surf.le)
+    breaks_now = s_now / s_now[-1]
+    base_breaks = dist.node_t[np.concatenate([[0], np.flatnonzero(np.diff(dist.node_segment)) + 1, [len(dist.node_t) - 1]])]
+    base_knots = np.concatenate([base_breaks, np.asarray(base_stations, float)])
+    now_knots = np.concatenate([breaks_now, np.asarray(stations)]) if len(stations) else breaks_now
+    order = np.argsort(base_knots)
+    base_knots, now_knots = base_knots[order], now_knots[order]
+    keep = np.concatenate([[True], np.diff(base_knots) > 1e-12])
+    base_knots, now_knots = base_knots[keep], now_knots[keep]
+    if np.any(np.diff(np.real(now_knots)) <= 0):
+        raise ValueError(f"surface '{surf.name}': an attachment station moved past a section break or another "
+                         "station; keep attachment design variables between the host's sections")
+    node_t = _piecewise_linear(dist.node_t, base_knots, now_knots)
+    cp_t = _piecewise_linear(dist.cp_t, base_knots, now_knots)
+
+    # Knots include every break, so each node keeps the segment the baseline gave it.
+    node_segment = dist.node_segment
+    node_u = (node_t - breaks_now[node_segment]) / (breaks_now[node_segment + 1] - breaks_now[node_segment])
+    cp_segment, cp_u = dist.cp_segment, (cp_t - breaks_now[dist.cp_segment]) / (
+        breaks_now[dist.cp_segment + 1] - breaks_now[dist.cp_segment])
+    return SpanDistribution(node_segment, node_u, cp_segment, cp_u, node_t, cp_t)
+
+
 def surface_mesh(surf: SurfaceGeometry, dist: SpanDistribution | None = None) -> SurfaceMesh:
     """Mesh of a surface. Pass the baseline's `dist` when differentiating with respect to the planform."""
     if dist is None:
