@@ -129,6 +129,8 @@ def cmd_analyze(args) -> int:
     an = analyze(ac, alpha=args.alpha, beta=args.beta, mach=args.mach, fidelity=args.fidelity,
                  compressibility=args.compressibility)
     out = summary(an)
+    if args.plot and an.fidelity == "lifting_line":
+        raise CliError("mdao analyze: --plot is drawn for the VLM; for the lifting line use `mdao sweep` (not built yet)")
     if args.plot:
         from .report.plots import delta_cp_plot, spanwise_plot
 
@@ -148,10 +150,16 @@ def cmd_analyze(args) -> int:
 
 
 def analysis_text(out: dict) -> str:
+    size = f"{out['panels']} panels" if "panels" in out else f"{out['stations']} stations"
     lines = [f"{out['aircraft']}: {out['fidelity']} ({out['compressibility']}), alpha {out['alpha']:g} deg, "
-             f"beta {out['beta']:g} deg, Mach {out['mach']:g}, {out['panels']} panels"]
+             f"beta {out['beta']:g} deg, Mach {out['mach']:g}, {size}"]
     lines.append("  " + "  ".join(f"{k} {out[k]: .5f}" for k in ("CL", "CD", "CDi", "CY", "Cl", "Cm", "Cn")))
     lines.append("  share of CL: " + ", ".join(f"{k} {v:.4f}" for k, v in out["surface_CL"].items()))
+    if out["fidelity"] == "lifting_line":
+        lines.append(f"  {out['stations']} stations, {out['method']}, converged {out['converged']} in "
+                     f"{out['iterations']} iterations; {out['stations_past_clmax']} stations past cl_max")
+        if out["not_modelled"]:
+            lines.append(f"  not modelled by the lifting line: {', '.join(out['not_modelled'])}")
     for p in out.get("plots", []):
         lines.append(f"  plot: {p}")
     return "\n".join(lines)

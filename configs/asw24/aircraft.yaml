@@ -13,8 +13,8 @@ surfaces:
     role: wing
     symmetric: true
     sections:   # estimate: single trapezoid, taper 0.45 (asw24.yaml estimates), c/4 line unswept, dihedral 3 deg
-      - {le: [2.20, 0.0, 0.0], chord: 0.9195, twist: 0.0, airfoil: ../airfoils/du84132v.dat}   # root chord derived: 2 S / (b (1 + 0.45))
-      - {le: [2.3264, 7.4897, 0.3925], chord: 0.4138, twist: -2.0, airfoil: ../airfoils/du84132v.dat}  # tip: y = 7.5 cos 3, z = 7.5 sin 3; washout estimate
+      - {le: [2.20, 0.0, 0.0], chord: 0.9195, twist: 0.0, airfoil: ../airfoils/du84132v.dat, polars: [{file: ../airfoils/polars/du84132v_re1.5e6.csv, re: 1.5e6}]}   # root chord derived: 2 S / (b (1 + 0.45))
+      - {le: [2.3264, 7.4897, 0.3925], chord: 0.4138, twist: -2.0, airfoil: ../airfoils/du84132v.dat, polars: [{file: ../airfoils/polars/du84132v_re1.5e6.csv, re: 1.5e6}]}  # tip: y = 7.5 cos 3, z = 7.5 sin 3; washout estimate
       # airfoil estimate: DU 84-132V3 (Delft, Boermans family) stands in for the unverified DU 84-158 [asw24.yaml]
     panels: {chordwise: 6, spanwise: 30, spacing: cosine}
     controls:
@@ -23,8 +23,8 @@ surfaces:
     role: htail
     symmetric: true
     sections:   # estimate: 0.9 m^2, 2.6 m span, tail arm 4.2 m (asw24.yaml estimates.tail), on top of the fin
-      - {le: [6.48, 0.0, 1.20], chord: 0.346, twist: 0.0, airfoil: naca0012}
-      - {le: [6.48, 1.30, 1.20], chord: 0.346, twist: 0.0, airfoil: naca0012}
+      - {le: [6.48, 0.0, 1.20], chord: 0.346, twist: 0.0, airfoil: naca0012, polars: [{file: ../airfoils/polars/naca0012_re6e6.csv, re: 6.0e6}]}
+      - {le: [6.48, 1.30, 1.20], chord: 0.346, twist: 0.0, airfoil: naca0012, polars: [{file: ../airfoils/polars/naca0012_re6e6.csv, re: 6.0e6}]}
     panels: {chordwise: 4, spanwise: 8, spacing: cosine}
     controls:
       - {name: elevator, eta: [0.0, 1.0], hinge: 0.65, gain: 1.0, sign_dup: 1}   # estimate
@@ -32,8 +32,8 @@ surfaces:
     role: vtail
     symmetric: false
     sections:   # estimate: 1.0 m^2 fin (asw24.yaml estimates.tail), 1.2 m high, chords 1.0 / 0.667 m
-      - {le: [5.90, 0.0, 0.0], chord: 1.0, twist: 0.0, airfoil: naca0012}
-      - {le: [6.30, 0.0, 1.20], chord: 0.667, twist: 0.0, airfoil: naca0012}
+      - {le: [5.90, 0.0, 0.0], chord: 1.0, twist: 0.0, airfoil: naca0012, polars: [{file: ../airfoils/polars/naca0012_re6e6.csv, re: 6.0e6}]}
+      - {le: [6.30, 0.0, 1.20], chord: 0.667, twist: 0.0, airfoil: naca0012, polars: [{file: ../airfoils/polars/naca0012_re6e6.csv, re: 6.0e6}]}
     panels: {chordwise: 4, spanwise: 6, spacing: cosine}
     controls:
       - {name: rudder, eta: [0.0, 1.0], hinge: 0.6, gain: 1.0, sign_dup: 1}   # estimate
@@ -50,4 +50,5 @@ flight:
   density: 1.225     # ISA sea level
   alpha: 2.0
   beta: 0.0
-fidelity: {aero: lifting_line, airfoil: tbvor}
+# polars: NeuralFoil tables (configs/airfoils/README.md) until the airfoil stage (fidelity.airfoil tbvor) exists
+fidelity: {aero: lifting_line, airfoil: table}

@@ -14,8 +14,8 @@ surfaces:
     role: wing
     symmetric: true
     sections:   # estimate: high wing on the cabin roof (z 0.6 m), LE 1.6 m aft of the nose, dihedral 1.5 deg
-      - {le: [1.60, 0.0, 0.60], chord: 1.40, twist: 0.0, airfoil: naca4415}   # airfoil estimate: 15 % cambered stand-in for the seed's 'modified Goettingen' section (coordinates not public)
-      - {le: [1.60, 4.798, 0.726], chord: 1.40, twist: 0.0, airfoil: naca4415}  # tip: y = 4.8 m x cos(1.5 deg), z = 4.8 x sin(1.5 deg) + 0.6
+      - {le: [1.60, 0.0, 0.60], chord: 1.40, twist: 0.0, airfoil: naca4415, polars: [{file: ../airfoils/polars/naca4415_re3e6.csv, re: 3.0e6}]}   # airfoil estimate: 15 % cambered stand-in for the seed's 'modified Goettingen' section (coordinates not public)
+      - {le: [1.60, 4.798, 0.726], chord: 1.40, twist: 0.0, airfoil: naca4415, polars: [{file: ../airfoils/polars/naca4415_re3e6.csv, re: 3.0e6}]}  # tip: y = 4.8 m x cos(1.5 deg), z = 4.8 x sin(1.5 deg) + 0.6
     panels: {chordwise: 6, spanwise: 24, spacing: cosine}
     controls:
       - {name: aileron, eta: [0.55, 0.97], hinge: 0.75, gain: 1.0, sign_dup: -1}   # estimate: typical light-aircraft aileron
@@ -33,8 +33,8 @@ surfaces:
     role: htail
     symmetric: true
     sections:   # estimate: all-moving tail of 2.32 m^2 (S_h/S 0.17), 2.9 m span, LE 5.3 m aft of the nose
-      - {le: [5.30, 0.0, 0.10], chord: 0.80, twist: 0.0, airfoil: naca0012}
-      - {le: [5.30, 1.45, 0.10], chord: 0.80, twist: 0.0, airfoil: naca0012}
+      - {le: [5.30, 0.0, 0.10], chord: 0.80, twist: 0.0, airfoil: naca0012, polars: [{file: ../airfoils/polars/naca0012_re6e6.csv, re: 6.0e6}]}
+      - {le: [5.30, 1.45, 0.10], chord: 0.80, twist: 0.0, airfoil: naca0012, polars: [{file: ../airfoils/polars/naca0012_re6e6.csv, re: 6.0e6}]}
     panels: {chordwise: 4, spanwise: 8, spacing: cosine}
     controls:
       # estimate: an all-moving stabilator rotates every panel, so its hinge sits at the leading panel
@@ -43,8 +43,8 @@ surfaces:
     role: vtail
     symmetric: false
     sections:   # estimate: 1.0 m^2 fin, root chord 1.1 m, tip chord 0.7 m, height 1.1 m
-      - {le: [5.00, 0.0, 0.30], chord: 1.10, twist: 0.0, airfoil: naca0012}
-      - {le: [5.45, 0.0, 1.40], chord: 0.70, twist: 0.0, airfoil: naca0012}
+      - {le: [5.00, 0.0, 0.30], chord: 1.10, twist: 0.0, airfoil: naca0012, polars: [{file: ../airfoils/polars/naca0012_re6e6.csv, re: 6.0e6}]}
+      - {le: [5.45, 0.0, 1.40], chord: 0.70, twist: 0.0, airfoil: naca0012, polars: [{file: ../airfoils/polars/naca0012_re6e6.csv, re: 6.0e6}]}
     panels: {chordwise: 4, spanwise: 6, spacing: cosine}
     controls:
       - {name: rudder, eta: [0.0, 1.0], hinge: 0.6, gain: 1.0, sign_dup: 1}   # estimate
@@ -61,4 +61,5 @@ flight:
   density: 1.190     # ISA at 300 m
   alpha: 4.0
   beta: 0.0
-fidelity: {aero: lifting_line, airfoil: tbvor}
+# polars: NeuralFoil tables (configs/airfoils/README.md) until the airfoil stage (fidelity.airfoil tbvor) exists
+fidelity: {aero: lifting_line, airfoil: table}

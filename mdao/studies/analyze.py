@@ -19,6 +19,7 @@ class Analysis:
     result: VLMResult
     fidelity: str
     flight: object  # FlightState
+    skipped: list = None  # surfaces the lifting line leaves out (struts, juries, bodies)
 
 
 def reference_of(ac: LoadedAircraft) -> Reference:
@@ -35,6 +36,14 @@ def vlm_system(ac: LoadedAircraft, mach: float, compressibility: str, bodies: st
     return VLMSystem(build_lattice(meshes), reference_of(ac), mach, compressibility)
 
 
+def lifting_line_of(ac: LoadedAircraft, state, control_point: str = "quarter"):
+    """The lifting line of a configuration's wing and tail surfaces at a flight state."""
+    from components.lifting_line import LiftingLine, build_stations
+
+    stations, skipped = build_stations(ac.surfaces)
+    return LiftingLine(stations, reference_of(ac), state.kinematic_viscosity, state.speed, control_point), skipped
+
+
 def analyze(ac: LoadedAircraft, alpha: float | None = None, beta: float | None = None, mach: float | None = None,
             fidelity: str | None = None, compressibility: str | None = None, deflections=None) -> Analysis:
     f = ac.si.flight
@@ -43,11 +52,13 @@ def analyze(ac: LoadedAircraft, alpha: float | None = None, beta: float | None =
     mach = f.mach if mach is None else mach
     fidelity = fidelity or ac.config.fidelity.aero
     compressibility = compressibility or ac.config.fidelity.compressibility
-    if fidelity != "vlm":
-        raise ValueError(f"fidelity '{fidelity}' (the lifting line, issue 6) is not built yet; use --fidelity vlm")
     state = flight_state(mach, alpha, beta, altitude=f.altitude,
                          speed=None if f.altitude is not None else f.speed,
                          density=None if f.altitude is not None else f.density)
+    if fidelity == "lifting_line":
+        line, skipped = lifting_line_of(ac, state)
+        result = line.solve(alpha, beta)
+        return Analysis(ac, line, result, "lifting_line", state, skipped)
     system = vlm_system(ac, mach, compressibility)
     result = system.solve(Condition(alpha=alpha, beta=beta, deflections=deflections or {}))
     return Analysis(ac, system, result, "vlm", state)
@@ -55,6 +66,8 @@ def analyze(ac: LoadedAircraft, alpha: float | None = None, beta: float | None =
 
 def summary(an: Analysis) -> dict:
     """The JSON object of `mdao analyze --json`."""
+    if an.fidelity == "lifting_line":
+        return lifting_line_summary(an)
     r, ac = an.result, an.aircraft
     out = {k: r.coefficients[k] for k in ("CL", "CD", "CDi", "CY", "Cl", "Cm", "Cn")}
     out.update(
@@ -64,5 +77,20 @@ def summary(an: Analysis) -> dict:
         body_axes={k: r.coefficients[k] for k in ("CX", "CY", "CZ", "Cl_b", "Cm_b", "Cn_b")},
         CS=r.coefficients["CS"], CD_nearfield=r.coefficients["CD_nearfield"],
         surface_CL=r.surface_CL, panels=an.system.lattice.n_panels,
+    )
+    return out
+
+
+def lifting_line_summary(an: Analysis) -> dict:
+    r, ac = an.result, an.aircraft
+    line = an.system
+    out = {k: r.coefficients[k] for k in ("CL", "CD", "CDi", "CY", "Cl", "Cm", "Cn")}
+    out.update(
+        aircraft=ac.name, fidelity="lifting_line", compressibility="none", mach=an.flight.mach,
+        alpha=r.alpha, beta=r.beta, CDp=r.coefficients["CDp"], converged=r.converged, iterations=r.iterations,
+        residual=r.residual, method=r.method, stations=line.st.n, surface_CL=r.surface_CL,
+        stations_past_clmax=int(r.stalled.sum()), reynolds_outside_tables=r.reynolds_clipped,
+        not_modelled=an.skipped or [],
+        dynamic_pressure_Pa=an.flight.dynamic_pressure, reynolds_per_ref_chord=an.flight.reynolds(ac.si.reference.chord),
     )
     return out

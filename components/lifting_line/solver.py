@@ -1,0 +1,295 @@
+"""NLWING: nonlinear lifting line on section polars, to stall and past it.
+
+Method: the general vortex lifting line of Phillips & Snyder ("Modern adaptation of Prandtl's classic
+lifting-line theory", J. Aircraft 37(4), 2000). Each station i carries a horseshoe vortex: bound
+segment on the quarter-chord line between its strip edges, trailing legs along +x (body axis, as the
+VLM). With unit free-stream speed, the station equation is
+
+    R_i = 2 |W_i x dl_i| G_i - cl_i(alpha_i, Re_i) dA_i = 0,
+    W_i = v_inf + sum_j V_ij G_j,   alpha_i = atan2(W_i . u_n, W_i . u_a),
+
+V_ij the velocity of unit horseshoe j at the control point of i, u_a / u_n the chordwise and normal unit
+vectors of the section rotated by its twist, dA_i the station area. It is solved by Newton's method
+with the analytic Jacobian and a backtracking step; the seed's relaxed Prandtl iteration
+(G <- G + w (G_2D - G), with w = min(0.2, 4/N) for N stations) is the fallback and an option.
+
+Control points: 'quarter' (classical lifting line, on the bound vortex) or 'three_quarter'
+(Weissinger-type: the induced velocity is taken at the 3/4-chord point, which closes most of the gap
+to lifting-surface results at moderate aspect ratio).
+
+Tips: the strips are cosine-spaced and each vortex segment has a core (CORE_FRACTION of the local
+chord, as the VLM), so the tip trailing vortices stay finite at the neighbouring control points.
+
+Past stall the solution need not be unique: sweeps continue from the neighbouring converged alpha,
+and results say which branch (`continued_from`) and whether any station is past its cl_max.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from components.vlm.biot_savart import CORE_FRACTION, horseshoe_velocity
+from components.vlm.solver import DEG, OUTPUTS, Reference, freestream, output_directions
+
+MAX_NEWTON = 50
+TOLERANCE = 1e-10
+
+
+class LiftingLineError(ValueError):
+    """Input the lifting line cannot take (no polar for a section, bad option)."""
+
+
+@dataclass(frozen=True)
+class StationSet:
+    """All lifting-line stations of an aircraft, SI, geometry axes.
+
+    left, right: (n, 3) bound-vortex ends; cp: (n, 3) control points on the bound vortex;
+    chord, width (y-z), twist (deg); u_a, u_n, u_s: section axes (chordwise aft, normal, span);
+    polars: per station (polar_a, polar_b, weight) blending its two bounding sections; surface index.
+    """
+
+    names: tuple[str, ...]
+    left: np.ndarray
+    right: np.ndarray
+    cp: np.ndarray
+    chord: np.ndarray
+    width: np.ndarray
+    twist: np.ndarray
+    surface: np.ndarray
+    polars: tuple
+    base_axes: tuple  # (u_a0, u_n0, u_s): untwisted chordwise and normal axes, span axis
+
+    @property
+    def n(self) -> int:
+        return len(self.chord)
+
+    @property
+    def area(self) -> np.ndarray:
+        return self.chord * self.width
+
+
+def section_axes(span_dir: np.ndarray, twist_deg: np.ndarray):
+    """Chordwise (aft) and normal unit vectors of sections rotated nose-up by twist about span_dir."""
+    x = np.array([1.0, 0.0, 0.0])
+    u_a0 = x - span_dir * (span_dir @ x)[:, None]
+    u_a0 /= np.linalg.norm(u_a0, axis=1, keepdims=True)
+    u_n0 = np.cross(u_a0, span_dir)
+    t = np.radians(twist_deg)[:, None]
+    # Rotation about span_dir by +t (right hand): nose up for span_dir pointing to the right (+y).
+    u_a = u_a0 * np.cos(t) - u_n0 * np.sin(t)
+    u_n = u_n0 * np.cos(t) + u_a0 * np.sin(t)
+    return u_a, u_n, u_a0, u_n0
+
+
+@dataclass
+class LLResult:
+    alpha: float
+    beta: float
+    converged: bool
+    iterations: int
+    residual: float
+    method: str
+    coefficients: dict
+    gamma: np.ndarray
+    local_alpha: np.ndarray  # deg
+    cl: np.ndarray
+    cd: np.ndarray
+    reynolds: np.ndarray
+    stalled: np.ndarray  # station past its cl_max angle
+    reynolds_clipped: bool
+    continued_from: float | None = None
+    surface_CL: dict = field(default_factory=dict)
+
+
+class LiftingLine:
+    """Stations, their influence matrix and polars; solves conditions and alpha sweeps."""
+
+    def __init__(self, stations: StationSet, reference: Reference, kinematic_viscosity: float, speed: float,
+                 control_point: str = "quarter"):
+        if control_point not in ("quarter", "three_quarter"):
+            raise LiftingLineError(f"control_point '{control_point}' is not quarter or three_quarter")
+        self.st, self.reference = stations, reference
+        self.reynolds = speed * stations.chord / kinematic_viscosity
+        core = CORE_FRACTION * stations.chord
+        u_a0 = stations.base_axes[0]
+        points = stations.cp + (0.5 * stations.chord[:, None] * u_a0 if control_point == "three_quarter" else 0.0)
+        self.V = horseshoe_velocity(points, stations.left, stations.right, core)  # (n, n, 3)
+        self.dl = stations.right - stations.left
+        self.control_point = control_point
+        self.u_a, self.u_n, _, _ = section_axes(stations.base_axes[2], stations.twist)
+        self.alpha_stall, self.clmax = self._clmax()
+
+    def _clmax(self):
+        st = self.st
+        a = np.zeros(st.n)
+        c = np.zeros(st.n)
+        for (pa, pb, w), i in zip(st.polars, range(st.n)):
+            aa, ca = pa.clmax(self.reynolds[i:i + 1])
+            ab, cb = pb.clmax(self.reynolds[i:i + 1])
+            a[i] = (1 - w) * aa[0] + w * ab[0]
+            c[i] = (1 - w) * ca[0] + w * cb[0]
+        return a, c
+
+    def polar(self, alpha_deg: np.ndarray):
+        """cl, cd, cm, dcl/dalpha (per rad), Re-clipped flag at each station's local alpha."""
+        st = self.st
+        out = np.zeros((5, st.n))
+        clipped = False
+        groups: dict[int, list] = {}
+        for i, (pa, pb, w) in enumerate(st.polars):
+            groups.setdefault(id(pa), [pa, []])[1].append((i, 1 - w))
+            groups.setdefault(id(pb), [pb, []])[1].append((i, w))
+        for polar, items in groups.values():
+            idx = np.array([i for i, _ in items])
+            wt = np.array([w for _, w in items])
+            cl, cd, cm, dcl, _, clip = polar.evaluate(alpha_deg[idx], self.reynolds[idx])
+            np.add.at(out[0], idx, wt * cl)
+            np.add.at(out[1], idx, wt * cd)
+            np.add.at(out[2], idx, wt * cm)
+            np.add.at(out[3], idx, wt * dcl / DEG)
+            clipped |= bool(np.any(clip & (wt > 0)))
+        return out[0], out[1], out[2], out[3], clipped
+
+    def _state(self, G, v, u_a, u_n):
+        W = v[None, :] + np.einsum("ijk,j->ik", self.V, G)
+        wa, wn = np.sum(W * u_a, axis=1), np.sum(W * u_n, axis=1)
+        alpha = np.degrees(np.arctan2(wn, wa))
+        cross = np.cross(W, self.dl)
+        norm = np.linalg.norm(cross, axis=1)
+        return W, wa, wn, alpha, cross, norm
+
+    def residual(self, G, v, u_a, u_n):
+        W, wa, wn, alpha, cross, norm = self._state(G, v, u_a, u_n)
+        cl, *_ = self.polar(alpha)
+        return 2 * norm * G - cl * self.st.area
+
+    def _newton(self, G, v, u_a, u_n):
+        area = self.st.area
+        scale = max(float(np.max(np.abs(area))), 1e-12)
+        for it in range(1, MAX_NEWTON + 1):
+            W, wa, wn, alpha, cross, norm = self._state(G, v, u_a, u_n)
+            cl, cd, cm, dcl, _ = self.polar(alpha)
+            R = 2 * norm * G - cl * area
+            res = float(np.max(np.abs(R))) / scale
+            if res < TOLERANCE:
+                return G, True, it - 1, res
+            # dW_i/dG_j = V_ij; d|W x dl|/dG_j = (cross_i . (V_ij x dl_i)) / |.|; dalpha/dG_j (rad)
+            dcross = np.cross(self.V, self.dl[:, None, :])
+            dnorm = np.einsum("ik,ijk->ij", cross, dcross) / np.maximum(norm, 1e-300)[:, None]
+            Va = np.einsum("ijk,ik->ij", self.V, u_a)
+            Vn = np.einsum("ijk,ik->ij", self.V, u_n)
+            dalpha = (wa[:, None] * Vn - wn[:, None] * Va) / (wa * wa + wn * wn)[:, None]
+            J = 2 * G[:, None] * dnorm + np.diag(2 * norm) - (dcl * area)[:, None] * dalpha
+            try:
+                step = np.linalg.solve(J, R)
+            except np.linalg.LinAlgError:
+                return G, False, it, res
+            lam = 1.0
+            while lam > 1e-3:
+                trial = G - lam * step
+                r_trial = float(np.max(np.abs(self.residual(trial, v, u_a, u_n)))) / scale
+                if r_trial < res or r_trial < TOLERANCE:
+                    break
+                lam *= 0.5
+            G = trial
+        W, wa, wn, alpha, cross, norm = self._state(G, v, u_a, u_n)
+        res = float(np.max(np.abs(self.residual(G, v, u_a, u_n)))) / scale
+        return G, res < TOLERANCE, MAX_NEWTON, res
+
+    def _relaxed(self, G, v, u_a, u_n, max_iterations: int = 5000):
+        omega = min(0.2, 4.0 / self.st.n)
+        area = self.st.area
+        scale = max(float(np.max(np.abs(area))), 1e-12)
+        res = np.inf
+        for it in range(1, max_iterations + 1):
+            W, wa, wn, alpha, cross, norm = self._state(G, v, u_a, u_n)
+            cl, *_ = self.polar(alpha)
+            target = cl * area / (2 * np.maximum(norm, 1e-300))
+            res = float(np.max(np.abs(2 * norm * G - cl * area))) / scale
+            if res < TOLERANCE * 10:
+                return G, True, it, res
+            G = G + omega * (target - G)
+        return G, False, max_iterations, res
+
+    def initial_guess(self, v, u_a, u_n):
+        """Strip theory at the geometric angle: G = cl(alpha_geo) c / 2."""
+        cl, *_ = self.polar(np.degrees(np.arctan2(u_n @ v, u_a @ v)))
+        return 0.5 * cl * self.st.chord
+
+    def solve(self, alpha: float, beta: float = 0.0, guess: np.ndarray | None = None, method: str = "newton",
+              continued_from: float | None = None) -> LLResult:
+        v = freestream(alpha, beta)
+        u_a, u_n = self.u_a, self.u_n
+        G0 = self.initial_guess(v, u_a, u_n) if guess is None else guess
+        if method == "newton":
+            G, ok, its, res = self._newton(G0, v, u_a, u_n)
+            used = "newton"
+            if not ok:
+                G2, ok2, its2, res2 = self._relaxed(G0 if guess is None else guess, v, u_a, u_n)
+                if ok2 or res2 < res:
+                    G, ok, its, res, used = G2, ok2, its2, res2, "relaxed (Newton fallback)"
+        elif method == "relaxed":
+            G, ok, its, res = self._relaxed(G0, v, u_a, u_n)
+            used = "relaxed"
+        else:
+            raise LiftingLineError(f"method '{method}' is not newton or relaxed")
+        return self._result(alpha, beta, G, ok, its, res, used, continued_from)
+
+    def _result(self, alpha, beta, G, ok, its, res, method, continued_from):
+        v = freestream(alpha, beta)
+        W, wa, wn, local_alpha, cross, norm = self._state(G, v, self.u_a, self.u_n)
+        cl, cd, cm, _, clipped = self.polar(local_alpha)
+        st, ref = self.st, self.reference
+        force = G[:, None] * cross  # rho = 1, |V| = 1
+        w_hat = W / np.linalg.norm(W, axis=1, keepdims=True)
+        force_total = force + (0.5 * cd * st.area)[:, None] * w_hat
+        r = st.cp - ref.point
+        moment = np.cross(r, force_total) + (0.5 * cm * st.area * st.chord)[:, None] * st.base_axes[2]
+        f_dir, m_dir = output_directions(ref, alpha)
+        y = f_dir @ force_total.sum(axis=0) + m_dir @ moment.sum(axis=0)
+        coefficients = dict(zip(OUTPUTS, y))
+        qS = 0.5 * ref.area
+        cdi = float(force.sum(axis=0) @ v / qS)  # the vortex system's force along the free stream
+        cdp = float((0.5 * cd * st.area) @ (w_hat @ v) / qS)  # section drag along the local flow
+        coefficients.update(CDi=cdi, CD=cdi + cdp, CDp=cdp)
+        lift_dir = np.array([-np.sin(alpha * DEG), 0.0, np.cos(alpha * DEG)])
+        surface_CL = {name: float(force_total[st.surface == k].sum(axis=0) @ lift_dir / qS)
+                      for k, name in enumerate(st.names)}
+        stalled = local_alpha > self.alpha_stall
+        return LLResult(alpha, beta, bool(ok), int(its), float(res), method, {k: float(v_) for k, v_ in coefficients.items()},
+                        G, local_alpha, cl, cd, self.reynolds, stalled, clipped, continued_from, surface_CL)
+
+    def sweep(self, alphas, beta: float = 0.0, start: float | None = None) -> list[LLResult]:
+        """Alpha sweep with continuation: from the alpha nearest `start` (default 0) outwards, each solve
+        starting from its converged neighbour, so post-stall branches follow the attached solution."""
+        alphas = np.asarray(alphas, float)
+        start = 0.0 if start is None else start
+        i0 = int(np.argmin(np.abs(alphas - start)))
+        results: dict[int, LLResult] = {i0: self.solve(alphas[i0], beta)}
+        for direction in (1, -1):
+            prev = results[i0]
+            i = i0 + direction
+            while 0 <= i < len(alphas):
+                r = self.solve(alphas[i], beta, guess=prev.gamma if prev.converged else None,
+                               continued_from=float(alphas[i - direction]))
+                results[i] = r
+                prev = r
+                i += direction
+        return [results[i] for i in range(len(alphas))]
+
+
+def stall_summary(results: list[LLResult], line: LiftingLine) -> dict:
+    """First-station stall angle (interpolated in the sweep) and the wing's CL_max."""
+    alphas = np.array([r.alpha for r in results])
+    CL = np.array([r.coefficients["CL"] for r in results])
+    margin = np.array([np.max(r.local_alpha - line.alpha_stall) for r in results])
+    first = None
+    for k in range(1, len(results)):
+        if margin[k - 1] < 0 <= margin[k]:
+            first = float(alphas[k - 1] + (alphas[k] - alphas[k - 1]) * (-margin[k - 1]) / (margin[k] - margin[k - 1]))
+            break
+    k = int(np.argmax(CL))
+    station = int(np.argmax(results[k].local_alpha - line.alpha_stall)) if first is not None else None
+    return {"alpha_first_station_stall": first, "CL_max": float(CL[k]), "alpha_CL_max": float(alphas[k]),
+            "first_station": station}

@@ -1,0 +1,63 @@
+"""Lifting-line stations of an aircraft from its surfaces and section polars."""
+from __future__ import annotations
+
+import numpy as np
+
+from components.geometry.airfoils import PolarTable
+from components.geometry.aircraft import aircraft_distributions
+from components.geometry.surface import SurfaceGeometry, lifting_line_stations, planform_properties
+
+from .polars import LinearPolar, SectionPolar, extended_polar
+from .solver import LiftingLineError, StationSet, section_axes
+
+LIFTING_ROLES = ("wing", "htail", "vtail", "canard", "fin")
+
+
+def section_polar(surf: SurfaceGeometry, index: int, aspect_ratio: float):
+    tables = surf.section_polars[index] if surf.section_polars else ()
+    if tables:
+        return SectionPolar([extended_polar(t, re, aspect_ratio) for t, re in tables], name=f"{surf.name}[{index}]")
+    airfoil = surf.airfoils[index] if surf.airfoils else None
+    if isinstance(airfoil, PolarTable):
+        return SectionPolar([extended_polar(airfoil, 1.0, aspect_ratio)], name=airfoil.name)
+    raise LiftingLineError(f"surface '{surf.name}' section {index}: the lifting line needs section polars "
+                           "(sections[].polars: [{file, re}], or a polar-table airfoil); the airfoil code "
+                           "that would compute them (fidelity.airfoil tbvor) is not built yet")
+
+
+def build_stations(surfaces: dict[str, SurfaceGeometry], polar_override=None) -> tuple[StationSet, list[str]]:
+    """Stations of every wing/tail surface (struts, juries and bodies are VLM-only), and the names left out.
+
+    polar_override: a polar object used for every section instead of the configured ones (tests, studies).
+    """
+    dist = aircraft_distributions(surfaces)
+    parts = {k: [] for k in ("left", "right", "cp", "chord", "width", "twist", "surface", "polars", "span")}
+    names, skipped = [], []
+    for name, surf in surfaces.items():
+        if surf.role not in LIFTING_ROLES:
+            skipped.append(name)
+            continue
+        ar = planform_properties(surf.le, surf.chord, surf.symmetric).aspect_ratio
+        polars = [polar_override or section_polar(surf, i, ar) for i in range(surf.n_sections)]
+        st = lifting_line_stations(surf, dist[name])
+        k = len(names)
+        names.append(name)
+        parts["left"].append(st.left_edge)
+        parts["right"].append(st.right_edge)
+        parts["cp"].append(st.quarter_chord)
+        parts["chord"].append(st.chord)
+        parts["width"].append(st.width)
+        parts["twist"].append(st.twist)
+        parts["surface"].append(np.full(len(st.chord), k))
+        parts["polars"].extend((polars[i], polars[i + 1], w) for i, w in zip(st.section_index, st.section_weight))
+        d = st.right_edge - st.left_edge
+        parts["span"].append(d / np.linalg.norm(d, axis=1, keepdims=True))
+    if not names:
+        raise LiftingLineError("no wing or tail surface for the lifting line")
+    cat = {k: (np.concatenate(v) if k != "polars" else tuple(v)) for k, v in parts.items()}
+    u_a, u_n, u_a0, u_n0 = section_axes(cat["span"], np.zeros(len(cat["chord"])))
+    return StationSet(tuple(names), cat["left"], cat["right"], cat["cp"], cat["chord"], cat["width"], cat["twist"],
+                      cat["surface"], cat["polars"], (u_a0, u_n0, cat["span"])), skipped
+
+
+__all__ = ["build_stations", "LinearPolar"]
