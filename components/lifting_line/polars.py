@@ -80,14 +80,34 @@ def extended_polar(table: PolarTable, reynolds: float, aspect_ratio: float = 10.
 
 
 class SectionPolar:
-    """Polar of one section over alpha (deg) and Re: values and d/dalpha (per deg)."""
+    """Polar of one section over alpha (deg) and Re: values and d/dalpha (per deg).
+
+    Each table's cubic splines are sampled once on the uniform GRID (values and slopes) and evaluated as
+    cubic Hermite pieces by direct indexing: the same curve to round-off, without a search per point.
+    """
 
     def __init__(self, polars: list[ExtendedPolar], name: str = ""):
         self.polars = sorted(polars, key=lambda p: p.reynolds)
         self.name = name
         self.log_re = np.log([p.reynolds for p in self.polars])
-        self._dcl = [p.cl_spline.derivative() for p in self.polars]
-        self._dcd = [p.cd_spline.derivative() for p in self.polars]
+        # (table, quantity cl/cd/cm, grid) values and alpha-slopes (per deg)
+        self._f = np.array([[sp(GRID) for sp in (p.cl_spline, p.cd_spline, p.cm_spline)] for p in self.polars])
+        self._d = np.array([[sp.derivative()(GRID) for sp in (p.cl_spline, p.cd_spline, p.cm_spline)]
+                            for p in self.polars])
+        self._h = GRID[1] - GRID[0]
+
+    def _hermite(self, j: int, alpha: np.ndarray, rows=slice(None)):
+        """Values and slopes of table j's quantities `rows` (0 cl, 1 cd, 2 cm) at alpha (deg, inside GRID)."""
+        t = (alpha - GRID[0]) / self._h
+        k = np.clip(np.floor(t).astype(int), 0, len(GRID) - 2)
+        s = t - k
+        f, d = self._f[j][rows], self._d[j][rows]
+        f0, f1 = f[..., k], f[..., k + 1]
+        d0, d1 = d[..., k] * self._h, d[..., k + 1] * self._h
+        s2, s3 = s * s, s * s * s
+        value = (2 * s3 - 3 * s2 + 1) * f0 + (s3 - 2 * s2 + s) * d0 + (-2 * s3 + 3 * s2) * f1 + (s3 - s2) * d1
+        slope = ((6 * s2 - 6 * s) * f0 + (3 * s2 - 4 * s + 1) * d0 + (-6 * s2 + 6 * s) * f1 + (3 * s2 - 2 * s) * d1) / self._h
+        return value, slope
 
     def weights(self, reynolds) -> tuple[np.ndarray, np.ndarray]:
         """(n_tables, n) blending weights in log Re, and which stations fall outside the tables' Re."""
@@ -106,17 +126,35 @@ class SectionPolar:
         W[k + 1, cols] += w
         return W, clipped
 
+    def lift(self, alpha_deg, reynolds):
+        """cl and dcl/dalpha (per deg) only: what the Newton iterations need."""
+        alpha = np.clip(np.asarray(alpha_deg, float), GRID[0], GRID[-1])
+        if len(self.polars) == 1:
+            return self._hermite(0, alpha, 0)
+        W, _ = self.weights(reynolds)
+        cl, dcl = np.zeros(alpha.shape), np.zeros(alpha.shape)
+        for j in range(len(self.polars)):
+            if np.any(W[j]):
+                value, slope = self._hermite(j, alpha, 0)
+                cl += W[j] * value
+                dcl += W[j] * slope
+        return cl, dcl
+
     def evaluate(self, alpha_deg, reynolds):
         """cl, cd, cm, dcl/dalpha, dcd/dalpha (per deg) at each (alpha, Re), and the Re-clipped flag."""
         alpha = np.clip(np.asarray(alpha_deg, float), GRID[0], GRID[-1])
         W, clipped = self.weights(reynolds)
         out = [np.zeros(alpha.shape) for _ in range(5)]
-        for j, p in enumerate(self.polars):
+        for j in range(len(self.polars)):
             w = W[j].reshape(alpha.shape)
             if not np.any(w):
                 continue
-            for k, f in enumerate((p.cl_spline, p.cd_spline, p.cm_spline, self._dcl[j], self._dcd[j])):
-                out[k] += w * f(alpha)
+            value, slope = self._hermite(j, alpha)
+            out[0] += w * value[0]
+            out[1] += w * value[1]
+            out[2] += w * value[2]
+            out[3] += w * slope[0]
+            out[4] += w * slope[1]
         return (*out, clipped)
 
     def clmax(self, reynolds):
@@ -132,11 +170,29 @@ class LinearPolar:
         self.a0, self.alpha0, self.cd, self.cm = a0_per_rad, alpha0_deg, cd, cm
         self.name = "linear"
 
+    def lift(self, alpha_deg, reynolds):
+        """cl and dcl/dalpha (per deg) only: what the Newton iterations need."""
+        alpha = np.clip(np.asarray(alpha_deg, float), GRID[0], GRID[-1])
+        if len(self.polars) == 1:
+            return self._hermite(0, alpha, 0)
+        W, _ = self.weights(reynolds)
+        cl, dcl = np.zeros(alpha.shape), np.zeros(alpha.shape)
+        for j in range(len(self.polars)):
+            if np.any(W[j]):
+                value, slope = self._hermite(j, alpha, 0)
+                cl += W[j] * value
+                dcl += W[j] * slope
+        return cl, dcl
+
     def evaluate(self, alpha_deg, reynolds):
         alpha = np.asarray(alpha_deg, float)
         slope = self.a0 * np.pi / 180.0
         z = np.zeros_like(alpha)
         return slope * (alpha - self.alpha0), z + self.cd, z + self.cm, z + slope, z, np.zeros(alpha.shape, dtype=bool)
+
+    def lift(self, alpha_deg, reynolds):
+        cl, _, _, dcl, _, _ = self.evaluate(alpha_deg, reynolds)
+        return cl, dcl
 
     def clmax(self, reynolds):
         r = np.asarray(reynolds, float)

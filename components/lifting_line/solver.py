@@ -118,6 +118,18 @@ class LiftingLine:
         self.dl = stations.right - stations.left
         self.control_point = control_point
         self.u_a, self.u_n, _, _ = section_axes(stations.base_axes[2], stations.twist)
+        # Constant parts of the Jacobian: d(W x dl)/dG_j and the induced velocity along the section axes.
+        self._dcross = np.cross(self.V, self.dl[:, None, :])
+        self._Va = np.einsum("ijk,ik->ij", self.V, self.u_a)
+        self._Vn = np.einsum("ijk,ik->ij", self.V, self.u_n)
+        self._V2 = self.V.transpose(0, 2, 1).copy()  # (n, 3, n) for W = V2 @ G
+        # Stations grouped by polar object, each station once per group (weights of both sides merged).
+        groups: dict[int, tuple] = {}
+        for i, (pa, pb, w) in enumerate(stations.polars):
+            for polar, weight in ((pa, 1 - w), (pb, w)):
+                entry = groups.setdefault(id(polar), (polar, {}))
+                entry[1][i] = entry[1].get(i, 0.0) + weight
+        self._groups = [(p, np.array(list(d)), np.array(list(d.values()))) for p, d in groups.values()]
         self.alpha_stall, self.clmax = self._clmax()
 
     def _clmax(self):
@@ -133,68 +145,73 @@ class LiftingLine:
 
     def polar(self, alpha_deg: np.ndarray):
         """cl, cd, cm, dcl/dalpha (per rad), Re-clipped flag at each station's local alpha."""
-        st = self.st
-        out = np.zeros((5, st.n))
+        out = np.zeros((4, self.st.n))
         clipped = False
-        groups: dict[int, list] = {}
-        for i, (pa, pb, w) in enumerate(st.polars):
-            groups.setdefault(id(pa), [pa, []])[1].append((i, 1 - w))
-            groups.setdefault(id(pb), [pb, []])[1].append((i, w))
-        for polar, items in groups.values():
-            idx = np.array([i for i, _ in items])
-            wt = np.array([w for _, w in items])
+        for polar, idx, wt in self._groups:
             cl, cd, cm, dcl, _, clip = polar.evaluate(alpha_deg[idx], self.reynolds[idx])
-            np.add.at(out[0], idx, wt * cl)
-            np.add.at(out[1], idx, wt * cd)
-            np.add.at(out[2], idx, wt * cm)
-            np.add.at(out[3], idx, wt * dcl / DEG)
+            out[0, idx] += wt * cl
+            out[1, idx] += wt * cd
+            out[2, idx] += wt * cm
+            out[3, idx] += wt * dcl / DEG
             clipped |= bool(np.any(clip & (wt > 0)))
         return out[0], out[1], out[2], out[3], clipped
 
+    def lift(self, alpha_deg: np.ndarray):
+        """cl and dcl/dalpha (per rad) at each station: the Newton iterations' polar look-up."""
+        cl, dcl = np.zeros(self.st.n), np.zeros(self.st.n)
+        for polar, idx, wt in self._groups:
+            c, d = polar.lift(alpha_deg[idx], self.reynolds[idx])
+            cl[idx] += wt * c
+            dcl[idx] += wt * d / DEG
+        return cl, dcl
+
     def _state(self, G, v, u_a, u_n):
-        W = v[None, :] + np.einsum("ijk,j->ik", self.V, G)
-        wa, wn = np.sum(W * u_a, axis=1), np.sum(W * u_n, axis=1)
+        W = v[None, :] + self._V2 @ G
+        wa, wn = np.einsum("ij,ij->i", W, u_a), np.einsum("ij,ij->i", W, u_n)
         alpha = np.degrees(np.arctan2(wn, wa))
-        cross = np.cross(W, self.dl)
-        norm = np.linalg.norm(cross, axis=1)
+        dl = self.dl
+        cross = np.empty_like(W)
+        cross[:, 0] = W[:, 1] * dl[:, 2] - W[:, 2] * dl[:, 1]
+        cross[:, 1] = W[:, 2] * dl[:, 0] - W[:, 0] * dl[:, 2]
+        cross[:, 2] = W[:, 0] * dl[:, 1] - W[:, 1] * dl[:, 0]
+        norm = np.sqrt(np.einsum("ij,ij->i", cross, cross))
         return W, wa, wn, alpha, cross, norm
 
     def residual(self, G, v, u_a, u_n):
         W, wa, wn, alpha, cross, norm = self._state(G, v, u_a, u_n)
-        cl, *_ = self.polar(alpha)
+        cl, _ = self.lift(alpha)
         return 2 * norm * G - cl * self.st.area
 
     def _newton(self, G, v, u_a, u_n):
         area = self.st.area
         scale = max(float(np.max(np.abs(area))), 1e-12)
+        W, wa, wn, alpha, cross, norm = self._state(G, v, u_a, u_n)
+        cl, dcl = self.lift(alpha)
+        R = 2 * norm * G - cl * area
+        res = float(np.max(np.abs(R))) / scale
         for it in range(1, MAX_NEWTON + 1):
-            W, wa, wn, alpha, cross, norm = self._state(G, v, u_a, u_n)
-            cl, cd, cm, dcl, _ = self.polar(alpha)
-            R = 2 * norm * G - cl * area
-            res = float(np.max(np.abs(R))) / scale
             if res < TOLERANCE:
                 return G, True, it - 1, res
             # dW_i/dG_j = V_ij; d|W x dl|/dG_j = (cross_i . (V_ij x dl_i)) / |.|; dalpha/dG_j (rad)
-            dcross = np.cross(self.V, self.dl[:, None, :])
-            dnorm = np.einsum("ik,ijk->ij", cross, dcross) / np.maximum(norm, 1e-300)[:, None]
-            Va = np.einsum("ijk,ik->ij", self.V, u_a)
-            Vn = np.einsum("ijk,ik->ij", self.V, u_n)
-            dalpha = (wa[:, None] * Vn - wn[:, None] * Va) / (wa * wa + wn * wn)[:, None]
-            J = 2 * G[:, None] * dnorm + np.diag(2 * norm) - (dcl * area)[:, None] * dalpha
+            dnorm = np.einsum("ik,ijk->ij", cross, self._dcross) / np.maximum(norm, 1e-300)[:, None]
+            dalpha = (wa[:, None] * self._Vn - wn[:, None] * self._Va) / (wa * wa + wn * wn)[:, None]
+            J = 2 * G[:, None] * dnorm - (dcl * area)[:, None] * dalpha
+            J[np.diag_indices_from(J)] += 2 * norm
             try:
                 step = np.linalg.solve(J, R)
             except np.linalg.LinAlgError:
                 return G, False, it, res
             lam = 1.0
-            while lam > 1e-3:
+            while True:  # backtracking on the residual norm; the accepted state is reused next iteration
                 trial = G - lam * step
-                r_trial = float(np.max(np.abs(self.residual(trial, v, u_a, u_n)))) / scale
-                if r_trial < res or r_trial < TOLERANCE:
+                W, wa, wn, alpha, cross, norm = self._state(trial, v, u_a, u_n)
+                cl, dcl = self.lift(alpha)
+                R_trial = 2 * norm * trial - cl * area
+                r_trial = float(np.max(np.abs(R_trial))) / scale
+                if r_trial < res or r_trial < TOLERANCE or lam < 1e-3:
                     break
                 lam *= 0.5
-            G = trial
-        W, wa, wn, alpha, cross, norm = self._state(G, v, u_a, u_n)
-        res = float(np.max(np.abs(self.residual(G, v, u_a, u_n)))) / scale
+            G, R, res = trial, R_trial, r_trial
         return G, res < TOLERANCE, MAX_NEWTON, res
 
     def _relaxed(self, G, v, u_a, u_n, max_iterations: int = 5000):
@@ -204,7 +221,7 @@ class LiftingLine:
         res = np.inf
         for it in range(1, max_iterations + 1):
             W, wa, wn, alpha, cross, norm = self._state(G, v, u_a, u_n)
-            cl, *_ = self.polar(alpha)
+            cl, _ = self.lift(alpha)
             target = cl * area / (2 * np.maximum(norm, 1e-300))
             res = float(np.max(np.abs(2 * norm * G - cl * area))) / scale
             if res < TOLERANCE * 10:
@@ -213,19 +230,28 @@ class LiftingLine:
         return G, False, max_iterations, res
 
     def initial_guess(self, v, u_a, u_n):
-        """Strip theory at the geometric angle: G = cl(alpha_geo) c / 2."""
-        cl, *_ = self.polar(np.degrees(np.arctan2(u_n @ v, u_a @ v)))
-        return 0.5 * cl * self.st.chord
+        """The linear lifting line about the geometric angle: one Newton step from zero circulation."""
+        G0 = np.zeros(self.st.n)
+        W, wa, wn, alpha, cross, norm = self._state(G0, v, u_a, u_n)
+        cl, dcl = self.lift(alpha)
+        area = self.st.area
+        dalpha = (wa[:, None] * self._Vn - wn[:, None] * self._Va) / (wa * wa + wn * wn)[:, None]
+        J = -(dcl * area)[:, None] * dalpha
+        J[np.diag_indices_from(J)] += 2 * norm
+        try:
+            return np.linalg.solve(J, cl * area)
+        except np.linalg.LinAlgError:
+            return 0.5 * cl * self.st.chord
 
     def solve(self, alpha: float, beta: float = 0.0, guess: np.ndarray | None = None, method: str = "newton",
               continued_from: float | None = None) -> LLResult:
         v = freestream(alpha, beta)
         u_a, u_n = self.u_a, self.u_n
         G0 = self.initial_guess(v, u_a, u_n) if guess is None else guess
-        if method == "newton":
+        if method in ("newton", "newton_only"):
             G, ok, its, res = self._newton(G0, v, u_a, u_n)
             used = "newton"
-            if not ok:
+            if not ok and method == "newton":
                 G2, ok2, its2, res2 = self._relaxed(G0 if guess is None else guess, v, u_a, u_n)
                 if ok2 or res2 < res:
                     G, ok, its, res, used = G2, ok2, its2, res2, "relaxed (Newton fallback)"
@@ -271,8 +297,8 @@ class LiftingLine:
             prev = results[i0]
             i = i0 + direction
             while 0 <= i < len(alphas):
-                r = self.solve(alphas[i], beta, guess=prev.gamma if prev.converged else None,
-                               continued_from=float(alphas[i - direction]))
+                r = self.solve(float(alphas[i]), beta, guess=prev.gamma if prev.converged else None,
+                               continued_from=prev.alpha)
                 results[i] = r
                 prev = r
                 i += direction

@@ -13,13 +13,18 @@ from .solver import LiftingLineError, StationSet, section_axes
 LIFTING_ROLES = ("wing", "htail", "vtail", "canard", "fin")
 
 
-def section_polar(surf: SurfaceGeometry, index: int, aspect_ratio: float):
+def section_polar(surf: SurfaceGeometry, index: int, aspect_ratio: float, cache: dict | None = None):
+    """The section's polar; identical tables on one surface share one object (evaluated once per solve)."""
+    cache = {} if cache is None else cache
     tables = surf.section_polars[index] if surf.section_polars else ()
+    if not tables and surf.airfoils and isinstance(surf.airfoils[index], PolarTable):
+        tables = ((surf.airfoils[index], 1.0),)
     if tables:
-        return SectionPolar([extended_polar(t, re, aspect_ratio) for t, re in tables], name=f"{surf.name}[{index}]")
-    airfoil = surf.airfoils[index] if surf.airfoils else None
-    if isinstance(airfoil, PolarTable):
-        return SectionPolar([extended_polar(airfoil, 1.0, aspect_ratio)], name=airfoil.name)
+        key = (tuple((id(t), re) for t, re in tables), round(aspect_ratio, 9))
+        if key not in cache:
+            cache[key] = SectionPolar([extended_polar(t, re, aspect_ratio) for t, re in tables],
+                                      name=f"{surf.name}[{index}]")
+        return cache[key]
     raise LiftingLineError(f"surface '{surf.name}' section {index}: the lifting line needs section polars "
                            "(sections[].polars: [{file, re}], or a polar-table airfoil); the airfoil code "
                            "that would compute them (fidelity.airfoil tbvor) is not built yet")
@@ -32,13 +37,13 @@ def build_stations(surfaces: dict[str, SurfaceGeometry], polar_override=None) ->
     """
     dist = aircraft_distributions(surfaces)
     parts = {k: [] for k in ("left", "right", "cp", "chord", "width", "twist", "surface", "polars", "span")}
-    names, skipped = [], []
+    names, skipped, cache = [], [], {}
     for name, surf in surfaces.items():
         if surf.role not in LIFTING_ROLES:
             skipped.append(name)
             continue
         ar = planform_properties(surf.le, surf.chord, surf.symmetric).aspect_ratio
-        polars = [polar_override or section_polar(surf, i, ar) for i in range(surf.n_sections)]
+        polars = [polar_override or section_polar(surf, i, ar, cache) for i in range(surf.n_sections)]
         st = lifting_line_stations(surf, dist[name])
         k = len(names)
         names.append(name)
