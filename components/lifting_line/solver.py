@@ -13,9 +13,8 @@ vectors of the section rotated by its twist, dA_i the station area. It is solved
 with the analytic Jacobian and a backtracking step; the seed's relaxed Prandtl iteration
 (G <- G + w (G_2D - G), with w = min(0.2, 4/N) for N stations) is the fallback and an option.
 
-Control points: 'quarter' (classical lifting line, on the bound vortex) or 'three_quarter'
-(Weissinger-type: the induced velocity is taken at the 3/4-chord point, which closes most of the gap
-to lifting-surface results at moderate aspect ratio).
+Control points on the bound vortex (classical lifting line). A 3/4-chord (Weissinger-type) variant
+is not offered: with a nonlinear 2D polar it double-counts the section's own induced flow.
 
 Tips: the strips are cosine-spaced and each vortex segment has a core (CORE_FRACTION of the local
 chord, as the VLM), so the tip trailing vortices stay finite at the neighbouring control points.
@@ -105,18 +104,12 @@ class LLResult:
 class LiftingLine:
     """Stations, their influence matrix and polars; solves conditions and alpha sweeps."""
 
-    def __init__(self, stations: StationSet, reference: Reference, kinematic_viscosity: float, speed: float,
-                 control_point: str = "quarter"):
-        if control_point not in ("quarter", "three_quarter"):
-            raise LiftingLineError(f"control_point '{control_point}' is not quarter or three_quarter")
+    def __init__(self, stations: StationSet, reference: Reference, kinematic_viscosity: float, speed: float):
         self.st, self.reference = stations, reference
         self.reynolds = speed * stations.chord / kinematic_viscosity
         core = CORE_FRACTION * stations.chord
-        u_a0 = stations.base_axes[0]
-        points = stations.cp + (0.5 * stations.chord[:, None] * u_a0 if control_point == "three_quarter" else 0.0)
-        self.V = horseshoe_velocity(points, stations.left, stations.right, core)  # (n, n, 3)
+        self.V = horseshoe_velocity(stations.cp, stations.left, stations.right, core)  # (n, n, 3)
         self.dl = stations.right - stations.left
-        self.control_point = control_point
         self.u_a, self.u_n, _, _ = section_axes(stations.base_axes[2], stations.twist)
         # Constant parts of the Jacobian: d(W x dl)/dG_j and the induced velocity along the section axes.
         self._dcross = np.cross(self.V, self.dl[:, None, :])
@@ -306,7 +299,8 @@ class LiftingLine:
 
 
 def stall_summary(results: list[LLResult], line: LiftingLine) -> dict:
-    """First-station stall angle (interpolated in the sweep) and the wing's CL_max."""
+    """First-station stall angle (interpolated in the sweep) and the wing's CL_max, over converged points."""
+    results = [r for r in results if r.converged]
     alphas = np.array([r.alpha for r in results])
     CL = np.array([r.coefficients["CL"] for r in results])
     margin = np.array([np.max(r.local_alpha - line.alpha_stall) for r in results])
@@ -318,4 +312,4 @@ def stall_summary(results: list[LLResult], line: LiftingLine) -> dict:
     k = int(np.argmax(CL))
     station = int(np.argmax(results[k].local_alpha - line.alpha_stall)) if first is not None else None
     return {"alpha_first_station_stall": first, "CL_max": float(CL[k]), "alpha_CL_max": float(alphas[k]),
-            "first_station": station}
+            "first_station": station, "converged_points": len(results)}

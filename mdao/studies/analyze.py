@@ -36,12 +36,12 @@ def vlm_system(ac: LoadedAircraft, mach: float, compressibility: str, bodies: st
     return VLMSystem(build_lattice(meshes), reference_of(ac), mach, compressibility)
 
 
-def lifting_line_of(ac: LoadedAircraft, state, control_point: str = "quarter"):
+def lifting_line_of(ac: LoadedAircraft, state):
     """The lifting line of a configuration's wing and tail surfaces at a flight state."""
     from components.lifting_line import LiftingLine, build_stations
 
     stations, skipped = build_stations(ac.surfaces)
-    return LiftingLine(stations, reference_of(ac), state.kinematic_viscosity, state.speed, control_point), skipped
+    return LiftingLine(stations, reference_of(ac), state.kinematic_viscosity, state.speed), skipped
 
 
 def analyze(ac: LoadedAircraft, alpha: float | None = None, beta: float | None = None, mach: float | None = None,
