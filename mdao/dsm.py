@@ -56,6 +56,18 @@ def _build_vlm(ac: LoadedAircraft) -> om.System:
     return VLMComp(meshes=meshes, fixed_meshes=plates, reference=reference_of(ac), compressibility=compressibility)
 
 
+def _build_lifting_line(ac: LoadedAircraft) -> om.System:
+    from components.lifting_line.component import LiftingLineComp
+
+    from .studies.analyze import lifting_line_of
+    from .studies.stability import flight_at
+
+    f = ac.si.flight
+    line, _ = lifting_line_of(ac, flight_at(ac, f.mach, f.alpha, f.beta))
+    twists = {name: ac.surfaces[name].twist for name in line.st.names}
+    return LiftingLineComp(line=line, section_twist=twists)
+
+
 def _build_geometry(ac: LoadedAircraft) -> om.System:
     from components.geometry.group import GeometryComp
 
@@ -79,7 +91,7 @@ DISCIPLINES: tuple[Discipline, ...] = (
     Discipline(
         "airfoil", "2D section polars over alpha, Re, Mach", "airfoil",
         {"tbvor": Implementation(None, "not built yet: TBVOR viscous/inviscid code (issue 5)"),
-         "table": Implementation(None, "not built yet: polar tables are read by the lifting line (issue 6)")},
+         "table": Implementation(None, "polar tables from files, read by the lifting line itself (no separate component)")},
         inputs=("<s>:sections_le", "flight:kinematic_viscosity", "flight:mach"),
         outputs=("polar:cl", "polar:cd", "polar:cm"),
         applies=lambda fid: fid["aero"] == "lifting_line",
@@ -87,7 +99,7 @@ DISCIPLINES: tuple[Discipline, ...] = (
     Discipline(
         "aero", "forces, moments and spanwise loads", "aero",
         {"vlm": Implementation(_build_vlm, "vortex lattice, Prandtl-Glauert-Goethert, adjoint partials"),
-         "lifting_line": Implementation(None, "not built yet: nonlinear lifting line NLWING (issue 6)")},
+         "lifting_line": Implementation(_build_lifting_line, "nonlinear lifting line (NLWING), complex-step partials")},
         inputs=("<s>:mesh", "<s>:incidence", "flight:mach", "flight:alpha", "flight:beta", "flight:p_hat",
                 "flight:q_hat", "flight:r_hat", "control:<c>", "polar:cl"),
         outputs=("aero:CL", "aero:CD", "aero:CDi", "aero:CY", "aero:Cl", "aero:Cm", "aero:Cn"),

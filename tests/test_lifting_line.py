@@ -174,3 +174,22 @@ def test_missing_polar_is_a_clear_error():
     ac = load_aircraft(CONFIGS / "tbw")  # the transports carry no polar tables
     with pytest.raises(ValueError, match="needs section polars"):
         analyze(ac, fidelity="lifting_line")
+
+
+def test_component_partials_through_the_newton_solve():
+    """Complex-step partials of the lifting-line component (alpha, beta, section twists) against central
+    differences, on the ASW-24 built by the design structure matrix."""
+    import openmdao.api as om
+    from openmdao.utils.assert_utils import assert_check_partials
+
+    from mdao.dsm import build_group
+
+    prob = om.Problem(build_group(load_aircraft(CONFIGS / "asw24")), reports=False)
+    prob.setup(force_alloc_complex=True)
+    prob.set_val("flight:alpha", 6.0)
+    prob.set_val("flight:beta", 2.0)
+    prob.set_val("wing:twist", [0.5, -3.0])
+    prob.run_model()
+    assert prob.get_val("aero:CD")[0] > prob.get_val("aero:CDi")[0] > 0
+    data = prob.check_partials(out_stream=None, form="central", step=1e-5, includes=["aero"])
+    assert_check_partials(data, atol=1e-6, rtol=1e-5)

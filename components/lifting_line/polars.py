@@ -79,6 +79,12 @@ def extended_polar(table: PolarTable, reynolds: float, aspect_ratio: float = 10.
                          (float(alpha.min()), float(alpha.max())))
 
 
+def _clip_grid(alpha: np.ndarray) -> np.ndarray:
+    """Clip to the table grid by the real part (keeps complex-step perturbations inside)."""
+    alpha = alpha.astype(np.result_type(alpha, float))
+    return np.where(np.real(alpha) < GRID[0], GRID[0], np.where(np.real(alpha) > GRID[-1], GRID[-1], alpha))
+
+
 class SectionPolar:
     """Polar of one section over alpha (deg) and Re: values and d/dalpha (per deg).
 
@@ -99,7 +105,7 @@ class SectionPolar:
     def _hermite(self, j: int, alpha: np.ndarray, rows=slice(None)):
         """Values and slopes of table j's quantities `rows` (0 cl, 1 cd, 2 cm) at alpha (deg, inside GRID)."""
         t = (alpha - GRID[0]) / self._h
-        k = np.clip(np.floor(t).astype(int), 0, len(GRID) - 2)
+        k = np.clip(np.floor(np.real(t)).astype(int), 0, len(GRID) - 2)  # real part: complex-step safe
         s = t - k
         f, d = self._f[j][rows], self._d[j][rows]
         f0, f1 = f[..., k], f[..., k + 1]
@@ -127,12 +133,12 @@ class SectionPolar:
         return W, clipped
 
     def lift(self, alpha_deg, reynolds):
-        """cl and dcl/dalpha (per deg) only: what the Newton iterations need."""
-        alpha = np.clip(np.asarray(alpha_deg, float), GRID[0], GRID[-1])
+        """cl and dcl/dalpha (per deg) only: what the Newton iterations need (complex-step safe)."""
+        alpha = _clip_grid(np.asarray(alpha_deg))
         if len(self.polars) == 1:
             return self._hermite(0, alpha, 0)
         W, _ = self.weights(reynolds)
-        cl, dcl = np.zeros(alpha.shape), np.zeros(alpha.shape)
+        cl, dcl = np.zeros(alpha.shape, dtype=alpha.dtype), np.zeros(alpha.shape, dtype=alpha.dtype)
         for j in range(len(self.polars)):
             if np.any(W[j]):
                 value, slope = self._hermite(j, alpha, 0)
@@ -142,9 +148,9 @@ class SectionPolar:
 
     def evaluate(self, alpha_deg, reynolds):
         """cl, cd, cm, dcl/dalpha, dcd/dalpha (per deg) at each (alpha, Re), and the Re-clipped flag."""
-        alpha = np.clip(np.asarray(alpha_deg, float), GRID[0], GRID[-1])
+        alpha = _clip_grid(np.asarray(alpha_deg))
         W, clipped = self.weights(reynolds)
-        out = [np.zeros(alpha.shape) for _ in range(5)]
+        out = [np.zeros(alpha.shape, dtype=alpha.dtype) for _ in range(5)]
         for j in range(len(self.polars)):
             w = W[j].reshape(alpha.shape)
             if not np.any(w):
@@ -171,12 +177,12 @@ class LinearPolar:
         self.name = "linear"
 
     def lift(self, alpha_deg, reynolds):
-        """cl and dcl/dalpha (per deg) only: what the Newton iterations need."""
-        alpha = np.clip(np.asarray(alpha_deg, float), GRID[0], GRID[-1])
+        """cl and dcl/dalpha (per deg) only: what the Newton iterations need (complex-step safe)."""
+        alpha = _clip_grid(np.asarray(alpha_deg))
         if len(self.polars) == 1:
             return self._hermite(0, alpha, 0)
         W, _ = self.weights(reynolds)
-        cl, dcl = np.zeros(alpha.shape), np.zeros(alpha.shape)
+        cl, dcl = np.zeros(alpha.shape, dtype=alpha.dtype), np.zeros(alpha.shape, dtype=alpha.dtype)
         for j in range(len(self.polars)):
             if np.any(W[j]):
                 value, slope = self._hermite(j, alpha, 0)
@@ -185,7 +191,7 @@ class LinearPolar:
         return cl, dcl
 
     def evaluate(self, alpha_deg, reynolds):
-        alpha = np.asarray(alpha_deg, float)
+        alpha = np.asarray(alpha_deg)
         slope = self.a0 * np.pi / 180.0
         z = np.zeros_like(alpha)
         return slope * (alpha - self.alpha0), z + self.cd, z + self.cm, z + slope, z, np.zeros(alpha.shape, dtype=bool)

@@ -58,6 +58,8 @@ class StationSet:
     surface: np.ndarray
     polars: tuple
     base_axes: tuple  # (u_a0, u_n0, u_s): untwisted chordwise and normal axes, span axis
+    section_index: np.ndarray = None  # (n,) each station lies between sections i and i+1 of its surface
+    section_weight: np.ndarray = None  # (n,) ... at this fraction (station twist = (1-w) t_i + w t_i+1)
 
     @property
     def n(self) -> int:
@@ -72,9 +74,9 @@ def section_axes(span_dir: np.ndarray, twist_deg: np.ndarray):
     """Chordwise (aft) and normal unit vectors of sections rotated nose-up by twist about span_dir."""
     x = np.array([1.0, 0.0, 0.0])
     u_a0 = x - span_dir * (span_dir @ x)[:, None]
-    u_a0 /= np.linalg.norm(u_a0, axis=1, keepdims=True)
+    u_a0 = u_a0 / np.sqrt(np.sum(u_a0 * u_a0, axis=1, keepdims=True))
     u_n0 = np.cross(u_a0, span_dir)
-    t = np.radians(twist_deg)[:, None]
+    t = (np.asarray(twist_deg) * DEG)[:, None]
     # Rotation about span_dir by +t (right hand): nose up for span_dir pointing to the right (+y).
     u_a = u_a0 * np.cos(t) - u_n0 * np.sin(t)
     u_n = u_n0 * np.cos(t) + u_a0 * np.sin(t)
@@ -110,11 +112,9 @@ class LiftingLine:
         core = CORE_FRACTION * stations.chord
         self.V = horseshoe_velocity(stations.cp, stations.left, stations.right, core)  # (n, n, 3)
         self.dl = stations.right - stations.left
-        self.u_a, self.u_n, _, _ = section_axes(stations.base_axes[2], stations.twist)
         # Constant parts of the Jacobian: d(W x dl)/dG_j and the induced velocity along the section axes.
         self._dcross = np.cross(self.V, self.dl[:, None, :])
-        self._Va = np.einsum("ijk,ik->ij", self.V, self.u_a)
-        self._Vn = np.einsum("ijk,ik->ij", self.V, self.u_n)
+        self.set_twist(stations.twist)
         self._V2 = self.V.transpose(0, 2, 1).copy()  # (n, 3, n) for W = V2 @ G
         # Stations grouped by polar object, each station once per group (weights of both sides merged).
         groups: dict[int, tuple] = {}
@@ -136,6 +136,13 @@ class LiftingLine:
             c[i] = (1 - w) * ca[0] + w * cb[0]
         return a, c
 
+    def set_twist(self, twist_deg: np.ndarray):
+        """Station twists (deg, may be complex for complex-step derivatives): section axes follow."""
+        self.twist = twist_deg
+        self.u_a, self.u_n, _, _ = section_axes(self.st.base_axes[2], twist_deg)
+        self._Va = np.einsum("ijk,ik->ij", self.V, self.u_a)
+        self._Vn = np.einsum("ijk,ik->ij", self.V, self.u_n)
+
     def polar(self, alpha_deg: np.ndarray):
         """cl, cd, cm, dcl/dalpha (per rad), Re-clipped flag at each station's local alpha."""
         out = np.zeros((4, self.st.n))
@@ -151,7 +158,8 @@ class LiftingLine:
 
     def lift(self, alpha_deg: np.ndarray):
         """cl and dcl/dalpha (per rad) at each station: the Newton iterations' polar look-up."""
-        cl, dcl = np.zeros(self.st.n), np.zeros(self.st.n)
+        dtype = np.result_type(alpha_deg, float)
+        cl, dcl = np.zeros(self.st.n, dtype=dtype), np.zeros(self.st.n, dtype=dtype)
         for polar, idx, wt in self._groups:
             c, d = polar.lift(alpha_deg[idx], self.reynolds[idx])
             cl[idx] += wt * c
@@ -161,7 +169,10 @@ class LiftingLine:
     def _state(self, G, v, u_a, u_n):
         W = v[None, :] + self._V2 @ G
         wa, wn = np.einsum("ij,ij->i", W, u_a), np.einsum("ij,ij->i", W, u_n)
-        alpha = np.degrees(np.arctan2(wn, wa))
+        if np.iscomplexobj(W):  # complex step: arctan (sections see the flow from ahead, wa > 0)
+            alpha = np.arctan(wn / wa) / DEG + 180.0 * (np.real(wa) < 0) * np.sign(np.real(wn))
+        else:
+            alpha = np.degrees(np.arctan2(wn, wa))
         dl = self.dl
         cross = np.empty_like(W)
         cross[:, 0] = W[:, 1] * dl[:, 2] - W[:, 2] * dl[:, 1]
@@ -181,10 +192,13 @@ class LiftingLine:
         W, wa, wn, alpha, cross, norm = self._state(G, v, u_a, u_n)
         cl, dcl = self.lift(alpha)
         R = 2 * norm * G - cl * area
-        res = float(np.max(np.abs(R))) / scale
+        res = float(np.max(np.abs(np.real(R)))) / scale
+        extra = 1 if np.iscomplexobj(G) or np.iscomplexobj(v) or np.iscomplexobj(u_a) else 0
         for it in range(1, MAX_NEWTON + 1):
             if res < TOLERANCE:
-                return G, True, it - 1, res
+                if extra == 0:
+                    return G, True, it - 1, res
+                extra -= 1  # one more exact Newton step converges the complex-step part too
             # dW_i/dG_j = V_ij; d|W x dl|/dG_j = (cross_i . (V_ij x dl_i)) / |.|; dalpha/dG_j (rad)
             dnorm = np.einsum("ik,ijk->ij", cross, self._dcross) / np.maximum(norm, 1e-300)[:, None]
             dalpha = (wa[:, None] * self._Vn - wn[:, None] * self._Va) / (wa * wa + wn * wn)[:, None]
@@ -200,7 +214,7 @@ class LiftingLine:
                 W, wa, wn, alpha, cross, norm = self._state(trial, v, u_a, u_n)
                 cl, dcl = self.lift(alpha)
                 R_trial = 2 * norm * trial - cl * area
-                r_trial = float(np.max(np.abs(R_trial))) / scale
+                r_trial = float(np.max(np.abs(np.real(R_trial)))) / scale
                 if r_trial < res or r_trial < TOLERANCE or lam < 1e-3:
                     break
                 lam *= 0.5
@@ -278,6 +292,33 @@ class LiftingLine:
         stalled = local_alpha > self.alpha_stall
         return LLResult(alpha, beta, bool(ok), int(its), float(res), method, {k: float(v_) for k, v_ in coefficients.items()},
                         G, local_alpha, cl, cd, self.reynolds, stalled, clipped, continued_from, surface_CL)
+
+    def output_vector(self, alpha, beta, G) -> np.ndarray:
+        """(CL, CD, CDi, CDp, CY, Cl, Cm, Cn) of a solved circulation; complex-step safe."""
+        v = freestream(alpha, beta)
+        W, wa, wn, local_alpha, cross, norm = self._state(G, v, self.u_a, self.u_n)
+        cl, cd, cm, _, _ = self.polar(local_alpha) if not np.iscomplexobj(local_alpha) else self._polar_complex(local_alpha)
+        st, ref = self.st, self.reference
+        force = G[:, None] * cross
+        w_hat = W / np.sqrt(np.sum(W * W, axis=1, keepdims=True))
+        profile = (0.5 * cd * st.area)[:, None] * w_hat
+        r = st.cp - ref.point
+        moment = np.cross(r, force + profile) + (0.5 * cm * st.area * st.chord)[:, None] * st.base_axes[2]
+        f_dir, m_dir = output_directions(ref, alpha)
+        y = dict(zip(OUTPUTS, f_dir @ (force + profile).sum(axis=0) + m_dir @ moment.sum(axis=0)))
+        qS = 0.5 * ref.area
+        cdi = force.sum(axis=0) @ v / qS
+        cdp = profile.sum(axis=0) @ v / qS
+        return np.array([y["CL"], cdi + cdp, cdi, cdp, y["CY"], y["Cl"], y["Cm"], y["Cn"]])
+
+    def _polar_complex(self, alpha):
+        out = [np.zeros(self.st.n, dtype=complex) for _ in range(3)]
+        for polar, idx, wt in self._groups:
+            cl, cd, cm, *_ = polar.evaluate(alpha[idx], self.reynolds[idx])
+            out[0][idx] += wt * cl
+            out[1][idx] += wt * cd
+            out[2][idx] += wt * cm
+        return out[0], out[1], out[2], None, False
 
     def sweep(self, alphas, beta: float = 0.0, start: float | None = None) -> list[LLResult]:
         """Alpha sweep with continuation: from the alpha nearest `start` (default 0) outwards, each solve

@@ -36,7 +36,8 @@ def build_stations(surfaces: dict[str, SurfaceGeometry], polar_override=None) ->
     polar_override: a polar object used for every section instead of the configured ones (tests, studies).
     """
     dist = aircraft_distributions(surfaces)
-    parts = {k: [] for k in ("left", "right", "cp", "chord", "width", "twist", "surface", "polars", "span")}
+    parts = {k: [] for k in ("left", "right", "cp", "chord", "width", "twist", "surface", "polars", "span", "index",
+                             "weight")}
     names, skipped, cache = [], [], {}
     for name, surf in surfaces.items():
         if surf.role not in LIFTING_ROLES:
@@ -54,6 +55,8 @@ def build_stations(surfaces: dict[str, SurfaceGeometry], polar_override=None) ->
         parts["width"].append(st.width)
         parts["twist"].append(st.twist)
         parts["surface"].append(np.full(len(st.chord), k))
+        parts["index"].append(st.section_index)
+        parts["weight"].append(st.section_weight)
         parts["polars"].extend((polars[i], polars[i + 1], w) for i, w in zip(st.section_index, st.section_weight))
         d = st.right_edge - st.left_edge
         parts["span"].append(d / np.linalg.norm(d, axis=1, keepdims=True))
@@ -62,7 +65,7 @@ def build_stations(surfaces: dict[str, SurfaceGeometry], polar_override=None) ->
     cat = {k: (np.concatenate(v) if k != "polars" else tuple(v)) for k, v in parts.items()}
     u_a, u_n, u_a0, u_n0 = section_axes(cat["span"], np.zeros(len(cat["chord"])))
     return StationSet(tuple(names), cat["left"], cat["right"], cat["cp"], cat["chord"], cat["width"], cat["twist"],
-                      cat["surface"], cat["polars"], (u_a0, u_n0, cat["span"])), skipped
+                      cat["surface"], cat["polars"], (u_a0, u_n0, cat["span"]), cat["index"], cat["weight"]), skipped
 
 
 __all__ = ["build_stations", "LinearPolar"]
