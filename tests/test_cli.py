@@ -1,7 +1,6 @@
 """The `mdao` command contract: verbs, exit statuses, one-line errors."""
 import json
 
-import pytest
 
 from mdao.cli import main
 

@@ -7,7 +7,7 @@ import pytest
 from components.geometry.airfoils import read_polar_table
 from components.geometry.surface import SurfaceGeometry
 from components.lifting_line import LiftingLine, LinearPolar, SectionPolar, build_stations, extended_polar, stall_summary
-from components.lifting_line.polars import GRID, extend_table
+from components.lifting_line.polars import extend_table
 from components.vlm import Condition, Reference, VLMSystem, build_lattice
 from components.geometry.surface import surface_mesh
 from mdao.cli import main

@@ -176,20 +176,6 @@ class LinearPolar:
         self.a0, self.alpha0, self.cd, self.cm = a0_per_rad, alpha0_deg, cd, cm
         self.name = "linear"
 
-    def lift(self, alpha_deg, reynolds):
-        """cl and dcl/dalpha (per deg) only: what the Newton iterations need (complex-step safe)."""
-        alpha = _clip_grid(np.asarray(alpha_deg))
-        if len(self.polars) == 1:
-            return self._hermite(0, alpha, 0)
-        W, _ = self.weights(reynolds)
-        cl, dcl = np.zeros(alpha.shape, dtype=alpha.dtype), np.zeros(alpha.shape, dtype=alpha.dtype)
-        for j in range(len(self.polars)):
-            if np.any(W[j]):
-                value, slope = self._hermite(j, alpha, 0)
-                cl += W[j] * value
-                dcl += W[j] * slope
-        return cl, dcl
-
     def evaluate(self, alpha_deg, reynolds):
         alpha = np.asarray(alpha_deg)
         slope = self.a0 * np.pi / 180.0

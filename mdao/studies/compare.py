@@ -14,7 +14,6 @@ from pathlib import Path
 
 import numpy as np
 
-from components.stability import COEFFICIENTS
 from components.stability.derivatives import H, SUFFIX, UNITS
 from components.vlm import Condition
 
@@ -108,8 +107,8 @@ def markdown(cmp: Comparison) -> str:
     names = [ac.name for ac in cmp.configs]
     fid = {ac.name: f"vlm ({ac.config.fidelity.compressibility}, bodies {ac.config.fidelity.bodies})" for ac in cmp.configs}
     out = [f"# Configuration comparison: {', '.join(names)}", "",
-           f"Fidelity: " + "; ".join(f"{n}: {fid[n]}" for n in names) + ".",
-           f"Reference areas and points: each configuration's own (`reference:` of its aircraft.yaml).",
+           "Fidelity: " + "; ".join(f"{n}: {fid[n]}" for n in names) + ".",
+           "Reference areas and points: each configuration's own (`reference:` of its aircraft.yaml).",
            f"Computed in {cmp.seconds:.1f} s.", "",
            "The thesis's VSPAERO coefficient and derivative tables (4.1-4.8, B.1, B.2) are not part of the",
            "reference data available to this project, so the tables below are this project's values only;",
