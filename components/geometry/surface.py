@@ -14,7 +14,6 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .airfoils import Airfoil, PolarTable
 
 
 @dataclass(frozen=True)
@@ -450,7 +449,3 @@ def lifting_line_stations(surf: SurfaceGeometry, dist: SpanDistribution | None =
     d = (right_edge - left_edge)[:, 1:]
     width = np.sqrt(np.sum(d * d, axis=1))
     return Stations(surf.name, points, left_edge, right_edge, chord, twist, width, index, weight)
-
-
-def airfoil_names(surf: SurfaceGeometry) -> list[str]:
-    return [af.name if isinstance(af, (Airfoil, PolarTable)) else str(af) for af in surf.airfoils]
