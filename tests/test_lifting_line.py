@@ -19,11 +19,11 @@ from .conftest import CONFIGS
 POLARS = CONFIGS / "airfoils" / "polars"
 
 
-def line_for(surface, polar, area=None, span=None):
+def line_for(surface, polar, area=None, span=None, control_point="quarter"):
     stations, _ = build_stations({surface.name: surface}, polar_override=polar)
     area = area or float(np.sum(stations.area))
     span = span or 2 * float(surface.le[-1, 1])
-    return LiftingLine(stations, Reference(area, 1.0, span, np.zeros(3)), 1.5e-5, 30.0)
+    return LiftingLine(stations, Reference(area, 1.0, span, np.zeros(3)), 1.5e-5, 30.0, control_point)
 
 
 def rectangular(aspect_ratio, strips=40, twist_tip=0.0, taper=1.0):
@@ -61,8 +61,8 @@ def _vlm_slope(surface):
     return (system.solve(Condition(alpha=0.5)).coefficients["CL"] - system.solve(Condition(alpha=-0.5)).coefficients["CL"]) / np.radians(1)
 
 
-def _ll_slope(surface):
-    line = line_for(surface, LinearPolar())
+def _ll_slope(surface, control_point="quarter"):
+    line = line_for(surface, LinearPolar(), control_point=control_point)
     return (line.solve(0.5).coefficients["CL"] - line.solve(-0.5).coefficients["CL"]) / np.radians(1)
 
 
@@ -71,23 +71,28 @@ def _vlm_wing(wing, strips=40):
 
 
 def test_agrees_with_the_vlm_at_high_aspect_ratio():
-    """Unswept wings, thin-airfoil section (a0 = 2 pi), CL_alpha against the vortex lattice. Issue 6 asks
-    for 3 % from AR 12 up. Measured: AR 16 rectangular 2.9 %; AR 12 taper 0.5 3.1 %, rectangular 3.9 %:
-    the classical lifting line is a lifting-surface result's upper bound, so the AR 12 cases are held to
-    4 % here and the 3 % is met from AR 16."""
+    """Unswept wings, thin-airfoil section (a0 = 2 pi), CL_alpha against the vortex lattice; issue 6 asks
+    for 3 % from AR 12 up. The classical line (control points on the bound vortex) is measured at
+    AR 16 rectangular +2.9 %, AR 12 taper 0.5 +3.1 %, AR 12 rectangular +3.9 %: held to 3 % at AR 16 and
+    4 % at AR 12. The Weissinger-type 3/4-chord option meets 3 % everywhere (measured within 0.2 %)."""
     assert _ll_slope(rectangular(16.0)) == pytest.approx(_vlm_slope(_vlm_wing(rectangular(16.0))), rel=0.03)
-    for wing in (rectangular(12.0), rectangular(12.0, taper=0.5)):
-        ll, vlm = _ll_slope(wing), _vlm_slope(_vlm_wing(wing))
-        assert vlm < ll < 1.04 * vlm
+    for wing in (rectangular(12.0), rectangular(12.0, taper=0.5), rectangular(16.0)):
+        vlm = _vlm_slope(_vlm_wing(wing))
+        assert vlm < _ll_slope(wing) < 1.04 * vlm
+        assert _ll_slope(wing, "three_quarter") == pytest.approx(vlm, rel=0.03)
 
 
-def test_aspect_ratio_six_difference():
+def test_aspect_ratio_six_difference_and_the_three_quarter_chord_option():
     """At AR 6 the classical lifting line over-predicts: issue 6 quotes MachUpX (a Python nonlinear lifting
-    line) at 4.52/rad on this machine against AVL's 4.18. Within 2 % of MachUpX, and above the VLM."""
+    line) at 4.52/rad on this machine against AVL's 4.18. Classical within 2 % of MachUpX; the
+    3/4-chord option within 1.5 % of AVL and 1 % of this project's VLM."""
     wing = rectangular(6.0)
-    classical, vlm = _ll_slope(wing), _vlm_slope(_vlm_wing(wing, 25))
+    classical, weissinger = _ll_slope(wing), _ll_slope(wing, "three_quarter")
+    vlm = _vlm_slope(_vlm_wing(wing, 25))
     assert classical == pytest.approx(4.52, rel=0.02)
     assert classical > 1.05 * vlm
+    assert weissinger == pytest.approx(4.18, rel=0.015)
+    assert weissinger == pytest.approx(vlm, rel=0.01)
 
 
 def _first_stall_station(surface):

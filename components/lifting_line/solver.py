@@ -13,8 +13,12 @@ vectors of the section rotated by its twist, dA_i the station area. It is solved
 with the analytic Jacobian and a backtracking step; the seed's relaxed Prandtl iteration
 (G <- G + w (G_2D - G), with w = min(0.2, 4/N) for N stations) is the fallback and an option.
 
-Control points on the bound vortex (classical lifting line). A 3/4-chord (Weissinger-type) variant
-is not offered: with a nonlinear 2D polar it double-counts the section's own induced flow.
+Control points: 'quarter' (classical lifting line, on the bound vortex) or 'three_quarter'
+(Weissinger-type): the local angle is taken from the velocity at the 3/4-chord point, where the
+bound vortices' own 2D downwash cancels the thin-airfoil lift slope (Pistolesi), plus the 2D self
+angle G/(pi c V) added back because the polar already contains the section's 2D lift slope. The
+force still uses the velocity at the bound vortex. This captures the chordwise (lifting-surface)
+effect that the classical line misses at moderate aspect ratio.
 
 Tips: the strips are cosine-spaced and each vortex segment has a core (CORE_FRACTION of the local
 chord, as the VLM), so the tip trailing vortices stay finite at the neighbouring control points.
@@ -106,11 +110,24 @@ class LLResult:
 class LiftingLine:
     """Stations, their influence matrix and polars; solves conditions and alpha sweeps."""
 
-    def __init__(self, stations: StationSet, reference: Reference, kinematic_viscosity: float, speed: float):
-        self.st, self.reference = stations, reference
+    def __init__(self, stations: StationSet, reference: Reference, kinematic_viscosity: float, speed: float,
+                 control_point: str = "quarter"):
+        if control_point not in ("quarter", "three_quarter"):
+            raise LiftingLineError(f"control_point '{control_point}' is not quarter or three_quarter")
+        self.st, self.reference, self.control_point = stations, reference, control_point
         self.reynolds = speed * stations.chord / kinematic_viscosity
         core = CORE_FRACTION * stations.chord
-        self.V = horseshoe_velocity(stations.cp, stations.left, stations.right, core)  # (n, n, 3)
+        self.V = horseshoe_velocity(stations.cp, stations.left, stations.right, core)  # (n, n, 3), at c/4
+        if control_point == "three_quarter":
+            three_quarter = stations.cp + 0.5 * stations.chord[:, None] * stations.base_axes[0]
+            self.V_angle = horseshoe_velocity(three_quarter, stations.left, stations.right, core)
+            # Pistolesi: a section's own bound vortex seen from 3/4 chord cancels its 2D lift slope; the
+            # polar already holds it, so the 2D self-induced angle G / (pi c V) is added back.
+            self._self_angle = 1.0 / (np.pi * stations.chord)
+        else:
+            self.V_angle = self.V
+            self._self_angle = np.zeros(stations.n)
+        self._Vang2 = self.V_angle.transpose(0, 2, 1).copy()
         self.dl = stations.right - stations.left
         # Constant parts of the Jacobian: d(W x dl)/dG_j and the induced velocity along the section axes.
         self._dcross = np.cross(self.V, self.dl[:, None, :])
@@ -140,8 +157,8 @@ class LiftingLine:
         """Station twists (deg, may be complex for complex-step derivatives): section axes follow."""
         self.twist = twist_deg
         self.u_a, self.u_n, _, _ = section_axes(self.st.base_axes[2], twist_deg)
-        self._Va = np.einsum("ijk,ik->ij", self.V, self.u_a)
-        self._Vn = np.einsum("ijk,ik->ij", self.V, self.u_n)
+        self._Va = np.einsum("ijk,ik->ij", self.V_angle, self.u_a)
+        self._Vn = np.einsum("ijk,ik->ij", self.V_angle, self.u_n)
 
     def polar(self, alpha_deg: np.ndarray):
         """cl, cd, cm, dcl/dalpha (per rad), Re-clipped flag at each station's local alpha."""
@@ -167,12 +184,16 @@ class LiftingLine:
         return cl, dcl
 
     def _state(self, G, v, u_a, u_n):
+        """Velocity at the bound vortex W (for the force), the section-axis components wa, wn of the
+        velocity at the control point, the local angle (deg), W x dl and its norm."""
         W = v[None, :] + self._V2 @ G
-        wa, wn = np.einsum("ij,ij->i", W, u_a), np.einsum("ij,ij->i", W, u_n)
+        Wc = W if self.control_point == "quarter" else v[None, :] + self._Vang2 @ G
+        wa, wn = np.einsum("ij,ij->i", Wc, u_a), np.einsum("ij,ij->i", Wc, u_n)
         if np.iscomplexobj(W):  # complex step: arctan (sections see the flow from ahead, wa > 0)
             alpha = np.arctan(wn / wa) / DEG + 180.0 * (np.real(wa) < 0) * np.sign(np.real(wn))
         else:
             alpha = np.degrees(np.arctan2(wn, wa))
+        alpha = alpha + (self._self_angle * G) / DEG
         dl = self.dl
         cross = np.empty_like(W)
         cross[:, 0] = W[:, 1] * dl[:, 2] - W[:, 2] * dl[:, 1]
@@ -202,6 +223,7 @@ class LiftingLine:
             # dW_i/dG_j = V_ij; d|W x dl|/dG_j = (cross_i . (V_ij x dl_i)) / |.|; dalpha/dG_j (rad)
             dnorm = np.einsum("ik,ijk->ij", cross, self._dcross) / np.maximum(norm, 1e-300)[:, None]
             dalpha = (wa[:, None] * self._Vn - wn[:, None] * self._Va) / (wa * wa + wn * wn)[:, None]
+            dalpha[np.diag_indices_from(dalpha)] += self._self_angle
             J = 2 * G[:, None] * dnorm - (dcl * area)[:, None] * dalpha
             J[np.diag_indices_from(J)] += 2 * norm
             try:
@@ -243,6 +265,7 @@ class LiftingLine:
         cl, dcl = self.lift(alpha)
         area = self.st.area
         dalpha = (wa[:, None] * self._Vn - wn[:, None] * self._Va) / (wa * wa + wn * wn)[:, None]
+        dalpha[np.diag_indices_from(dalpha)] += self._self_angle
         J = -(dcl * area)[:, None] * dalpha
         J[np.diag_indices_from(J)] += 2 * norm
         try:

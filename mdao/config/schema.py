@@ -176,6 +176,9 @@ class Fidelity(StrictModel):
     compressibility: Literal["none", "pg", "kt"] = Field(
         "pg", description="none | pg (Prandtl-Glauert/Goethert) | kt (Karman-Tsien), for the VLM."
     )
+    control_point: Literal["quarter", "three_quarter"] = Field(
+        "quarter", description="Lifting line: classical (quarter) or Weissinger-type 3/4-chord control points."
+    )
     bodies: Literal["none", "plates"] = Field(
         "plates", description="Bodies in the VLM: none, or cruciform flat lifting plates (as VSPAERO / the GT AVL model)."
     )

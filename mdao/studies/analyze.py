@@ -41,7 +41,8 @@ def lifting_line_of(ac: LoadedAircraft, state):
     from components.lifting_line import LiftingLine, build_stations
 
     stations, skipped = build_stations(ac.surfaces)
-    return LiftingLine(stations, reference_of(ac), state.kinematic_viscosity, state.speed), skipped
+    return LiftingLine(stations, reference_of(ac), state.kinematic_viscosity, state.speed,
+                       ac.config.fidelity.control_point), skipped
 
 
 def analyze(ac: LoadedAircraft, alpha: float | None = None, beta: float | None = None, mach: float | None = None,
