@@ -10,8 +10,9 @@ VLM). With unit free-stream speed, the station equation is
 
 V_ij the velocity of unit horseshoe j at the control point of i, u_a / u_n the chordwise and normal unit
 vectors of the section rotated by its twist, dA_i the station area. It is solved by Newton's method
-with the analytic Jacobian and a backtracking step; the seed's relaxed Prandtl iteration
-(G <- G + w (G_2D - G), with w = min(0.2, 4/N) for N stations) is the fallback and an option.
+with the analytic Jacobian and a backtracking step; if that fails (a fold past stall), pseudo-transient
+continuation, then the seed's relaxed Prandtl iteration (G <- G + w (G_2D - G), with w = min(0.2, 4/N)
+for N stations), which is also an option.
 
 Control points: 'quarter' (classical lifting line, on the bound vortex) or 'three_quarter'
 (Weissinger-type): the local angle is taken from the velocity at the 3/4-chord point, where the
@@ -130,7 +131,7 @@ class LiftingLine:
         self._Vang2 = self.V_angle.transpose(0, 2, 1).copy()
         self.dl = stations.right - stations.left
         # Constant parts of the Jacobian: d(W x dl)/dG_j and the induced velocity along the section axes.
-        self._dcross = np.cross(self.V, self.dl[:, None, :])
+        self._dcross = np.ascontiguousarray(np.cross(self.V, self.dl[:, None, :]).transpose(2, 0, 1))  # (3, n, n)
         self.set_twist(stations.twist)
         self._V2 = self.V.transpose(0, 2, 1).copy()  # (n, 3, n) for W = V2 @ G
         # Stations grouped by polar object, each station once per group (weights of both sides merged).
@@ -220,12 +221,7 @@ class LiftingLine:
                 if extra == 0:
                     return G, True, it - 1, res
                 extra -= 1  # one more exact Newton step converges the complex-step part too
-            # dW_i/dG_j = V_ij; d|W x dl|/dG_j = (cross_i . (V_ij x dl_i)) / |.|; dalpha/dG_j (rad)
-            dnorm = np.einsum("ik,ijk->ij", cross, self._dcross) / np.maximum(norm, 1e-300)[:, None]
-            dalpha = (wa[:, None] * self._Vn - wn[:, None] * self._Va) / (wa * wa + wn * wn)[:, None]
-            dalpha[np.diag_indices_from(dalpha)] += self._self_angle
-            J = 2 * G[:, None] * dnorm - (dcl * area)[:, None] * dalpha
-            J[np.diag_indices_from(J)] += 2 * norm
+            J = self._jacobian(G, wa, wn, cross, norm, dcl)
             try:
                 step = np.linalg.solve(J, R)
             except np.linalg.LinAlgError:
@@ -237,11 +233,55 @@ class LiftingLine:
                 cl, dcl = self.lift(alpha)
                 R_trial = 2 * norm * trial - cl * area
                 r_trial = float(np.max(np.abs(np.real(R_trial)))) / scale
-                if r_trial < res or r_trial < TOLERANCE or lam < 1e-3:
+                if r_trial < res or r_trial < TOLERANCE:
                     break
+                if lam < 1e-3:  # no descent along the Newton direction: stop, let the fallback take over
+                    return G, False, it, res
                 lam *= 0.5
             G, R, res = trial, R_trial, r_trial
         return G, res < TOLERANCE, MAX_NEWTON, res
+
+    def _jacobian(self, G, wa, wn, cross, norm, dcl):
+        """dR_i/dG_j: dW_i/dG_j = V_ij, d|W x dl|/dG_j = cross_i . (V_ij x dl_i) / |.|, dalpha_i/dG_j."""
+        area = self.st.area
+        d = self._dcross
+        dnorm = (cross[:, 0:1] * d[0] + cross[:, 1:2] * d[1] + cross[:, 2:3] * d[2]) / np.maximum(norm, 1e-300)[:, None]
+        dalpha = (wa[:, None] * self._Vn - wn[:, None] * self._Va) / (wa * wa + wn * wn)[:, None]
+        dalpha[np.diag_indices_from(dalpha)] += self._self_angle
+        J = 2 * G[:, None] * dnorm - (dcl * area)[:, None] * dalpha
+        J[np.diag_indices_from(J)] += 2 * norm
+        return J
+
+    def _pseudo_transient(self, G, v, u_a, u_n, max_iterations: int = 200):
+        """Pseudo-transient continuation (Kelley & Keyes, SIAM J. Numer. Anal. 35, 1998): Newton steps on
+        (J + D/dtau) with dtau growing as the residual falls (switched evolution relaxation); robust past
+        stall, where plain Newton from the neighbouring branch can fail at a fold."""
+        area = self.st.area
+        scale = max(float(np.max(np.abs(area))), 1e-12)
+        W, wa, wn, alpha, cross, norm = self._state(G, v, u_a, u_n)
+        cl, dcl = self.lift(alpha)
+        R = 2 * norm * G - cl * area
+        res = float(np.max(np.abs(np.real(R)))) / scale
+        dtau, res0 = 1.0, res
+        diag = 2 * np.maximum(np.real(norm), 1e-12)
+        for it in range(1, max_iterations + 1):
+            if res < TOLERANCE:
+                return G, True, it - 1, res
+            J = self._jacobian(G, wa, wn, cross, norm, dcl)
+            J[np.diag_indices_from(J)] += diag / dtau
+            try:
+                G = G - np.linalg.solve(J, R)
+            except np.linalg.LinAlgError:
+                return G, False, it, res
+            W, wa, wn, alpha, cross, norm = self._state(G, v, u_a, u_n)
+            cl, dcl = self.lift(alpha)
+            R = 2 * norm * G - cl * area
+            res_new = float(np.max(np.abs(np.real(R)))) / scale
+            dtau = min(dtau * max(res / max(res_new, 1e-300), 0.5), 1e12)
+            res = res_new
+            if not np.isfinite(res) or res > 1e6 * max(res0, 1.0):
+                return G, False, it, res
+        return G, res < TOLERANCE, max_iterations, res
 
     def _relaxed(self, G, v, u_a, u_n, max_iterations: int = 5000):
         omega = min(0.2, 4.0 / self.st.n)
@@ -281,6 +321,10 @@ class LiftingLine:
         if method in ("newton", "newton_only"):
             G, ok, its, res = self._newton(G0, v, u_a, u_n)
             used = "newton"
+            if not ok and method == "newton":
+                G1, ok1, its1, res1 = self._pseudo_transient(G0, v, u_a, u_n)
+                if ok1 or res1 < res:
+                    G, ok, its, res, used = G1, ok1, its1, res1, "pseudo-transient Newton (fallback)"
             if not ok and method == "newton":
                 G2, ok2, its2, res2 = self._relaxed(G0 if guess is None else guess, v, u_a, u_n)
                 if ok2 or res2 < res:
