@@ -1,6 +1,6 @@
 """The `mdao` command.
 
-Verbs: check, schema, dsm, run, analyze, stability, compare, polar. Every error prints one line on
+Verbs: check, schema, dsm, run, analyze, sweep, stability, compare, polar. Every error prints one line on
 stderr (a configuration file prints one line per problem found) and exits with status 2.
 """
 from __future__ import annotations
@@ -130,7 +130,7 @@ def cmd_analyze(args) -> int:
                  compressibility=args.compressibility)
     out = summary(an)
     if args.plot and an.fidelity == "lifting_line":
-        raise CliError("mdao analyze: --plot is drawn for the VLM; for the lifting line use `mdao sweep` (not built yet)")
+        raise CliError("mdao analyze: --plot is drawn for the VLM; for the lifting line use `mdao sweep --plot`")
     if args.plot:
         from .report.plots import delta_cp_plot, spanwise_plot
 
@@ -205,6 +205,18 @@ def cmd_compare(args) -> int:
 cmd_polar = _not_built("polar", "needs the airfoil discipline (TBVOR, issue 5), which is not built yet")
 
 
+def cmd_sweep(args) -> int:
+    from .studies.sweep import run_sweep, sweep_plot, sweep_text
+
+    ac = _load(args.config)
+    out = run_sweep(ac, *args.alpha, fidelity=args.fidelity, mach=args.mach, compressibility=args.compressibility)
+    if args.plot:
+        Path(args.plot).parent.mkdir(parents=True, exist_ok=True)
+        sweep_plot(out, args.plot)
+    print(json.dumps(out) if args.json else sweep_text(out))
+    return 0
+
+
 def cmd_run(args) -> int:
     from .config import load_study
 
@@ -250,6 +262,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true")
     p.add_argument("--plot", metavar="DIR")
     p.set_defaults(func=cmd_analyze)
+
+    p = sub.add_parser("sweep", help="alpha sweep with continuation (lift curve, stall, CL_max)")
+    p.add_argument("config")
+    p.add_argument("--alpha", type=float, nargs=3, required=True, metavar=("START", "STOP", "STEP"))
+    p.add_argument("--mach", type=float)
+    p.add_argument("--fidelity", choices=["vlm", "lifting_line"])
+    p.add_argument("--compressibility", choices=["none", "pg", "kt"])
+    p.add_argument("--json", action="store_true")
+    p.add_argument("--plot", metavar="FILE", help="CL-alpha and drag-polar PNG")
+    p.set_defaults(func=cmd_sweep)
 
     p = sub.add_parser("stability", help="stability derivatives at one condition")
     p.add_argument("config")

@@ -198,3 +198,17 @@ def test_component_partials_through_the_newton_solve():
     assert prob.get_val("aero:CD")[0] > prob.get_val("aero:CDi")[0] > 0
     data = prob.check_partials(out_stream=None, form="central", step=1e-5, includes=["aero"])
     assert_check_partials(data, atol=1e-6, rtol=1e-5)
+
+
+def test_sweep_cli(tmp_path, capsys):
+    plot = tmp_path / "asw24.png"
+    assert main(["sweep", str(CONFIGS / "asw24"), "--alpha", "-4", "24", "2", "--json", "--plot", str(plot)]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["fidelity"] == "lifting_line" and len(out["points"]) == 15
+    assert all(p["converged"] for p in out["points"])
+    assert out["summary"]["CL_max"] == max(p["CL"] for p in out["points"])
+    assert plot.stat().st_size > 10_000
+    assert main(["sweep", str(CONFIGS / "tbw"), "--alpha", "0", "4", "2", "--json"]) == 0
+    vlm = json.loads(capsys.readouterr().out)
+    cl = [p["CL"] for p in vlm["points"]]
+    assert cl[2] - cl[1] == pytest.approx(cl[1] - cl[0], rel=1e-3)  # linear model

@@ -1,0 +1,79 @@
+"""Alpha sweeps (the `mdao sweep` verb): lift curves to stall and past it, with continuation."""
+from __future__ import annotations
+
+import numpy as np
+
+from components.vlm import Condition
+
+from ..config.loader import LoadedAircraft
+from .analyze import lifting_line_of, vlm_system
+from .stability import flight_at
+
+
+def run_sweep(ac: LoadedAircraft, start: float, stop: float, step: float, fidelity: str | None = None,
+              mach: float | None = None, compressibility: str | None = None) -> dict:
+    if step <= 0 or stop < start:
+        raise ValueError("sweep needs START <= STOP and STEP > 0")
+    alphas = np.arange(start, stop + 0.5 * step, step)
+    fidelity = fidelity or ac.config.fidelity.aero
+    mach = ac.si.flight.mach if mach is None else mach
+    rows = []
+    if fidelity == "lifting_line":
+        from components.lifting_line import stall_summary
+
+        line, skipped = lifting_line_of(ac, flight_at(ac, mach, 0.0, 0.0))
+        results = line.sweep(alphas)
+        for r in results:
+            rows.append(dict(alpha=r.alpha, CL=r.coefficients["CL"], CD=r.coefficients["CD"], CDi=r.coefficients["CDi"],
+                             Cm=r.coefficients["Cm"], converged=r.converged, method=r.method,
+                             stations_past_clmax=int(r.stalled.sum()), continued_from=r.continued_from))
+        summary = stall_summary(results, line)
+        summary.update(not_modelled=skipped, control_point=line.control_point)
+    else:
+        system = vlm_system(ac, mach, compressibility or ac.config.fidelity.compressibility)
+        for a in alphas:
+            c = system.solve(Condition(alpha=float(a))).coefficients
+            rows.append(dict(alpha=float(a), CL=c["CL"], CD=c["CD"], CDi=c["CDi"], Cm=c["Cm"], converged=True,
+                             method="linear (one factorisation)", stations_past_clmax=0, continued_from=None))
+        summary = {"note": "the VLM is linear: no stall"}
+    return {"aircraft": ac.name, "fidelity": fidelity, "mach": mach, "points": rows, "summary": summary}
+
+
+def sweep_text(out: dict) -> str:
+    lines = [f"{out['aircraft']}: alpha sweep, {out['fidelity']}, Mach {out['mach']:g}",
+             f"  {'alpha':>7} {'CL':>9} {'CD':>9} {'CDi':>9} {'Cm':>9}  {'past cl_max':>11}  method"]
+    for p in out["points"]:
+        flag = "" if p["converged"] else "  NOT CONVERGED"
+        lines.append(f"  {p['alpha']:7.2f} {p['CL']:9.5f} {p['CD']:9.5f} {p['CDi']:9.5f} {p['Cm']:9.5f}  "
+                     f"{p['stations_past_clmax']:>11}  {p['method']}{flag}")
+    s = out["summary"]
+    if "CL_max" in s:
+        first = "none" if s["alpha_first_station_stall"] is None else f"{s['alpha_first_station_stall']:.2f} deg"
+        lines.append(f"  CL_max {s['CL_max']:.4f} at {s['alpha_CL_max']:g} deg; first station reaches cl_max at {first}")
+    return "\n".join(lines)
+
+
+def sweep_plot(out: dict, path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    a = [p["alpha"] for p in out["points"]]
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
+    ax1.plot(a, [p["CL"] for p in out["points"]], ".-")
+    bad = [p for p in out["points"] if not p["converged"]]
+    if bad:
+        ax1.plot([p["alpha"] for p in bad], [p["CL"] for p in bad], "rx", label="not converged")
+        ax1.legend()
+    ax1.set_xlabel("alpha (deg)")
+    ax1.set_ylabel("CL")
+    ax2.plot([p["CD"] for p in out["points"]], [p["CL"] for p in out["points"]], ".-")
+    ax2.set_xlabel("CD")
+    ax2.set_ylabel("CL")
+    for ax in (ax1, ax2):
+        ax.grid(alpha=0.3)
+    fig.suptitle(f"{out['aircraft']}: {out['fidelity']}, Mach {out['mach']:g}")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
