@@ -211,4 +211,5 @@ def test_sweep_cli(tmp_path, capsys):
     assert main(["sweep", str(CONFIGS / "tbw"), "--alpha", "0", "4", "2", "--json"]) == 0
     vlm = json.loads(capsys.readouterr().out)
     cl = [p["CL"] for p in vlm["points"]]
-    assert cl[2] - cl[1] == pytest.approx(cl[1] - cl[0], rel=1e-3)  # linear model
+    # circulation is linear in sin(alpha), so CL steps are equal to within the axis rotation (< 1 %)
+    assert cl[2] - cl[1] == pytest.approx(cl[1] - cl[0], rel=0.01)
