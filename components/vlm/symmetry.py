@@ -41,9 +41,13 @@ def mirror_map(lat, tolerance: float = 1e-9) -> MirrorMap | None:
     tol = tolerance * scale
     keys = np.round(lat.cp / tol).astype(np.int64)
     mirrored = np.round(lat.cp * MIRROR / tol).astype(np.int64)
-    index = {k: i for i, k in enumerate(map(tuple, keys))}
-    partner = np.fromiter((index.get(k, -1) for k in map(tuple, mirrored)), dtype=int, count=lat.n_panels)
-    if np.any(partner < 0):
+    # Match mirrored keys to keys by sorting (rows as void scalars compare bytewise).
+    view = lambda a: np.ascontiguousarray(a).view(np.dtype((np.void, a.dtype.itemsize * 3))).ravel()  # noqa: E731
+    k, m = view(keys), view(mirrored)
+    order = np.argsort(k)
+    pos = np.clip(np.searchsorted(k[order], m), 0, len(k) - 1)
+    partner = order[pos]
+    if not np.all(k[partner] == m):
         return None
     close = lambda u, v: np.all(np.abs(u - v) <= 10 * tol, axis=1)  # noqa: E731
     same_order = close(lat.a[partner], lat.b * MIRROR) & close(lat.b[partner], lat.a * MIRROR)
