@@ -74,10 +74,16 @@ def _pair_gradients(fields, a, b, core, field_weights, source_weights):
 
 
 def _trefftz_gradients(lat, gamma):
-    """Gradients of the Trefftz drag D = -1/2 gamma . T(a, b) gamma (rho = 1, V = 1) w.r.t. a and b,
-    and dD/dgamma. T is the 2D normal-wash kernel of biot_savart.trefftz_normal_wash."""
-    f = lat.span_fraction
+    """Gradients of the Trefftz drag w.r.t. a, b and gamma (rho = 1, V = 1).
+
+    D = -1/2 sum_s G_s sum_j T(E_s, d_s; a_j, b_j) gamma_j, with G_s the strip's total circulation and
+    E_s, d_s the sampling point and normal x width of strip s, taken from its representative panel
+    (biot_savart.trefftz_normal_wash, solver.VLMSystem).
+    """
+    rep = lat.strip_rep
+    f = lat.span_fraction[rep]
     a, b, core2 = lat.a, lat.b, (lat.core**2)[None, :]
+    strip_gamma = np.bincount(lat.strip, gamma, len(rep))
 
     def wn_matrix(E_y, E_z, d_y, d_z, ay, az, by, bz):
         total = 0.0
@@ -88,25 +94,27 @@ def _trefftz_gradients(lat, gamma):
             total = total + sign * (dz * d_z[:, None] + dy * d_y[:, None]) / (2 * np.pi * r2)
         return total
 
-    E_y, E_z = a[:, 1] + f * (b[:, 1] - a[:, 1]), a[:, 2] + f * (b[:, 2] - a[:, 2])
-    d_y, d_z = b[:, 1] - a[:, 1], b[:, 2] - a[:, 2]
-    args = [E_y, E_z, d_y, d_z, a[:, 1], a[:, 2], b[:, 1], b[:, 2]]
-    T = wn_matrix(*args)
-    dD_dgamma = -0.5 * (T @ gamma + T.T @ gamma)
+    ar, br = a[rep], b[rep]
+    args = [ar[:, 1] + f * (br[:, 1] - ar[:, 1]), ar[:, 2] + f * (br[:, 2] - ar[:, 2]),
+            br[:, 1] - ar[:, 1], br[:, 2] - ar[:, 2], a[:, 1], a[:, 2], b[:, 1], b[:, 2]]
+    T = wn_matrix(*args)  # (strips, panels)
+    dD_dgamma = -0.5 * ((T @ gamma)[lat.strip] + T.T @ strip_gamma)
     grads = []
     for k in range(8):
         shifted = [x.astype(complex) if i == k else x for i, x in enumerate(args)]
         shifted[k] = shifted[k] + 1j * H
         dT = wn_matrix(*shifted).imag / H
-        # D = -1/2 sum_ij g_i T_ij g_j; argument k belongs to the evaluation strip i (k < 4) or the vortex j.
-        grads.append(-0.5 * gamma * (dT @ gamma) if k < 4 else -0.5 * gamma * (dT.T @ gamma))
+        # arguments 0-3 belong to the sampling strip, 4-7 to the wake vortex of each panel
+        grads.append(-0.5 * strip_gamma * (dT @ gamma) if k < 4 else -0.5 * gamma * (dT.T @ strip_gamma))
     gE_y, gE_z, gd_y, gd_z, ga_y, ga_z, gb_y, gb_z = grads
     g_a = np.zeros((len(a), 3))
     g_b = np.zeros((len(a), 3))
-    g_a[:, 1] = ga_y + (1 - f) * gE_y - gd_y
-    g_a[:, 2] = ga_z + (1 - f) * gE_z - gd_z
-    g_b[:, 1] = gb_y + f * gE_y + gd_y
-    g_b[:, 2] = gb_z + f * gE_z + gd_z
+    g_a[:, 1], g_a[:, 2] = ga_y, ga_z
+    g_b[:, 1], g_b[:, 2] = gb_y, gb_z
+    np.add.at(g_a[:, 1], rep, (1 - f) * gE_y - gd_y)
+    np.add.at(g_a[:, 2], rep, (1 - f) * gE_z - gd_z)
+    np.add.at(g_b[:, 1], rep, f * gE_y + gd_y)
+    np.add.at(g_b[:, 2], rep, f * gE_z + gd_z)
     return g_a, g_b, dD_dgamma
 
 

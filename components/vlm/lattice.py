@@ -58,6 +58,7 @@ class Lattice:
     strip_width: np.ndarray
     strip_centre: np.ndarray
     strip_span_dir: np.ndarray
+    strip_rep: np.ndarray  # (n_strips,) the strip's last chordwise panel: where the Trefftz plane samples it
 
     @property
     def n_panels(self) -> int:
@@ -102,7 +103,7 @@ def build_lattice(meshes: list[SurfaceMesh]) -> Lattice:
     keys = ("a", "b", "cp", "mid", "normal", "tilt", "area", "core", "strip", "surface", "gain", "fraction",
             "camber", "corners", "incidence_index")
     parts = {k: [] for k in keys}
-    strips = {k: [] for k in ("surface", "chord", "width", "centre", "span")}
+    strips = {k: [] for k in ("surface", "chord", "width", "centre", "span", "rep")}
     strip_offset = node_offset = 0
     for s_index, m in enumerate(meshes):
         P = np.asarray(m.points, dtype=float)
@@ -142,6 +143,7 @@ def build_lattice(meshes: list[SurfaceMesh]) -> Lattice:
         te_l, te_r = P[-1][L], P[-1][R]
         fr = m.cp_fraction[:, None]
         strips["surface"].append(np.full(ns, s_index))
+        strips["rep"].append(sum(len(a) for a in parts["area"][:-1]) + (nc - 1) * ns + np.arange(ns))
         strips["chord"].append(np.linalg.norm((1 - fr) * (te_l - le_l) + fr * (te_r - le_r), axis=-1))
         strips["width"].append(np.linalg.norm((le_r - le_l)[:, 1:], axis=-1))
         strips["centre"].append((1 - fr) * (0.75 * le_l + 0.25 * te_l) + fr * (0.75 * le_r + 0.25 * te_r))
@@ -157,7 +159,7 @@ def build_lattice(meshes: list[SurfaceMesh]) -> Lattice:
         control_names=tuple(control_names), control_gain=cat["gain"],
         strip_surface=np.concatenate(strips["surface"]), strip_chord=np.concatenate(strips["chord"]),
         strip_width=np.concatenate(strips["width"]), strip_centre=np.concatenate(strips["centre"]),
-        strip_span_dir=np.concatenate(strips["span"]),
+        strip_span_dir=np.concatenate(strips["span"]), strip_rep=np.concatenate(strips["rep"]),
     )
     _check_coincident(lattice)
     return lattice

@@ -146,15 +146,10 @@ class VLMSystem:
             self.induced_unit = induced_contracted(mid, a, b, core, self.gamma_unit)  # (n, 3, n_rhs), stretched
         self.induced_unit[:, 0, :] /= self.beta
         self.segment = lat.b - lat.a  # physical bound segments
-        if self.mirror is not None:  # w.n ds on a mirrored strip: same for symmetric parts, opposite for anti
-            k = rhs.shape[1]
-            half = trefftz_normal_wash(lat.a, lat.b, lat.core, np.concatenate([sym, anti], axis=1),
-                                       lat.span_fraction, rows)
-            self.trefftz_unit = np.empty((lat.n_panels, k))
-            self.trefftz_unit[rows] = half[:, :k] + half[:, k:]
-            self.trefftz_unit[left] = half[:nr, :k] - half[:nr, k:]
-        else:
-            self.trefftz_unit = trefftz_normal_wash(lat.a, lat.b, lat.core, self.gamma_unit, lat.span_fraction)
+        # Trefftz plane: the normal wash of every strip, sampled once per strip (at its last chordwise
+        # panel's legs), from all wake legs; each panel of the strip shares it.
+        wash = trefftz_normal_wash(lat.a, lat.b, lat.core, self.gamma_unit, lat.span_fraction, lat.strip_rep)
+        self.trefftz_unit = wash[lat.strip]
 
     def solve_linear(self, rhs: np.ndarray, trans: int = 0) -> np.ndarray:
         """A x = rhs (trans 0) or A^T x = rhs (trans 1) with the stored factors; rhs (n, k)."""
