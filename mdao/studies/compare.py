@@ -47,6 +47,7 @@ class Comparison:
     systems: dict = field(default_factory=dict)  # config -> {(compressibility, mach): VLMSystem}
     lift_slope: dict = field(default_factory=dict)  # breakdown label -> CL_alpha (TBW)
     seconds: float = 0.0
+    plots: list = field(default_factory=list)  # spanwise plots written by write_report
 
 
 def run_compare(configs: list[LoadedAircraft], alphas: list[float], machs: list[float]) -> Comparison:
@@ -117,7 +118,7 @@ def markdown(cmp: Comparison) -> str:
     out.append("## Coefficients (thesis Tables 4.1-4.6)\n")
     for mach in cmp.machs:
         for n in names:
-            rows = [[a] + [cmp.coefficients[(n, mach, a)][c if c != "CS" else "CS"] for c in TABLE_COEFFICIENTS]
+            rows = [[a] + [cmp.coefficients[(n, mach, a)][c] for c in TABLE_COEFFICIENTS]
                     for a in cmp.alphas]
             out += [f"### {n}, Mach {mach:g}", "", _table(["alpha (deg)"] + list(TABLE_COEFFICIENTS), rows), ""]
     any_st = next(iter(cmp.stability.values()))
@@ -163,9 +164,8 @@ def markdown(cmp: Comparison) -> str:
                 "figures and the Georgia Tech layout, not the thesis's own .vsp3), the body model (cruciform plates",
                 "of the estimated fuselage and gear-pod bodies) and the compressibility model (VSPAERO applies a",
                 "loading-dependent effective Mach per panel, which this project does not).", ""]
-    plots = [p for p in getattr(cmp, "plots", [])]
-    if plots:
-        out += ["## Spanwise loading plots", ""] + [f"![{p.stem}]({p.name})" for p in plots] + [""]
+    if cmp.plots:
+        out += ["## Spanwise loading plots", ""] + [f"![{p.stem}]({p.name})" for p in cmp.plots] + [""]
     return "\n".join(out)
 
 
@@ -215,7 +215,7 @@ def write_report(cmp: Comparison, folder: Path) -> list[Path]:
     from ..report.plots import spanwise_plot_cases
 
     folder.mkdir(parents=True, exist_ok=True)
-    cmp.plots = []
+    cmp.plots.clear()
     for ac in cmp.configs:
         cases = []
         for mach in cmp.machs:
