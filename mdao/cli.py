@@ -160,6 +160,8 @@ def analysis_text(out: dict) -> str:
                      f"{out['iterations']} iterations; {out['stations_past_clmax']} stations past cl_max")
         if out["not_modelled"]:
             lines.append(f"  not modelled by the lifting line: {', '.join(out['not_modelled'])}")
+    if "warning" in out:
+        lines.append(f"  warning: {out['warning']}")
     for p in out.get("plots", []):
         lines.append(f"  plot: {p}")
     return "\n".join(lines)

@@ -8,6 +8,7 @@ import numpy as np
 from components.atmosphere import flight_state
 from components.geometry.aircraft import aircraft_meshes
 from components.vlm import Condition, Reference, VLMResult, VLMSystem, build_lattice
+from components.vlm.solver import MACH_WARN
 
 from ..config.loader import LoadedAircraft
 
@@ -79,6 +80,8 @@ def summary(an: Analysis) -> dict:
         CS=r.coefficients["CS"], CD_nearfield=r.coefficients["CD_nearfield"],
         surface_CL=r.surface_CL, panels=an.system.lattice.n_panels,
     )
+    if r.mach > MACH_WARN:
+        out["warning"] = f"Mach {r.mach:g} > {MACH_WARN}: linearised compressibility is outside its usual range"
     return out
 
 
