@@ -119,7 +119,7 @@ def test_stall_patterns():
 def test_relaxed_iteration_agrees_with_newton():
     line = line_for(rectangular(8.0), naca4415())
     newton, relaxed = line.solve(6.0), line.solve(6.0, method="relaxed")
-    assert newton.converged and relaxed.converged and newton.method == "newton"
+    assert newton.converged and relaxed.converged and newton.method.startswith("newton")
     assert relaxed.coefficients["CL"] == pytest.approx(newton.coefficients["CL"], rel=1e-7)
 
 
@@ -141,7 +141,7 @@ def test_light_aircraft_lift_curves_to_25_degrees(name, ratio_range):
     summary = stall_summary(results, line)
     before = [r for r in results if r.alpha <= summary["alpha_CL_max"]]
     assert all(r.converged for r in before)
-    assert all(r.iterations <= 50 for r in before if r.method == "newton")
+    assert all(r.iterations <= 50 for r in before if r.method.startswith("newton"))
     for r in results:
         assert r.converged or (r.residual > 0 and np.isfinite(r.residual) and r.continued_from is not None)
     clmax_2d = float(np.max(line.clmax))
@@ -213,3 +213,16 @@ def test_sweep_cli(tmp_path, capsys):
     cl = [p["CL"] for p in vlm["points"]]
     # circulation is linear in sin(alpha), so CL steps are equal to within the axis rotation (< 1 %)
     assert cl[2] - cl[1] == pytest.approx(cl[1] - cl[0], rel=0.01)
+
+
+def test_symmetric_half_equals_the_full_solve():
+    """Symmetric flight is solved on the folded right half; the full system gives the same circulation."""
+    line = line_for(rectangular(8.0, taper=0.5, twist_tip=-2.0), naca4415())
+    half = line.solve(8.0)
+    assert half.method == "newton (symmetric half)"
+    from components.vlm.solver import freestream
+
+    v = freestream(8.0, 0.0)
+    G, ok, _, _ = line._newton(line.initial_guess(v, line.u_a, line.u_n), v, line.u_a, line.u_n)
+    assert ok and np.allclose(G, half.gamma, rtol=0, atol=1e-12 * np.max(np.abs(G)))
+    assert line.solve(8.0, beta=3.0).method == "newton"  # sideslip: the full system

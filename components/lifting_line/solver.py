@@ -142,6 +142,8 @@ class LiftingLine:
                 entry[1][i] = entry[1].get(i, 0.0) + weight
         self._groups = [(p, np.array(list(d)), np.array(list(d.values()))) for p, d in groups.values()]
         self.alpha_stall, self.clmax = self._clmax()
+        self._mirror = _station_mirror(stations)
+        self._half = None
 
     def _clmax(self):
         st = self.st
@@ -154,12 +156,24 @@ class LiftingLine:
             c[i] = (1 - w) * ca[0] + w * cb[0]
         return a, c
 
+    def _half_problem(self):
+        """The right half of a mirror-symmetric line for symmetric flight: circulation equal on mirrored
+        stations and zero on stations in the plane y = 0 (fins), so the Newton system is folded to the
+        right-hand stations (half the rows, a quarter of the Jacobian)."""
+        if self._mirror is None:
+            return None
+        if self._half is None:
+            partner, right = self._mirror
+            self._half = _HalfLine(self, right, partner[right])
+        return self._half
+
     def set_twist(self, twist_deg: np.ndarray):
         """Station twists (deg, may be complex for complex-step derivatives): section axes follow."""
         self.twist = twist_deg
         self.u_a, self.u_n, _, _ = section_axes(self.st.base_axes[2], twist_deg)
         self._Va = np.einsum("ijk,ik->ij", self.V_angle, self.u_a)
         self._Vn = np.einsum("ijk,ik->ij", self.V_angle, self.u_n)
+        self._half = None  # the folded half problem depends on the section axes
 
     def polar(self, alpha_deg: np.ndarray):
         """cl, cd, cm, dcl/dalpha (per rad), Re-clipped flag at each station's local alpha."""
@@ -317,6 +331,17 @@ class LiftingLine:
               continued_from: float | None = None) -> LLResult:
         v = freestream(alpha, beta)
         u_a, u_n = self.u_a, self.u_n
+        half = self._half_problem() if beta == 0 and not np.iscomplexobj(self.u_a) else None
+        if half is not None and method in ("newton", "newton_only"):
+            right, partner = half.right, self._mirror[0][half.right]
+            g0 = half.initial_guess(v, half.u_a, half.u_n) if guess is None else 0.5 * (guess[right] + guess[partner])
+            g, ok, its, res = half._newton(g0, v, half.u_a, half.u_n)
+            used = "newton (symmetric half)"
+            if not ok and method == "newton":
+                g, ok, its, res = half._pseudo_transient(g0, v, half.u_a, half.u_n)
+                used = "pseudo-transient Newton (symmetric half, fallback)"
+            if ok:
+                return self._result(alpha, beta, half.expand(g), ok, its, res, used, continued_from)
         G0 = self.initial_guess(v, u_a, u_n) if guess is None else guess
         if method in ("newton", "newton_only"):
             G, ok, its, res = self._newton(G0, v, u_a, u_n)
@@ -421,3 +446,50 @@ def stall_summary(results: list[LLResult], line: LiftingLine) -> dict:
     station = int(np.argmax(results[k].local_alpha - line.alpha_stall)) if first is not None else None
     return {"alpha_first_station_stall": first, "CL_max": float(CL[k]), "alpha_CL_max": float(alphas[k]),
             "first_station": station, "converged_points": len(results)}
+
+
+def _station_mirror(st: StationSet, tolerance: float = 1e-9):
+    """(partner index per station, right-hand stations) when the stations mirror about y = 0, else None."""
+    scale = float(np.max(np.abs(st.cp))) or 1.0
+    key = np.round(st.cp / (tolerance * scale)).astype(np.int64)
+    mirrored = np.round(st.cp * np.array([1.0, -1.0, 1.0]) / (tolerance * scale)).astype(np.int64)
+    index = {tuple(k): i for i, k in enumerate(key)}
+    partner = np.array([index.get(tuple(m), -1) for m in mirrored])
+    if np.any(partner < 0) or not np.allclose(st.chord[partner], st.chord) or not np.allclose(st.twist[partner], st.twist):
+        return None
+    return partner, np.flatnonzero(st.cp[:, 1] > 0)
+
+
+class _HalfLine(LiftingLine):
+    """Folded arrays of a symmetric line, so LiftingLine's Newton code runs unchanged on the half."""
+
+    def __init__(self, line: LiftingLine, right: np.ndarray, mirror: np.ndarray):  # noqa: D107 (no super().__init__)
+        self.right, self.n_full = right, line.st.n
+        self._mirror_of_right = mirror
+        self.control_point = line.control_point
+        self.st = type("HalfStations", (), {"area": line.st.area[right], "n": len(right), "chord": line.st.chord[right]})()
+        self.reynolds = line.reynolds[right]
+        self.dl = line.dl[right]
+        self.u_a, self.u_n = line.u_a[right], line.u_n[right]
+        self._self_angle = line._self_angle[right]
+
+        def fold(m):  # rows of the right-hand stations, columns folded onto them
+            return m[..., right, :][..., right] + m[..., right, :][..., mirror]
+
+        self._V2 = fold(line._V2.transpose(1, 0, 2)).transpose(1, 0, 2).copy()
+        self._Vang2 = fold(line._Vang2.transpose(1, 0, 2)).transpose(1, 0, 2).copy()
+        self._dcross = fold(line._dcross)
+        self._Va, self._Vn = fold(line._Va), fold(line._Vn)
+        position = -np.ones(line.st.n, dtype=int)
+        position[right] = np.arange(len(right))
+        self._groups = []
+        for polar, idx, wt in line._groups:
+            keep = position[idx] >= 0
+            if np.any(keep):
+                self._groups.append((polar, position[idx[keep]], wt[keep]))
+
+    def expand(self, g: np.ndarray) -> np.ndarray:
+        G = np.zeros(self.n_full, dtype=g.dtype)
+        G[self.right] = g
+        G[self._mirror_of_right] = g
+        return G
