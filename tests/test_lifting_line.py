@@ -169,6 +169,8 @@ def test_analyze_cli_lifting_line(capsys):
     assert {"CL", "CD", "CDi", "CY", "Cl", "Cm", "Cn"} <= set(out)
     assert out["CD"] > out["CDi"] > 0
     assert "strut" in out["not_modelled"]
+    span = out["spanwise"]
+    assert len(span["cl"]) == len(span["y"]) == len(span["local_alpha_deg"]) == out["stations"]
     assert main(["analyze", str(CONFIGS / "p92j"), "--alpha", "8", "--fidelity", "vlm", "--json"]) == 0
     vlm = json.loads(capsys.readouterr().out)
     assert vlm["fidelity"] == "vlm"

@@ -95,6 +95,8 @@ def lifting_line_summary(an: Analysis) -> dict:
         residual=r.residual, method=r.method, stations=line.st.n, surface_CL=r.surface_CL,
         stations_past_clmax=int(r.stalled.sum()), reynolds_outside_tables=r.reynolds_clipped,
         not_modelled=an.skipped or [],
+        spanwise={"surface": [line.st.names[k] for k in line.st.surface], "y": line.st.cp[:, 1].tolist(),
+                  "cl": r.cl.tolist(), "local_alpha_deg": r.local_alpha.tolist(), "past_clmax": r.stalled.tolist()},
         dynamic_pressure_Pa=an.flight.dynamic_pressure, reynolds_per_ref_chord=an.flight.reynolds(ac.si.reference.chord),
     )
     return out
