@@ -221,10 +221,29 @@ def cmd_sweep(args) -> int:
 
 def cmd_run(args) -> int:
     from .config import load_study
+    from .studies.run import StudyError, run_study
 
     loaded = load_study(args.study)
-    raise CliError(f"mdao run: {loaded.path}: study is valid, but running it needs the aero discipline "
-                   "(issue 3) and the study driver (issue 7), which are not built yet")
+    try:
+        summary = run_study(loaded, Path(args.out) if args.out else None)
+    except StudyError as exc:
+        raise CliError(f"mdao run: {loaded.path}: {exc}") from None
+    print(json.dumps(summary, indent=2))
+    return 0
+
+
+def cmd_results(args) -> int:
+    from .studies.run import history_plot, summarise
+
+    folder = Path(args.folder)
+    files = sorted(folder.glob("*.sql"))
+    if not files:
+        raise CliError(f"mdao results: no case database (*.sql) in {folder}")
+    summary = summarise(files[0])
+    history_plot(files[0], folder / "history.png")
+    summary["history_plot"] = str(folder / "history.png")
+    print(json.dumps(summary, indent=2))
+    return 0
 
 
 # ----------------------------------------------------------------------------- parser
@@ -252,7 +271,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("run", help="run a study YAML (optimisation, DOE)")
     p.add_argument("study")
+    p.add_argument("--out", help="results folder (default: the study's results/<name>)")
     p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("results", help="summarise a study's case database and plot its history")
+    p.add_argument("folder")
+    p.set_defaults(func=cmd_results)
 
     p = sub.add_parser("analyze", help="aerodynamic analysis at one condition")
     p.add_argument("config")
@@ -327,6 +351,12 @@ def main(argv=None) -> int:
         return EXIT_ERROR
     except KeyboardInterrupt:
         print("mdao: interrupted", file=sys.stderr)
+        return EXIT_ERROR
+    except Exception as exc:  # anything else is still one line, never a traceback (MDAO_DEBUG=1 shows it)
+        if os.environ.get("MDAO_DEBUG"):
+            raise
+        text = str(exc).strip().splitlines()
+        print(f"mdao: {type(exc).__name__}: {text[0] if text else ''}", file=sys.stderr)
         return EXIT_ERROR
 
 

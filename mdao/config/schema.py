@@ -207,9 +207,11 @@ class AnalysisPoint(StrictModel):
 
 
 class DesignVariable(StrictModel):
-    name: str = Field(min_length=1, description="Promoted geometry input, e.g. wing.twist or strut.attach_eta.")
+    name: str = Field(min_length=1, description="Promoted input, e.g. wing:twist, strut:attach_eta, flight:alpha.")
     lower: FiniteFloat
     upper: FiniteFloat
+    units: Optional[str] = Field(None, description="Units of lower/upper (OpenMDAO names: deg, ft, m).")
+    point: Optional[str] = Field(None, description="Analysis point owning a flight input (flight:alpha).")
     ref: Optional[PositiveFloat] = Field(None, description="Scaling: the driver sees value/ref.")
     indices: Optional[list[int]] = None
 

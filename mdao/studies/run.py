@@ -1,0 +1,222 @@
+"""Studies from YAML (`mdao run STUDY.yaml`): multipoint problems, optimisation and DOE drivers,
+an SQLite case database in the results folder, a summary and a history plot.
+
+Model layout: the geometry group is shared; each analysis point is a subgroup of `points` (an
+OpenMDAO ParallelGroup, serial without MPI) holding that point's aero component, so its flight
+inputs and aero outputs are addressed as `points.<point>.flight:alpha`, `points.<point>.aero:CL`;
+study files name them by `name` plus `point`.
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+import openmdao.api as om
+
+from ..config.loader import LoadedStudy
+from ..dsm import rows_for
+
+PER_POINT_PREFIXES = ("flight:", "aero:", "control:")
+
+
+class StudyError(ValueError):
+    """A study that names something the model does not have."""
+
+
+def _aircraft_for(loaded: LoadedStudy):
+    ac = loaded.aircraft
+    if loaded.study.fidelity is not None:
+        ac = dataclasses.replace(ac, config=ac.config.model_copy(update={"fidelity": loaded.study.fidelity}))
+    return ac
+
+
+def build_study_model(loaded: LoadedStudy) -> om.Group:
+    ac = _aircraft_for(loaded)
+    rows = {r.discipline.name: r for r in rows_for(ac)}
+    aero = rows["aero"]
+    if not aero.built:
+        raise StudyError(f"aero fidelity '{aero.choice}' is not built")
+    model = om.Group()
+    model.add_subsystem("geometry", rows["geometry"].implementation.builder(ac), promotes=["*"])
+    shared = ["*:mesh", "*:incidence"] if aero.choice == "vlm" else ["*:twist"]  # geometry -> every point
+    points = om.ParallelGroup()
+    for point in loaded.study.points:
+        mach = ac.si.flight.mach if point.mach is None else point.mach
+        at_mach = dataclasses.replace(ac, si=ac.si.model_copy(update={"flight": ac.si.flight.model_copy(update={"mach": mach})}))
+        group = om.Group()
+        group.add_subsystem("aero", aero.implementation.builder(at_mach), promotes=["*"])
+        points.add_subsystem(point.name, group, promotes_inputs=shared)
+    model.add_subsystem("points", points, promotes_inputs=shared)
+    return model
+
+
+def _path(name: str, point: str | None, study) -> str:
+    if name.startswith(PER_POINT_PREFIXES):
+        names = [p.name for p in study.points]
+        if point is None:
+            if len(names) > 1:
+                raise StudyError(f"'{name}' exists at every analysis point: say which (point: one of {', '.join(names)})")
+            point = names[0]
+        if point not in names:
+            raise StudyError(f"point '{point}' is not an analysis point ({', '.join(names)})")
+        return f"points.{point}.{name}"
+    return name
+
+
+def build_problem(loaded: LoadedStudy, recorder_path: Path | None = None) -> om.Problem:
+    study = loaded.study
+    prob = om.Problem(build_study_model(loaded), reports=False)
+    model = prob.model
+    for dv in study.design_variables:
+        model.add_design_var(_path(dv.name, dv.point, study), lower=dv.lower, upper=dv.upper, units=dv.units,
+                             ref=dv.ref, indices=dv.indices)
+    for con in study.constraints:
+        model.add_constraint(_path(con.name, con.point, study), equals=con.equals, lower=con.lower, upper=con.upper)
+    if study.objective is not None:
+        model.add_objective(_path(study.objective.name, study.objective.point, study), ref=study.objective.ref)
+    d = study.driver
+    if d.type == "optimize":
+        prob.driver = om.ScipyOptimizeDriver(optimizer=d.optimizer, maxiter=d.maxiter, tol=d.tol, disp=False)
+    else:
+        # The cases need the design variables' sizes: the generator is set after setup.
+        prob.driver = om.DOEDriver(om.ListGenerator([]))
+    if recorder_path is not None:
+        prob.driver.add_recorder(om.SqliteRecorder(str(recorder_path)))
+        prob.driver.recording_options["record_derivatives"] = study.recorder.record_derivatives
+    try:
+        prob.setup()
+        prob.final_setup()  # names that do not exist surface here
+    except Exception as exc:
+        lines = [line.strip() for line in str(exc).splitlines() if line.strip()]
+        raise StudyError(lines[-1].split(">: ", 1)[-1] if lines else type(exc).__name__) from None
+    if d.type == "doe":
+        prob.driver.options["generator"] = om.ListGenerator(doe_cases(prob, study))
+    ac = _aircraft_for(loaded)
+    for point in study.points:
+        base = f"points.{point.name}"
+        values = {"flight:alpha": point.alpha if point.alpha is not None else ac.si.flight.alpha,
+                  "flight:beta": point.beta if point.beta is not None else ac.si.flight.beta}
+        mach = ac.si.flight.mach if point.mach is None else point.mach
+        for name, value in values.items():
+            prob.set_val(f"{base}.{name}", value, units="deg")
+        if ac.config.fidelity.aero == "vlm":
+            prob.set_val(f"{base}.flight:mach", mach)
+    return prob
+
+
+def doe_cases(prob: om.Problem, study, seed: int = 0) -> list:
+    """DOE cases over the design variables: seeded Latin hypercube (scipy.stats.qmc) or a full-factorial
+    grid with `samples` levels per scalar variable (OpenMDAO's own generators need pyDOE)."""
+    from itertools import product
+
+    from scipy.stats import qmc
+
+    dvs = prob.model.get_design_vars(get_sizes=True, use_prom_ivc=True)
+    names = list(dvs)
+    sizes = [int(dvs[n]["size"]) for n in names]
+    lower = np.concatenate([np.broadcast_to(dvs[n]["lower"], sizes[k]) for k, n in enumerate(names)])
+    upper = np.concatenate([np.broadcast_to(dvs[n]["upper"], sizes[k]) for k, n in enumerate(names)])
+    n = study.driver.samples
+    if study.driver.doe == "lhs":
+        values = qmc.scale(qmc.LatinHypercube(d=len(lower), seed=seed).random(n), lower, upper)
+    else:
+        grid = [np.linspace(lo, hi, n) for lo, hi in zip(lower, upper)]
+        values = np.array(list(product(*grid)))
+    offsets = np.cumsum([0] + sizes)
+    return [[(name, row[offsets[k]:offsets[k + 1]]) for k, name in enumerate(names)] for row in values]
+
+
+def results_folder(loaded: LoadedStudy) -> Path:
+    return loaded.path.parent / loaded.study.results / loaded.study.name
+
+
+def run_study(loaded: LoadedStudy, out: Path | None = None) -> dict:
+    folder = out or results_folder(loaded)
+    folder.mkdir(parents=True, exist_ok=True)
+    case_file = folder / loaded.study.recorder.file
+    prob = build_problem(loaded, case_file)
+    start = time.perf_counter()
+    result = prob.run_driver()
+    seconds = time.perf_counter() - start
+    prob.cleanup()
+    summary = summarise(case_file, loaded.study)
+    summary.update(study=loaded.study.name, driver=loaded.study.driver.type, seconds=seconds,
+                   success=bool(result.success) if hasattr(result, "success") else not result)
+    (folder / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    history_plot(case_file, folder / "history.png")
+    summary["folder"] = str(folder)
+    return summary
+
+
+def _bounds(study) -> dict:
+    """Promoted constraint name -> (equals, lower, upper)."""
+    if study is None:
+        return {}
+    return {_path(c.name, c.point, study): (c.equals, c.lower, c.upper) for c in study.constraints}
+
+
+def _feasible(constraints: dict, bounds: dict, tol: float = 1e-4) -> bool:
+    for name, value in constraints.items():
+        v = np.asarray(value, float)
+        if not np.all(np.isfinite(v)):
+            return False
+        equals, lower, upper = bounds.get(name, (None, None, None))
+        scale = tol * max(1.0, float(np.max(np.abs(v))))
+        if equals is not None and np.any(np.abs(v - equals) > scale):
+            return False
+        if lower is not None and np.any(v < lower - scale):
+            return False
+        if upper is not None and np.any(v > upper + scale):
+            return False
+    return True
+
+
+def summarise(case_file: Path, study=None) -> dict:
+    """Best case of a case database: the lowest objective among driver cases that meet the constraints."""
+    reader = om.CaseReader(str(case_file))
+    names = reader.list_cases("driver", recurse=False, out_stream=None)
+    # Constraint bounds as recorded with the problem (so a case file alone is enough), else the study's.
+    recorded = reader.problem_metadata.get("variables", {})
+    bounds = {k: (m.get("equals"), m.get("lower"), m.get("upper")) for k, m in recorded.items()
+              if isinstance(m, dict) and m.get("type") == "con"}
+    bounds = bounds or _bounds(study)
+    best, best_value, feasible_count = None, np.inf, 0
+    for name in names:
+        case = reader.get_case(name)
+        objectives = case.get_objectives()
+        obj = float(np.sum(next(iter(objectives.values())))) if objectives else np.nan
+        if _feasible(case.get_constraints(), bounds):
+            feasible_count += 1
+            if obj < best_value:
+                best, best_value = case, obj
+    out = {"cases": len(names), "feasible_cases": feasible_count}
+    if best is not None:
+        out["best"] = {"case": best.name, "objective": best_value,
+                       "design_variables": {k: np.asarray(v).tolist() for k, v in best.get_design_vars().items()},
+                       "constraints": {k: np.asarray(v).tolist() for k, v in best.get_constraints().items()}}
+    return out
+
+
+def history_plot(case_file: Path, path: Path) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    reader = om.CaseReader(str(case_file))
+    values = []
+    for name in reader.list_cases("driver", recurse=False, out_stream=None):
+        objectives = reader.get_case(name).get_objectives()
+        values.append(float(np.sum(list(objectives.values())[0])) if objectives else np.nan)
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.plot(np.arange(1, len(values) + 1), values, ".-")
+    ax.set_xlabel("driver case")
+    ax.set_ylabel("objective")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

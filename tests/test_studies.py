@@ -1,0 +1,71 @@
+"""Studies from YAML: optimisation and DOE through `mdao run`, the case database and `mdao results`,
+and total derivatives of the TBW study against finite differences (issue 7)."""
+import json
+
+import numpy as np
+import pytest
+
+from mdao.cli import main
+from mdao.config import load_study
+from mdao.studies.run import build_problem
+
+from .conftest import CONFIGS, ROOT
+
+DATA = ROOT / "tests" / "data"
+
+
+def test_optimisation_meets_its_constraint_and_lowers_the_objective(tmp_path, capsys):
+    assert main(["run", str(DATA / "minimal_study.yaml"), "--out", str(tmp_path)]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["success"] and summary["feasible_cases"] >= 1
+    best = summary["best"]
+    assert best["constraints"]["points.cruise.aero:CL"][0] == pytest.approx(0.3, abs=1e-5)
+    # The untwisted wing trimmed to the same CL: the optimum must not be worse.
+    prob = build_problem(load_study(DATA / "minimal_study.yaml"))
+    prob.set_val("wing:twist", [0.0, 0.0])
+    for _ in range(6):  # secant on alpha for CL 0.3
+        prob.run_model()
+        cl = prob.get_val("points.cruise.aero:CL")[0]
+        alpha = prob.get_val("points.cruise.flight:alpha")[0]
+        prob.set_val("points.cruise.flight:alpha", alpha + (0.3 - cl) / 0.08)
+    prob.run_model()
+    assert prob.get_val("points.cruise.aero:CL")[0] == pytest.approx(0.3, abs=1e-4)
+    assert best["objective"] < prob.get_val("points.cruise.aero:CDi")[0]
+    assert (tmp_path / "cases.sql").is_file() and (tmp_path / "history.png").is_file()
+    assert main(["results", str(tmp_path)]) == 0
+    again = json.loads(capsys.readouterr().out)
+    assert again["best"]["objective"] == pytest.approx(best["objective"], rel=1e-12)
+
+
+def test_doe_records_every_case(tmp_path, capsys):
+    study = DATA / "doe_study.yaml"
+    study.write_text((CONFIGS / "tbw" / "doe.yaml").read_text().replace("aircraft.yaml", "../../configs/tbw/aircraft.yaml")
+                     .replace("samples: 12", "samples: 3"))
+    try:
+        assert main(["run", str(study), "--out", str(tmp_path)]) == 0
+    finally:
+        study.unlink()
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["cases"] == 3 and summary["driver"] == "doe"
+    spans = summary["best"]["design_variables"]["wing:span"][0]
+    assert 160.0 <= spans <= 190.0
+
+
+def test_unknown_design_variable_is_a_clear_error(tmp_path, capsys):
+    study = tmp_path / "bad.yaml"
+    study.write_text((DATA / "minimal_study.yaml").read_text().replace("wing:twist", "wing:twirl")
+                     .replace("aircraft: minimal_valid.yaml", f"aircraft: {DATA / 'minimal_valid.yaml'}"))
+    assert main(["run", str(study), "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "wing:twirl" in err[0]
+
+
+def test_tbw_study_total_derivatives():
+    """check_totals on the shipped TBW optimisation: adjoint + complex-step totals against central
+    differences, within 1e-5 of each Jacobian's largest entry."""
+    prob = build_problem(load_study(CONFIGS / "tbw" / "optimize.yaml"))
+    prob.run_model()
+    totals = prob.check_totals(out_stream=None, form="central", step=1e-6)
+    for key, entry in totals.items():
+        fd, analytic = entry["J_fd"], entry["J_rev"]
+        assert np.max(np.abs(analytic - fd)) <= 1e-5 * max(1e-3, np.max(np.abs(fd))), key
