@@ -146,7 +146,11 @@ def rows_for(ac: LoadedAircraft, override: Optional[dict] = None) -> list[Row]:
 
 def build_group(ac: LoadedAircraft, fidelity: Optional[dict] = None) -> om.Group:
     """The OpenMDAO group of a configuration: every built discipline, promoted names, in DSM order."""
-    group = om.Group()
+    return populate_group(om.Group(), ac, fidelity)
+
+
+def populate_group(group: om.Group, ac: LoadedAircraft, fidelity: Optional[dict] = None) -> om.Group:
+    """Add the configuration's built disciplines to `group` (call from a Group's setup)."""
     for row in rows_for(ac, fidelity):
         if row.built:
             group.add_subsystem(row.discipline.name, row.implementation.builder(ac), promotes=["*"])

@@ -69,3 +69,29 @@ def test_tbw_study_total_derivatives():
     for key, entry in totals.items():
         fd, analytic = entry["J_fd"], entry["J_rev"]
         assert np.max(np.abs(analytic - fd)) <= 1e-5 * max(1e-3, np.max(np.abs(fd))), key
+
+
+def test_plugin_api_and_entry_points():
+    """`mdao.build_group` and the OpenMDAO plugin entry points (what `openmdao list_installed` reads)."""
+    from importlib.metadata import entry_points
+
+    import openmdao.api as om
+
+    import mdao
+
+    components = {e.name: e for e in entry_points(group="openmdao_component")}
+    groups = {e.name: e for e in entry_points(group="openmdao_group")}
+    assert {"mdao_geometry", "mdao_vlm", "mdao_lifting_line", "mdao_flight_condition"} <= set(components)
+    assert components["mdao_vlm"].load().__name__ == "VLMComp"
+    plugin = groups["mdao_aircraft"].load()
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("aircraft", plugin(config=str(DATA / "minimal_valid.yaml")), promotes=["*"])
+    prob.setup()
+    prob.set_val("flight:alpha", 4.0, units="deg")
+    prob.run_model()
+    direct = om.Problem(mdao.build_group(DATA / "minimal_valid.yaml"), reports=False)
+    direct.setup()
+    direct.set_val("flight:alpha", 4.0, units="deg")
+    direct.run_model()
+    assert prob.get_val("aero:CL")[0] == pytest.approx(direct.get_val("aero:CL")[0], rel=1e-12)
+    assert prob.get_val("aero:CL")[0] > 0.2
