@@ -225,7 +225,7 @@ def cmd_run(args) -> int:
 
     loaded = load_study(args.study)
     try:
-        summary = run_study(loaded, Path(args.out) if args.out else None)
+        summary = run_study(loaded, Path(args.out) if args.out else None, resume=args.resume, overwrite=args.overwrite)
     except StudyError as exc:
         raise CliError(f"mdao run: {loaded.path}: {exc}") from None
     print(json.dumps(summary, indent=2))
@@ -239,8 +239,8 @@ def cmd_results(args) -> int:
     files = sorted(folder.glob("*.sql"))
     if not files:
         raise CliError(f"mdao results: no case database (*.sql) in {folder}")
-    summary = summarise(files[0])
-    history_plot(files[0], folder / "history.png")
+    summary = summarise(files)
+    history_plot(files, folder / "history.png")
     summary["history_plot"] = str(folder / "history.png")
     print(json.dumps(summary, indent=2))
     return 0
@@ -272,6 +272,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("run", help="run a study YAML (optimisation, DOE)")
     p.add_argument("study")
     p.add_argument("--out", help="results folder (default: the study's results/<name>)")
+    again = p.add_mutually_exclusive_group()
+    again.add_argument("--resume", action="store_true", help="continue a DOE: run only the cases not in the database")
+    again.add_argument("--overwrite", action="store_true", help="delete the folder's case databases and start again")
     p.set_defaults(func=cmd_run)
 
     p = sub.add_parser("results", help="summarise a study's case database and plot its history")

@@ -95,3 +95,28 @@ def test_plugin_api_and_entry_points():
     direct.run_model()
     assert prob.get_val("aero:CL")[0] == pytest.approx(direct.get_val("aero:CL")[0], rel=1e-12)
     assert prob.get_val("aero:CL")[0] > 0.2
+
+
+def test_doe_resume_and_no_silent_overwrite(tmp_path, capsys):
+    """A second run refuses to overwrite; --resume runs only the missing DOE cases and keeps the
+    finished ones readable; results cover both files."""
+    study = tmp_path / "doe.yaml"
+    text = (DATA / "minimal_study.yaml").read_text().replace("aircraft: minimal_valid.yaml",
+                                                              f"aircraft: {DATA / 'minimal_valid.yaml'}")
+    study.write_text(text.replace("driver: {type: optimize, optimizer: SLSQP, maxiter: 30, tol: 1.0e-8}",
+                                  "driver: {type: doe, doe: lhs, samples: 4}"))
+    out = tmp_path / "results"
+    assert main(["run", str(study), "--out", str(out)]) == 0
+    first = json.loads(capsys.readouterr().out)
+    assert first["cases"] == 4
+    assert main(["run", str(study), "--out", str(out)]) == 2
+    assert "already holds a case database" in capsys.readouterr().err
+    # Resume a full-factorial grid that contains an earlier grid's points: those are not run again.
+    study.write_text(study.read_text().replace("doe: lhs, samples: 4", "doe: full_factorial, samples: 2"))
+    assert main(["run", str(study), "--out", str(out), "--overwrite"]) == 0
+    capsys.readouterr()
+    study.write_text(study.read_text().replace("samples: 2", "samples: 3"))
+    assert main(["run", str(study), "--out", str(out), "--resume"]) == 0
+    resumed = json.loads(capsys.readouterr().out)
+    assert resumed["resumed_skipping"] == 8  # the 2^3 corners of the first grid are in the 3^3 grid
+    assert resumed["cases"] == 27

@@ -133,22 +133,58 @@ def results_folder(loaded: LoadedStudy) -> Path:
     return loaded.path.parent / loaded.study.results / loaded.study.name
 
 
-def run_study(loaded: LoadedStudy, out: Path | None = None) -> dict:
+def run_study(loaded: LoadedStudy, out: Path | None = None, resume: bool = False, overwrite: bool = False) -> dict:
+    """Run a study into its results folder. An existing case database is never overwritten silently:
+    `resume` continues a DOE with the cases it has not run yet (the finished ones stay in their file),
+    `overwrite` starts again."""
     folder = out or results_folder(loaded)
     folder.mkdir(parents=True, exist_ok=True)
     case_file = folder / loaded.study.recorder.file
+    previous = sorted(folder.glob("*.sql"))
+    if previous and not (resume or overwrite):
+        raise StudyError(f"{folder} already holds a case database ({previous[0].name}); "
+                         "use --resume (DOE) to continue it or --overwrite to start again")
+    if resume and loaded.study.driver.type != "doe":
+        raise StudyError("--resume continues a DOE; an optimisation restarts from its initial design")
+    if overwrite:
+        for f in previous:
+            f.unlink()
+        previous = []
+    if resume and case_file.exists():
+        case_file.rename(folder / f"{case_file.stem}.{len(previous)}{case_file.suffix}")
     prob = build_problem(loaded, case_file)
+    skipped = 0
+    if resume and previous:
+        done = _finished_design_points(sorted(folder.glob("*.sql")))
+        todo = [case for case in doe_cases(prob, loaded.study)
+                if not any(_same_point(case, d) for d in done)]
+        skipped = len(doe_cases(prob, loaded.study)) - len(todo)
+        prob.driver.options["generator"] = om.ListGenerator(todo)
     start = time.perf_counter()
     result = prob.run_driver()
     seconds = time.perf_counter() - start
     prob.cleanup()
-    summary = summarise(case_file, loaded.study)
+    summary = summarise(sorted(folder.glob("*.sql")), loaded.study)
     summary.update(study=loaded.study.name, driver=loaded.study.driver.type, seconds=seconds,
-                   success=bool(result.success) if hasattr(result, "success") else not result)
+                   success=bool(result.success) if hasattr(result, "success") else not result,
+                   resumed_skipping=skipped)
     (folder / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-    history_plot(case_file, folder / "history.png")
+    history_plot(sorted(folder.glob("*.sql")), folder / "history.png")
     summary["folder"] = str(folder)
     return summary
+
+
+def _finished_design_points(files) -> list[dict]:
+    points = []
+    for f in files:
+        reader = om.CaseReader(str(f))
+        for name in reader.list_cases("driver", recurse=False, out_stream=None):
+            points.append({k: np.asarray(v) for k, v in reader.get_case(name).get_design_vars(scaled=False).items()})
+    return points
+
+
+def _same_point(case: list, done: dict) -> bool:
+    return all(name in done and np.allclose(np.asarray(value), done[name], rtol=1e-9, atol=1e-12) for name, value in case)
 
 
 def _bounds(study) -> dict:
@@ -174,25 +210,34 @@ def _feasible(constraints: dict, bounds: dict, tol: float = 1e-4) -> bool:
     return True
 
 
-def summarise(case_file: Path, study=None) -> dict:
-    """Best case of a case database: the lowest objective among driver cases that meet the constraints."""
-    reader = om.CaseReader(str(case_file))
-    names = reader.list_cases("driver", recurse=False, out_stream=None)
+def _driver_cases(files):
+    files = [files] if isinstance(files, (str, Path)) else files
+    for f in files:
+        reader = om.CaseReader(str(f))
+        for name in reader.list_cases("driver", recurse=False, out_stream=None):
+            yield reader, reader.get_case(name)
+
+
+def summarise(case_files, study=None) -> dict:
+    """Best case of one or several case databases: the lowest objective among driver cases that meet
+    the constraints."""
+    files = [case_files] if isinstance(case_files, (str, Path)) else list(case_files)
+    reader = om.CaseReader(str(files[0]))
     # Constraint bounds as recorded with the problem (so a case file alone is enough), else the study's.
     recorded = reader.problem_metadata.get("variables", {})
     bounds = {k: (m.get("equals"), m.get("lower"), m.get("upper")) for k, m in recorded.items()
               if isinstance(m, dict) and m.get("type") == "con"}
     bounds = bounds or _bounds(study)
-    best, best_value, feasible_count = None, np.inf, 0
-    for name in names:
-        case = reader.get_case(name)
+    best, best_value, feasible_count, count = None, np.inf, 0, 0
+    for _, case in _driver_cases(files):
+        count += 1
         objectives = case.get_objectives()
         obj = float(np.sum(next(iter(objectives.values())))) if objectives else np.nan
         if _feasible(case.get_constraints(), bounds):
             feasible_count += 1
             if obj < best_value:
                 best, best_value = case, obj
-    out = {"cases": len(names), "feasible_cases": feasible_count}
+    out = {"cases": count, "feasible_cases": feasible_count}
     if best is not None:
         out["best"] = {"case": best.name, "objective": best_value,
                        "design_variables": {k: np.asarray(v).tolist() for k, v in best.get_design_vars().items()},
@@ -200,17 +245,16 @@ def summarise(case_file: Path, study=None) -> dict:
     return out
 
 
-def history_plot(case_file: Path, path: Path) -> Path:
+def history_plot(case_files, path: Path) -> Path:
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    reader = om.CaseReader(str(case_file))
     values = []
-    for name in reader.list_cases("driver", recurse=False, out_stream=None):
-        objectives = reader.get_case(name).get_objectives()
-        values.append(float(np.sum(list(objectives.values())[0])) if objectives else np.nan)
+    for _, case in _driver_cases(case_files):
+        objectives = case.get_objectives()
+        values.append(float(np.sum(next(iter(objectives.values())))) if objectives else np.nan)
     fig, ax = plt.subplots(figsize=(7, 4))
     ax.plot(np.arange(1, len(values) + 1), values, ".-")
     ax.set_xlabel("driver case")
