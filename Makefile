@@ -4,7 +4,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test install clean
+.PHONY: demo test install clean mpi mpi-ci
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -23,8 +23,18 @@ demo: $(STAMP)
 	$(BIN)/mdao stability configs/tbw --alpha 2.5 --mach 0.7 --out results/tbw
 	$(BIN)/mdao compare configs/sbw configs/tbw configs/tbw2 --alpha 2 2.5 3 --mach 0.7 0.8 --out results/compare
 
-test: $(STAMP)
+test: $(STAMP) mpi-ci
 	$(BIN)/python -m pytest -q
+
+# MPI for the parallel DOE test: Debian's Open MPI and the mpi4py wheel (about 25 s). `make mpi` on
+# request; in CI (CI=true, root, apt-get present) `make test` does it, and the test skips without it.
+mpi: $(STAMP)
+	command -v mpirun >/dev/null || (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq openmpi-bin)
+	$(BIN)/python -m pip install --quiet mpi4py
+
+mpi-ci: $(STAMP)
+	@if [ "$$CI" = "true" ] && [ "$$(id -u)" = "0" ] && command -v apt-get >/dev/null; then \
+		$(MAKE) --no-print-directory mpi || echo "MPI could not be installed: the MPI test will skip"; fi
 
 clean:
 	rm -rf $(VENV) results .pytest_cache

@@ -228,15 +228,16 @@ def cmd_run(args) -> int:
         summary = run_study(loaded, Path(args.out) if args.out else None, resume=args.resume, overwrite=args.overwrite)
     except StudyError as exc:
         raise CliError(f"mdao run: {loaded.path}: {exc}") from None
-    print(json.dumps(summary, indent=2))
+    if "rank" not in summary:  # under MPI only rank 0 reports
+        print(json.dumps(summary, indent=2))
     return 0
 
 
 def cmd_results(args) -> int:
-    from .studies.run import history_plot, summarise
+    from .studies.run import case_files, history_plot, summarise
 
     folder = Path(args.folder)
-    files = sorted(folder.glob("*.sql"))
+    files = case_files(folder)
     if not files:
         raise CliError(f"mdao results: no case database (*.sql) in {folder}")
     summary = summarise(files)

@@ -67,8 +67,15 @@ def _path(name: str, point: str | None, study) -> str:
 
 
 def build_problem(loaded: LoadedStudy, recorder_path: Path | None = None) -> om.Problem:
+    """The study's problem. Under MPI a DOE runs one serial problem per rank (on COMM_SELF) over its
+    share of the cases: the models are not distributed, so OpenMDAO needs no PETSc for it."""
     study = loaded.study
-    prob = om.Problem(build_study_model(loaded), reports=False)
+    comm = None
+    if study.driver.type == "doe" and mpi_size() > 1:
+        from openmdao.utils.mpi import MPI
+
+        comm = MPI.COMM_SELF
+    prob = om.Problem(build_study_model(loaded), reports=False, comm=comm)
     model = prob.model
     for dv in study.design_variables:
         model.add_design_var(_path(dv.name, dv.point, study), lower=dv.lower, upper=dv.upper, units=dv.units,
@@ -93,7 +100,7 @@ def build_problem(loaded: LoadedStudy, recorder_path: Path | None = None) -> om.
         lines = [line.strip() for line in str(exc).splitlines() if line.strip()]
         raise StudyError(lines[-1].split(">: ", 1)[-1] if lines else type(exc).__name__) from None
     if d.type == "doe":
-        prob.driver.options["generator"] = om.ListGenerator(doe_cases(prob, study))
+        prob.driver.options["generator"] = om.ListGenerator(my_share(doe_cases(prob, study)))
     ac = _aircraft_for(loaded)
     for point in study.points:
         base = f"points.{point.name}"
@@ -129,6 +136,29 @@ def doe_cases(prob: om.Problem, study, seed: int = 0) -> list:
     return [[(name, row[offsets[k]:offsets[k + 1]]) for k, name in enumerate(names)] for row in values]
 
 
+def my_share(cases: list) -> list:
+    """This rank's cases (every size-th, starting at its rank); all of them outside MPI."""
+    return cases[mpi_rank()::mpi_size()]
+
+
+def mpi_size() -> int:
+    """Ranks of the MPI world when run under mpirun with mpi4py installed, else 1."""
+    from openmdao.utils.mpi import MPI
+
+    return MPI.COMM_WORLD.size if MPI is not None else 1
+
+
+def mpi_rank() -> int:
+    from openmdao.utils.mpi import MPI
+
+    return MPI.COMM_WORLD.rank if MPI is not None else 0
+
+
+def case_files(folder: Path) -> list[Path]:
+    """The folder's case databases, including the per-rank files of a parallel DOE (cases.sql_0, ...)."""
+    return sorted(p for p in folder.glob("*.sql*") if p.is_file() and not p.name.endswith("_meta"))
+
+
 def results_folder(loaded: LoadedStudy) -> Path:
     return loaded.path.parent / loaded.study.results / loaded.study.name
 
@@ -140,36 +170,56 @@ def run_study(loaded: LoadedStudy, out: Path | None = None, resume: bool = False
     folder = out or results_folder(loaded)
     folder.mkdir(parents=True, exist_ok=True)
     case_file = folder / loaded.study.recorder.file
-    previous = sorted(folder.glob("*.sql"))
+    if mpi_size() > 1:
+        if loaded.study.driver.type != "doe":
+            raise StudyError("under MPI only DOE studies run (their cases are spread over the ranks)")
+        case_file = folder / f"{case_file.stem}_rank{mpi_rank()}{case_file.suffix}"
+    previous = case_files(folder)
+    if mpi_size() > 1:
+        from openmdao.utils.mpi import MPI
+
+        MPI.COMM_WORLD.barrier()  # every rank has looked before any rank writes
     if previous and not (resume or overwrite):
         raise StudyError(f"{folder} already holds a case database ({previous[0].name}); "
                          "use --resume (DOE) to continue it or --overwrite to start again")
     if resume and loaded.study.driver.type != "doe":
         raise StudyError("--resume continues a DOE; an optimisation restarts from its initial design")
     if overwrite:
-        for f in previous:
-            f.unlink()
+        if mpi_rank() == 0:
+            for f in previous:
+                f.unlink(missing_ok=True)
         previous = []
+        if mpi_size() > 1:
+            from openmdao.utils.mpi import MPI
+
+            MPI.COMM_WORLD.barrier()
     if resume and case_file.exists():
         case_file.rename(folder / f"{case_file.stem}.{len(previous)}{case_file.suffix}")
     prob = build_problem(loaded, case_file)
     skipped = 0
     if resume and previous:
-        done = _finished_design_points(sorted(folder.glob("*.sql")))
+        done = _finished_design_points(case_files(folder))
         todo = [case for case in doe_cases(prob, loaded.study)
                 if not any(_same_point(case, d) for d in done)]
         skipped = len(doe_cases(prob, loaded.study)) - len(todo)
-        prob.driver.options["generator"] = om.ListGenerator(todo)
+        prob.driver.options["generator"] = om.ListGenerator(my_share(todo))
     start = time.perf_counter()
     result = prob.run_driver()
     seconds = time.perf_counter() - start
     prob.cleanup()
-    summary = summarise(sorted(folder.glob("*.sql")), loaded.study)
+    if mpi_size() > 1:
+        from openmdao.utils.mpi import MPI
+
+        MPI.COMM_WORLD.barrier()  # every rank's cases are on disk before rank 0 summarises
+        if mpi_rank() != 0:
+            return {"rank": mpi_rank()}
+    summary = summarise(case_files(folder), loaded.study)
     summary.update(study=loaded.study.name, driver=loaded.study.driver.type, seconds=seconds,
                    success=bool(result.success) if hasattr(result, "success") else not result,
                    resumed_skipping=skipped)
     (folder / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-    history_plot(sorted(folder.glob("*.sql")), folder / "history.png")
+    summary["ranks"] = mpi_size()
+    history_plot(case_files(folder), folder / "history.png")
     summary["folder"] = str(folder)
     return summary
 
