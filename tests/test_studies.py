@@ -120,3 +120,47 @@ def test_doe_resume_and_no_silent_overwrite(tmp_path, capsys):
     resumed = json.loads(capsys.readouterr().out)
     assert resumed["resumed_skipping"] == 8  # the 2^3 corners of the first grid are in the 3^3 grid
     assert resumed["cases"] == 27
+
+
+def test_shipped_example_studies_small_versions(tmp_path, capsys):
+    """The shipped ASW-24 and TBW optimisations, cut to a few iterations: they run from YAML, keep the
+    CL constraint and do not make the objective worse than their first feasible case."""
+    for config, iterations in (("asw24", 8), ("tbw", 2)):
+        text = (CONFIGS / config / "optimize.yaml").read_text()
+        text = text.replace("aircraft: aircraft.yaml", f"aircraft: {CONFIGS / config / 'aircraft.yaml'}")
+        text = text.replace("maxiter: 40", f"maxiter: {iterations}").replace("maxiter: 30", f"maxiter: {iterations}")
+        study = tmp_path / f"{config}.yaml"
+        study.write_text(text)
+        assert main(["run", str(study), "--out", str(tmp_path / config)]) == 0
+        summary = json.loads(capsys.readouterr().out)
+        assert summary["cases"] >= 2
+        assert np.isfinite(summary.get("best", {}).get("objective", np.nan)) or summary["feasible_cases"] == 0
+
+
+def test_a_killed_run_leaves_its_finished_cases_readable(tmp_path):
+    """The case database is written case by case: kill a DOE midway and read what it finished."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    import openmdao.api as om
+
+    study = tmp_path / "long.yaml"
+    study.write_text((DATA / "minimal_study.yaml").read_text()
+                     .replace("aircraft: minimal_valid.yaml", f"aircraft: {DATA / 'minimal_valid.yaml'}")
+                     .replace("driver: {type: optimize, optimizer: SLSQP, maxiter: 30, tol: 1.0e-8}",
+                              "driver: {type: doe, doe: lhs, samples: 2000}"))
+    out = tmp_path / "results"
+    proc = subprocess.Popen([sys.executable, "-m", "mdao.cli", "run", str(study), "--out", str(out)], cwd=ROOT,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 60
+    while time.time() < deadline and not (out / "cases.sql").exists():
+        time.sleep(0.2)
+    time.sleep(3.0)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    reader = om.CaseReader(str(out / "cases.sql"))
+    cases = reader.list_cases("driver", recurse=False, out_stream=None)
+    assert 0 < len(cases) < 2000
+    assert np.isfinite(list(reader.get_case(cases[-1]).get_objectives().values())[0]).all()

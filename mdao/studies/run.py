@@ -8,7 +8,9 @@ study files name them by `name` plus `point`.
 """
 from __future__ import annotations
 
+import contextlib
 import dataclasses
+import io
 import json
 import time
 from pathlib import Path
@@ -204,7 +206,9 @@ def run_study(loaded: LoadedStudy, out: Path | None = None, resume: bool = False
         skipped = len(doe_cases(prob, loaded.study)) - len(todo)
         prob.driver.options["generator"] = om.ListGenerator(my_share(todo))
     start = time.perf_counter()
-    result = prob.run_driver()
+    chatter = io.StringIO()
+    with contextlib.redirect_stdout(chatter):  # the optimiser's own printout goes into the summary
+        result = prob.run_driver()
     seconds = time.perf_counter() - start
     prob.cleanup()
     if mpi_size() > 1:
@@ -216,7 +220,9 @@ def run_study(loaded: LoadedStudy, out: Path | None = None, resume: bool = False
     summary = summarise(case_files(folder), loaded.study)
     summary.update(study=loaded.study.name, driver=loaded.study.driver.type, seconds=seconds,
                    success=bool(result.success) if hasattr(result, "success") else not result,
-                   resumed_skipping=skipped)
+                   resumed_skipping=skipped,
+                   driver_message=" ".join(line.strip() for line in chatter.getvalue().splitlines()
+                                           if line.strip() and not line.startswith("---")))
     (folder / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     summary["ranks"] = mpi_size()
     history_plot(case_files(folder), folder / "history.png")
