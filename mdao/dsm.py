@@ -53,7 +53,11 @@ def _build_vlm(ac: LoadedAircraft) -> om.System:
     compressibility = ac.config.fidelity.compressibility
     if compressibility == "kt":
         compressibility = "pg"  # the component's partials cover pg; kt runs from `mdao analyze`
-    return VLMComp(meshes=meshes, fixed_meshes=plates, reference=reference_of(ac), compressibility=compressibility)
+    x_cg = None
+    if ac.config.fidelity.stability_outputs:
+        x_cg = float((ac.si.mass.cg if ac.si.mass is not None else ac.si.reference.cg)[0])
+    return VLMComp(meshes=meshes, fixed_meshes=plates, reference=reference_of(ac), compressibility=compressibility,
+                   x_cg=x_cg)
 
 
 def _build_lifting_line(ac: LoadedAircraft) -> om.System:

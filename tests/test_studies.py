@@ -164,3 +164,37 @@ def test_a_killed_run_leaves_its_finished_cases_readable(tmp_path):
     cases = reader.list_cases("driver", recurse=False, out_stream=None)
     assert 0 < len(cases) < 2000
     assert np.isfinite(list(reader.get_case(cases[-1]).get_objectives().values())[0]).all()
+
+
+def test_stability_and_share_constraints_with_a_maximised_objective(tmp_path, capsys):
+    """Constraints on static margin and on the strut's share of lift, L/D maximised (issue 7's examples of
+    constraints and objectives), on the minimal aircraft."""
+    study = tmp_path / "stab.yaml"
+    study.write_text(f"""name: minimal_max_ld
+aircraft: {DATA / 'minimal_valid.yaml'}
+points:
+  - {{name: cruise, mach: 0.1, alpha: 3.0}}
+design_variables:
+  - {{name: wing:twist, lower: -5.0, upper: 5.0, units: deg}}
+  - {{name: flight:alpha, point: cruise, lower: 0.0, upper: 8.0, units: deg}}
+constraints:
+  - {{name: aero:CL, point: cruise, equals: 0.3}}
+  - {{name: stab:static_margin, point: cruise, lower: 0.02}}
+  - {{name: aero:CL_strut, point: cruise, upper: 0.02}}
+objective: {{name: aero:L_over_D, point: cruise, maximize: true, ref: 10.0}}
+driver: {{type: optimize, optimizer: SLSQP, maxiter: 20, tol: 1.0e-8}}
+""")
+    assert main(["run", str(study), "--out", str(tmp_path / "out")]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    best = summary["best"]["constraints"]
+    assert best["points.cruise.aero:CL"][0] == pytest.approx(0.3, abs=1e-5)
+    assert best["points.cruise.stab:static_margin"][0] >= 0.02 - 1e-6
+    assert best["points.cruise.aero:CL_strut"][0] <= 0.02 + 1e-6
+    # the reported best is the highest L/D among the feasible cases
+    import openmdao.api as om
+
+    reader = om.CaseReader(str(tmp_path / "out" / "cases.sql"))
+    values = [float(reader.get_case(c).get_objectives()["points.cruise.aero:L_over_D"][0])
+              for c in reader.list_cases("driver", recurse=False, out_stream=None)]
+    assert summary["best"]["objective"] <= max(values) + 1e-9
+    assert summary["best"]["objective"] > 0.9 * max(values)

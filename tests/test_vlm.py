@@ -213,3 +213,30 @@ def test_asymmetric_geometry_uses_the_full_system():
     flat.points[:, -1, 2] += 0.1  # bend one tip up
     system = VLMSystem(build_lattice([flat]), Reference(6.0, 1.0, 6.0, np.zeros(3)), 0.0, "none")
     assert system.mirror is None
+
+
+def test_component_stability_share_and_ratio_outputs():
+    """stab:CLa / Cma / Xnp / static_margin (partials: central differences in alpha of exact
+    sensitivities), per-surface CL shares and L/D: partials against central differences, and the
+    neutral point consistent with the stability stage."""
+    import dataclasses as dc
+
+    ac = load_aircraft(ROOT / "tests" / "data" / "minimal_valid.yaml")
+    ac = dc.replace(ac, config=ac.config.model_copy(
+        update={"fidelity": ac.config.fidelity.model_copy(update={"stability_outputs": True})}))
+    prob = om.Problem(build_group(ac), reports=False)
+    prob.setup()
+    prob.set_val("flight:alpha", 3.0)
+    prob.set_val("flight:beta", 2.0)
+    prob.run_model()
+    shares = sum(prob.get_val(f"aero:CL_{s}")[0] for s in ("wing", "strut", "fuselage:h", "fuselage:v"))
+    assert shares == pytest.approx(prob.get_val("aero:CL")[0], rel=1e-12)
+    assert prob.get_val("aero:L_over_D")[0] == pytest.approx(prob.get_val("aero:CL")[0] / prob.get_val("aero:CD")[0])
+    from components.stability import stability_derivatives
+
+    stage = stability_derivatives(lambda m: vlm_system(ac, m, "pg"), Condition(alpha=3.0, beta=2.0), 0.1,
+                                  ac.si.mass.cg[0])
+    assert prob.get_val("stab:Xnp")[0] == pytest.approx(stage.x_np, rel=1e-9)
+    data = prob.check_partials(out_stream=None, form="central", step=1e-6, includes=["aero"])
+    data = {comp: {k: v for k, v in pairs.items() if k[1] != "flight:mach"} for comp, pairs in data.items()}
+    assert_check_partials(data, atol=1e-5, rtol=1e-4)

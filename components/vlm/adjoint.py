@@ -22,13 +22,13 @@ import numpy as np
 
 from .biot_savart import _block, _row_blocks
 from .lattice import panel_geometry
-from .solver import OUTPUTS, Condition, VLMError, VLMSystem, output_directions
+from .solver import OUTPUTS, Condition, VLMError, VLMSystem
 
 H = 1e-30  # complex step
 
 
 def condition_sensitivities(system: VLMSystem, cond: Condition) -> dict[str, np.ndarray]:
-    """d(OUTPUTS)/d(alpha deg, beta deg, p_hat, q_hat, r_hat, each deflection deg), by complex step
+    """d(outputs)/d(alpha deg, beta deg, p_hat, q_hat, r_hat, each deflection deg), by complex step
     through the post-solve (the unit solutions do not depend on the condition)."""
     out = {}
     for name in ("alpha", "beta", "p_hat", "q_hat", "r_hat"):
@@ -126,11 +126,11 @@ def geometry_sensitivities(system: VLMSystem, cond: Condition):
     beta = system.beta
     S = np.array([1.0 / beta, 1.0, 1.0])
     weights, v, omega, gamma, force = system.panel_forces(cond)
-    n, m = lat.n_panels, len(OUTPUTS)
-    f_dir, m_dir = output_directions(ref, cond.alpha)
+    n, m = lat.n_panels, len(system.output_names)
+    f_panel, m_dir = system.panel_output_weights(cond.alpha)
     r = lat.mid - ref.point
     l = system.segment
-    c = f_dir[None, :, :] + np.cross(m_dir[None, :, :], r[:, None, :])  # (n, m, 3)
+    c = f_panel + np.cross(m_dir[None, :, :], r[:, None, :])  # (n, m, 3)
     v_local = v - np.cross(omega, r) + system.induced_unit @ weights
     u = gamma[:, None, None] * np.cross(l[:, None, :], c)  # (n, m, 3): y_o = sum_i u_io . V_i
     g = {k: np.zeros((n, 3, m)) for k in ("a", "b", "cp", "mid", "normal", "tilt")}

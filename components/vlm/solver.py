@@ -202,13 +202,31 @@ class VLMSystem:
             force = force * self._karman_tsien_factor(force)[:, None]
         return weights, v, omega, gamma, force
 
+    @property
+    def output_names(self) -> tuple[str, ...]:
+        """OUTPUTS, then each surface's share of CL (CL_<surface>)."""
+        return OUTPUTS + tuple(f"CL_{name}" for name in self.lattice.surfaces)
+
+    def panel_output_weights(self, alpha_deg):
+        """(n, m, 3) force weights and (m, 3) moment weights such that every near-field output is
+        y_o = sum_i F_i . (w_io + m_o x (mid_i - r_ref)); rows follow output_names (complex-step safe)."""
+        f, m = output_directions(self.reference, alpha_deg)
+        lat = self.lattice
+        share = np.zeros((lat.n_panels, len(lat.surfaces), 3), dtype=f.dtype)
+        lift = f[OUTPUTS.index("CL")]
+        for k in range(len(lat.surfaces)):
+            share[lat.surface == k, k] = lift
+        weights = np.concatenate([np.broadcast_to(f, (lat.n_panels,) + f.shape), share], axis=1)
+        moments = np.concatenate([m, np.zeros((len(lat.surfaces), 3), dtype=m.dtype)])
+        return weights, moments
+
     def output_vector(self, cond: Condition) -> np.ndarray:
-        """The OUTPUTS of a condition as one vector (complex-step safe in the condition)."""
+        """The outputs (output_names) of a condition as one vector (complex-step safe in the condition)."""
         weights, v, omega, gamma, force = self.panel_forces(cond)
-        f, m = output_directions(self.reference, cond.alpha)
+        w, m = self.panel_output_weights(cond.alpha)
         r = self.lattice.mid - self.reference.point
-        total, moment = force.sum(axis=0), np.cross(r, force).sum(axis=0)
-        y = f @ total + m @ moment
+        moment = np.cross(r, force).sum(axis=0)
+        y = np.einsum("ioc,ic->o", w, force) + m @ moment
         y[OUTPUTS.index("CDi")] = self.trefftz_drag(gamma, weights)[0] / (0.5 * self.reference.area)
         return y
 

@@ -179,6 +179,9 @@ class Fidelity(StrictModel):
     control_point: Literal["quarter", "three_quarter"] = Field(
         "quarter", description="Lifting line: classical (quarter) or Weissinger-type 3/4-chord control points."
     )
+    stability_outputs: bool = Field(
+        False, description="VLM component also outputs stab:CLa, stab:Cma, stab:Xnp, stab:static_margin (costs 3x the partials)."
+    )
     bodies: Literal["none", "plates"] = Field(
         "plates", description="Bodies in the VLM: none, or cruciform flat lifting plates (as VSPAERO / the GT AVL model)."
     )
@@ -239,9 +242,10 @@ class Constraint(StrictModel):
 
 
 class Objective(StrictModel):
-    name: str = Field(min_length=1)
+    name: str = Field(min_length=1, description="e.g. aero:CD, aero:CDi, aero:L_over_D (with maximize: true).")
     point: Optional[str] = None
     ref: Optional[PositiveFloat] = None
+    maximize: bool = False
 
 
 class Driver(StrictModel):

@@ -21,7 +21,7 @@ import openmdao.api as om
 from ..config.loader import LoadedStudy
 from ..dsm import rows_for
 
-PER_POINT_PREFIXES = ("flight:", "aero:", "control:")
+PER_POINT_PREFIXES = ("flight:", "aero:", "control:", "stab:")
 
 
 class StudyError(ValueError):
@@ -30,9 +30,13 @@ class StudyError(ValueError):
 
 def _aircraft_for(loaded: LoadedStudy):
     ac = loaded.aircraft
-    if loaded.study.fidelity is not None:
-        ac = dataclasses.replace(ac, config=ac.config.model_copy(update={"fidelity": loaded.study.fidelity}))
-    return ac
+    fidelity = loaded.study.fidelity or ac.config.fidelity
+    study = loaded.study
+    names = [d.name for d in study.design_variables] + [c.name for c in study.constraints]
+    names += [study.objective.name] if study.objective else []
+    if any(n.startswith("stab:") for n in names):  # stability outputs only when the study uses them
+        fidelity = fidelity.model_copy(update={"stability_outputs": True})
+    return dataclasses.replace(ac, config=ac.config.model_copy(update={"fidelity": fidelity}))
 
 
 def build_study_model(loaded: LoadedStudy) -> om.Group:
@@ -85,7 +89,9 @@ def build_problem(loaded: LoadedStudy, recorder_path: Path | None = None) -> om.
     for con in study.constraints:
         model.add_constraint(_path(con.name, con.point, study), equals=con.equals, lower=con.lower, upper=con.upper)
     if study.objective is not None:
-        model.add_objective(_path(study.objective.name, study.objective.point, study), ref=study.objective.ref)
+        ref = study.objective.ref or 1.0
+        model.add_objective(_path(study.objective.name, study.objective.point, study),
+                            ref=-ref if study.objective.maximize else ref)
     d = study.driver
     if d.type == "optimize":
         prob.driver = om.ScipyOptimizeDriver(optimizer=d.optimizer, maxiter=d.maxiter, tol=d.tol, disp=False)
@@ -287,12 +293,14 @@ def summarise(case_files, study=None) -> dict:
     best, best_value, feasible_count, count = None, np.inf, 0, 0
     for _, case in _driver_cases(files):
         count += 1
-        objectives = case.get_objectives()
-        obj = float(np.sum(next(iter(objectives.values())))) if objectives else np.nan
+        scaled = case.get_objectives(scaled=True)  # the driver's sense: lower is better, maximise included
+        rank = float(np.sum(next(iter(scaled.values())))) if scaled else np.nan
         if _feasible(case.get_constraints(), bounds):
             feasible_count += 1
-            if obj < best_value:
-                best, best_value = case, obj
+            if rank < best_value:
+                best, best_value = case, rank
+    if best is not None:
+        best_value = float(np.sum(next(iter(best.get_objectives().values()))))
     out = {"cases": count, "feasible_cases": feasible_count}
     if best is not None:
         out["best"] = {"case": best.name, "objective": best_value,
