@@ -99,7 +99,9 @@ class VLMComp(om.ExplicitComponent):
         for k, out in enumerate(self._outputs_all):
             outputs[f"aero:{out}"] = y[k]
         outputs["aero:CD"] = y[OUTPUTS.index("CDi")]
-        outputs["aero:L_over_D"] = y[0] / y[OUTPUTS.index("CDi")]
+        cd = y[OUTPUTS.index("CDi")]
+        # L/D is undefined with no drag (zero lift, symmetric flight): reported as 0 there.
+        outputs["aero:L_over_D"] = y[0] / cd if abs(cd) > 1e-14 else 0.0
         if self.options["x_cg"] is not None:
             cla, cma = self._slopes(system, self._condition(inputs))
             values = self._stability(cla, cma)
@@ -132,8 +134,8 @@ class VLMComp(om.ExplicitComponent):
         i_cl, i_cd = 0, OUTPUTS.index("CDi")
         cl, cd = y[i_cl], y[i_cd]
 
-        def ratio(d_cl, d_cd):  # d(CL/CD) from d(CL) and d(CD)
-            return (d_cl * cd - cl * d_cd) / cd**2
+        def ratio(d_cl, d_cd):  # d(CL/CD) from d(CL) and d(CD); 0 where L/D is reported as 0
+            return (d_cl * cd - cl * d_cd) / cd**2 if abs(cd) > 1e-14 else 0.0 * d_cl
 
         wrt_blocks = {}
         for m in self.options["meshes"]:

@@ -85,8 +85,9 @@ def panel_geometry(p00, p01, p10, p11, fraction, incidence_deg, camber_slope):
     cp = left3 + f * (right3 - left3)
     diag = np.cross(p11 - p00, p01 - p10)
     area = 0.5 * _norm(diag)
-    n_geo = diag / (2.0 * area[..., None])
-    span = (b - a) / _norm(b - a)[..., None]
+    with np.errstate(invalid="ignore", divide="ignore"):  # zero-area panels are refused by the caller
+        n_geo = diag / (2.0 * area[..., None])
+        span = (b - a) / _norm(b - a)[..., None]
     theta = incidence_deg * (np.pi / 180.0) - np.arctan(camber_slope)
     cos_t, sin_t = np.cos(theta)[..., None], np.sin(theta)[..., None]
     normal = n_geo * cos_t + np.cross(span, n_geo) * sin_t + span * np.sum(span * n_geo, axis=-1)[..., None] * (1 - cos_t)
