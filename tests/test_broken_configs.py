@@ -20,7 +20,8 @@ def test_enough_kinds_of_mistake():
 
 
 def test_the_base_is_valid():
-    load_aircraft(HERE / "data" / "minimal_valid.yaml")
+    ac = load_aircraft(HERE / "data" / "minimal_valid.yaml")
+    assert set(ac.surfaces) == {"wing", "strut"}
 
 
 @pytest.mark.parametrize("kind", sorted(EXPECTED))
