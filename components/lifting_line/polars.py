@@ -81,7 +81,8 @@ def extended_polar(table: PolarTable, reynolds: float, aspect_ratio: float = 10.
 
 def _clip_grid(alpha: np.ndarray) -> np.ndarray:
     """Clip to the table grid by the real part (keeps complex-step perturbations inside)."""
-    alpha = alpha.astype(np.result_type(alpha, float))
+    if alpha.dtype.kind != "c":
+        return np.minimum(np.maximum(alpha.astype(float, copy=False), GRID[0]), GRID[-1])
     return np.where(np.real(alpha) < GRID[0], GRID[0], np.where(np.real(alpha) > GRID[-1], GRID[-1], alpha))
 
 
@@ -101,18 +102,22 @@ class SectionPolar:
         self._d = np.array([[sp.derivative()(GRID) for sp in (p.cl_spline, p.cd_spline, p.cm_spline)]
                             for p in self.polars])
         self._h = GRID[1] - GRID[0]
+        self._dh = self._d * self._h  # slopes per grid step, for the Hermite basis
 
     def _hermite(self, j: int, alpha: np.ndarray, rows=slice(None)):
         """Values and slopes of table j's quantities `rows` (0 cl, 1 cd, 2 cm) at alpha (deg, inside GRID)."""
         t = (alpha - GRID[0]) / self._h
-        k = np.clip(np.floor(np.real(t)).astype(int), 0, len(GRID) - 2)  # real part: complex-step safe
+        k = np.minimum(np.real(t).astype(int), len(GRID) - 2)  # t >= 0 inside GRID; real part: complex-step safe
         s = t - k
-        f, d = self._f[j][rows], self._d[j][rows]
+        f, d = self._f[j][rows], self._dh[j][rows]
         f0, f1 = f[..., k], f[..., k + 1]
-        d0, d1 = d[..., k] * self._h, d[..., k + 1] * self._h
-        s2, s3 = s * s, s * s * s
-        value = (2 * s3 - 3 * s2 + 1) * f0 + (s3 - 2 * s2 + s) * d0 + (-2 * s3 + 3 * s2) * f1 + (s3 - s2) * d1
-        slope = ((6 * s2 - 6 * s) * f0 + (3 * s2 - 4 * s + 1) * d0 + (-6 * s2 + 6 * s) * f1 + (3 * s2 - 2 * s) * d1) / self._h
+        d0, d1 = d[..., k], d[..., k + 1]
+        s2 = s * s
+        s3 = s2 * s
+        h11 = s3 - s2
+        h01 = 3 * s2 - 2 * s3
+        value = f0 + h01 * (f1 - f0) + (h11 - s2 + s) * d0 + h11 * d1
+        slope = ((6 * s - 6 * s2) * (f1 - f0) + (3 * s2 - 4 * s + 1) * d0 + (3 * s2 - 2 * s) * d1) / self._h
         return value, slope
 
     def weights(self, reynolds) -> tuple[np.ndarray, np.ndarray]:

@@ -261,9 +261,9 @@ class LiftingLine:
         d = self._dcross
         dnorm = (cross[:, 0:1] * d[0] + cross[:, 1:2] * d[1] + cross[:, 2:3] * d[2]) / np.maximum(norm, 1e-300)[:, None]
         dalpha = (wa[:, None] * self._Vn - wn[:, None] * self._Va) / (wa * wa + wn * wn)[:, None]
-        dalpha[np.diag_indices_from(dalpha)] += self._self_angle
+        dalpha.flat[:: len(G) + 1] += self._self_angle
         J = 2 * G[:, None] * dnorm - (dcl * area)[:, None] * dalpha
-        J[np.diag_indices_from(J)] += 2 * norm
+        J.flat[:: len(G) + 1] += 2 * norm
         return J
 
     def _pseudo_transient(self, G, v, u_a, u_n, max_iterations: int = 200):
