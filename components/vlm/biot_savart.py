@@ -21,7 +21,7 @@ import numpy as np
 CORE_FRACTION = 0.01
 FOUR_PI = 4.0 * np.pi
 THREADS = max(1, int(os.environ.get("MDAO_THREADS", os.cpu_count() or 1)))
-CHUNK_PAIRS = 32768  # point-horseshoe pairs per block: small enough to stay in cache (measured best)
+CHUNK_PAIRS = 24576  # point-horseshoe pairs per block: small enough to stay in cache (measured best)
 
 
 def horseshoe_velocity(points: np.ndarray, a: np.ndarray, b: np.ndarray, core: np.ndarray,
@@ -31,9 +31,10 @@ def horseshoe_velocity(points: np.ndarray, a: np.ndarray, b: np.ndarray, core: n
     bound=False leaves out the bound segments.
     """
     out = np.empty((len(points), len(a), 3))
+    src = _sources(a, b, core, np.result_type(points, a, b, core))
 
     def work(rows):
-        vx, vy, vz = _block(points[rows], a, b, core, bound)
+        vx, vy, vz = _block(points[rows], a, b, core, bound, src)
         out[rows, :, 0], out[rows, :, 1], out[rows, :, 2] = vx, vy, vz
 
     _for_row_blocks(len(points), len(a), work)
@@ -43,9 +44,10 @@ def horseshoe_velocity(points: np.ndarray, a: np.ndarray, b: np.ndarray, core: n
 def normal_wash(points: np.ndarray, normals: np.ndarray, a, b, core) -> np.ndarray:
     """(N, M) velocity along `normals` at `points`: the aerodynamic influence matrix."""
     out = np.empty((len(points), len(a)))
+    src = _sources(a, b, core, np.result_type(points, a, b, core))
 
     def work(rows):
-        vx, vy, vz = _block(points[rows], a, b, core, True)
+        vx, vy, vz = _block(points[rows], a, b, core, True, src)
         nx, ny, nz = (normals[rows, k][:, None] for k in range(3))
         out[rows] = vx * nx + vy * ny + vz * nz
 
@@ -57,9 +59,10 @@ def induced_contracted(points: np.ndarray, a, b, core, weights: np.ndarray) -> n
     """(N, 3, R) = sum over horseshoes of velocity x weights (M, R): induced velocity of R solutions,
     without storing the (N, M, 3) influence tensor."""
     out = np.empty((len(points), 3, weights.shape[1]))
+    src = _sources(a, b, core, np.result_type(points, a, b, core))
 
     def work(rows):
-        for k, v in enumerate(_block(points[rows], a, b, core, True)):
+        for k, v in enumerate(_block(points[rows], a, b, core, True, src)):
             out[rows, k, :] = v @ weights
 
     _for_row_blocks(len(points), len(a), work)
@@ -93,22 +96,30 @@ def _for_row_blocks(n: int, m: int, work):
         fut.result()
 
 
-def _block(p, a, b, core, bound):
+def _sources(a, b, core, dtype):
+    """Contiguous (1, m) rows of the horseshoe ends and core^2, computed once per pass: a strided
+    a[:, 0] would be re-read in every block."""
+    a_, b_, c_ = (np.asarray(x, dtype=dtype) for x in (a, b, core))
+    rows = tuple(np.ascontiguousarray(v)[None, :] for v in (a_[:, 0], a_[:, 1], a_[:, 2], b_[:, 0], b_[:, 1], b_[:, 2]))
+    return rows + ((c_ * c_)[None, :],)
+
+
+def _block(p, a, b, core, bound, sources=None):
     """Velocity components (each (n, m)) at points p (n, 3) of m unit horseshoes.
 
     Written with in-place operations: the cost is memory traffic over n x m arrays, so fewer
-    temporaries is what makes it fast.
+    temporaries is what makes it fast. `sources`: _sources(a, b, core, dtype) when the caller loops.
     """
     dtype = np.result_type(p, a, b, core)  # complex when differentiating by complex step
-    p, a, b, core = (np.asarray(arr, dtype=dtype) for arr in (p, a, b, core))
-    core2 = (core * core)[None, :]
+    p = np.asarray(p, dtype=dtype)
+    ax, ay, az, bx, by, bz, core2 = sources if sources is not None else _sources(a, b, core, dtype)
     px, py, pz = p[:, 0:1], p[:, 1:2], p[:, 2:3]
-    x1 = px - a[None, :, 0]
-    y1 = py - a[None, :, 1]
-    z1 = pz - a[None, :, 2]
-    x2 = px - b[None, :, 0]
-    y2 = py - b[None, :, 1]
-    z2 = pz - b[None, :, 2]
+    x1 = px - ax
+    y1 = py - ay
+    z1 = pz - az
+    x2 = px - bx
+    y2 = py - by
+    z2 = pz - bz
     h2_1 = y1 * y1
     h2_1 += z1 * z1
     h2_2 = y2 * y2
@@ -137,7 +148,7 @@ def _block(p, a, b, core, bound):
     dot = x1 * x2
     dot += y1 * y2
     dot += z1 * z2
-    r0 = b - a
+    r0_2 = (bx - ax) ** 2 + (by - ay) ** 2 + (bz - az) ** 2
     # (1/|r1| + 1/|r2|) / (|r1||r2| + r1.r2) = (|r1| + |r2|)(|r1||r2| - r1.r2) / (|r1||r2| |r1 x r2|^2)
     n12 = n1 * n2
     if n12.dtype.kind != "c":
@@ -150,7 +161,7 @@ def _block(p, a, b, core, bound):
     den = cx * cx
     den += cy * cy
     den += cz * cz
-    den += core2 * (r0 * r0).sum(axis=1)[None, :]
+    den += core2 * r0_2
     den *= n12
     den *= FOUR_PI
     num /= den

@@ -75,12 +75,12 @@ class MirrorSolver:
         # One column gather into [right | their partners | in-plane], then contiguous slices.
         ordered = np.take(aic_rows, np.concatenate([mm.right, mm.partner[mm.right], mm.plane]), axis=1)
         direct, mirrored, plane = ordered[:, :nr], ordered[:, nr:2 * nr] * s[None, :], ordered[:, 2 * nr:]
-        self.sym = direct[:nr] + mirrored[:nr]
-        self.anti = np.empty((len(aic_rows), len(aic_rows)))
-        self.anti[:, :nr] = direct - mirrored
-        self.anti[:, nr:] = plane
-        self._lu_sym = lu_factor(self.sym, check_finite=False)
-        self._lu_anti = lu_factor(self.anti, check_finite=False)
+        sym = direct[:nr] + mirrored[:nr]
+        anti = np.empty((len(aic_rows), len(aic_rows)))
+        anti[:, :nr] = direct - mirrored
+        anti[:, nr:] = plane
+        self._lu_sym = lu_factor(sym, overwrite_a=True, check_finite=False)
+        self._lu_anti = lu_factor(anti, overwrite_a=True, check_finite=False)
 
     def pivots(self) -> np.ndarray:
         return np.concatenate([np.abs(np.diag(self._lu_sym[0])), np.abs(np.diag(self._lu_anti[0]))])
