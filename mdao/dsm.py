@@ -110,9 +110,10 @@ DISCIPLINES: tuple[Discipline, ...] = (
     ),
     Discipline(
         "stability", "stability derivatives, neutral point, static margin", None,
-        {"unit_solutions": Implementation(None, "runs as the `mdao stability` / `mdao compare` stage "
-                                                "(components/stability); its OpenMDAO component with stab:* outputs "
-                                                "is not built yet")},
+        {"unit_solutions": Implementation(None, "the full derivative set runs as the `mdao stability` / "
+                                                "`mdao compare` stage (components/stability); in the group, the VLM "
+                                                "component gives stab:CLa, Cma, Xnp, static_margin with "
+                                                "fidelity.stability_outputs")},
         inputs=("aero:CL", "aero:Cm", "aero:Cn"),
         outputs=("stab:CLa", "stab:Cma", "stab:Cnb", "stab:Xnp"),
     ),
