@@ -116,6 +116,7 @@ class LiftingLine:
         if control_point not in ("quarter", "three_quarter"):
             raise LiftingLineError(f"control_point '{control_point}' is not quarter or three_quarter")
         self.st, self.reference, self.control_point = stations, reference, control_point
+        self._res_scale = max(float(np.max(np.abs(stations.area))), 1e-12)  # residuals relative to this
         self.reynolds = speed * stations.chord / kinematic_viscosity
         core = CORE_FRACTION * stations.chord
         self.V = horseshoe_velocity(stations.cp, stations.left, stations.right, core)  # (n, n, 3), at c/4
@@ -176,8 +177,9 @@ class LiftingLine:
         self._half = None  # the folded half problem depends on the section axes
 
     def polar(self, alpha_deg: np.ndarray):
-        """cl, cd, cm, dcl/dalpha (per rad), Re-clipped flag at each station's local alpha."""
-        out = np.zeros((4, self.st.n))
+        """cl, cd, cm, dcl/dalpha (per rad), Re-clipped flag at each station's local alpha
+        (complex-step safe)."""
+        out = np.zeros((4, self.st.n), dtype=np.result_type(alpha_deg, float))
         clipped = False
         for polar, idx, wt in self._groups:
             cl, cd, cm, dcl, _, clip = polar.evaluate(alpha_deg[idx], self.reynolds[idx])
@@ -222,20 +224,22 @@ class LiftingLine:
         cl, _ = self.lift(alpha)
         return 2 * norm * G - cl * self.st.area
 
-    def _newton(self, G, v, u_a, u_n):
-        area = self.st.area
-        scale = max(float(np.max(np.abs(area))), 1e-12)
+    def _evaluate(self, G, v, u_a, u_n):
+        """Residual R, its max norm relative to the largest station area, and the Jacobian's state."""
         W, wa, wn, alpha, cross, norm = self._state(G, v, u_a, u_n)
         cl, dcl = self.lift(alpha)
-        R = 2 * norm * G - cl * area
-        res = float(np.max(np.abs(np.real(R)))) / scale
+        R = 2 * norm * G - cl * self.st.area
+        return R, float(np.max(np.abs(np.real(R)))) / self._res_scale, (wa, wn, cross, norm, dcl)
+
+    def _newton(self, G, v, u_a, u_n):
+        R, res, state = self._evaluate(G, v, u_a, u_n)
         extra = 1 if np.iscomplexobj(G) or np.iscomplexobj(v) or np.iscomplexobj(u_a) else 0
         for it in range(1, MAX_NEWTON + 1):
             if res < TOLERANCE:
                 if extra == 0:
                     return G, True, it - 1, res
                 extra -= 1  # one more exact Newton step converges the complex-step part too
-            J = self._jacobian(G, wa, wn, cross, norm, dcl)
+            J = self._jacobian(G, *state)
             try:
                 step = np.linalg.solve(J, R)
             except np.linalg.LinAlgError:
@@ -243,16 +247,13 @@ class LiftingLine:
             lam = 1.0
             while True:  # backtracking on the residual norm; the accepted state is reused next iteration
                 trial = G - lam * step
-                W, wa, wn, alpha, cross, norm = self._state(trial, v, u_a, u_n)
-                cl, dcl = self.lift(alpha)
-                R_trial = 2 * norm * trial - cl * area
-                r_trial = float(np.max(np.abs(np.real(R_trial)))) / scale
+                R_trial, r_trial, trial_state = self._evaluate(trial, v, u_a, u_n)
                 if r_trial < res or r_trial < TOLERANCE:
                     break
                 if lam < 1e-3:  # no descent along the Newton direction: stop, let the fallback take over
                     return G, False, it, res
                 lam *= 0.5
-            G, R, res = trial, R_trial, r_trial
+            G, R, res, state = trial, R_trial, r_trial, trial_state
         return G, res < TOLERANCE, MAX_NEWTON, res
 
     def _jacobian(self, G, wa, wn, cross, norm, dcl):
@@ -270,27 +271,19 @@ class LiftingLine:
         """Pseudo-transient continuation (Kelley & Keyes, SIAM J. Numer. Anal. 35, 1998): Newton steps on
         (J + D/dtau) with dtau growing as the residual falls (switched evolution relaxation); robust past
         stall, where plain Newton from the neighbouring branch can fail at a fold."""
-        area = self.st.area
-        scale = max(float(np.max(np.abs(area))), 1e-12)
-        W, wa, wn, alpha, cross, norm = self._state(G, v, u_a, u_n)
-        cl, dcl = self.lift(alpha)
-        R = 2 * norm * G - cl * area
-        res = float(np.max(np.abs(np.real(R)))) / scale
+        R, res, state = self._evaluate(G, v, u_a, u_n)
         dtau, res0 = 1.0, res
-        diag = 2 * np.maximum(np.real(norm), 1e-12)
+        diag = 2 * np.maximum(np.real(state[3]), 1e-12)
         for it in range(1, max_iterations + 1):
             if res < TOLERANCE:
                 return G, True, it - 1, res
-            J = self._jacobian(G, wa, wn, cross, norm, dcl)
-            J[np.diag_indices_from(J)] += diag / dtau
+            J = self._jacobian(G, *state)
+            J.flat[:: len(G) + 1] += diag / dtau
             try:
                 G = G - np.linalg.solve(J, R)
             except np.linalg.LinAlgError:
                 return G, False, it, res
-            W, wa, wn, alpha, cross, norm = self._state(G, v, u_a, u_n)
-            cl, dcl = self.lift(alpha)
-            R = 2 * norm * G - cl * area
-            res_new = float(np.max(np.abs(np.real(R)))) / scale
+            R, res_new, state = self._evaluate(G, v, u_a, u_n)
             dtau = min(dtau * max(res / max(res_new, 1e-300), 0.5), 1e12)
             res = res_new
             if not np.isfinite(res) or res > 1e6 * max(res0, 1.0):
@@ -299,8 +292,7 @@ class LiftingLine:
 
     def _relaxed(self, G, v, u_a, u_n, max_iterations: int = 5000):
         omega = min(0.2, 4.0 / self.st.n)
-        area = self.st.area
-        scale = max(float(np.max(np.abs(area))), 1e-12)
+        area, scale = self.st.area, self._res_scale
         res = np.inf
         for it in range(1, max_iterations + 1):
             W, wa, wn, alpha, cross, norm = self._state(G, v, u_a, u_n)
@@ -389,7 +381,7 @@ class LiftingLine:
         """(CL, CD, CDi, CDp, CY, Cl, Cm, Cn) of a solved circulation; complex-step safe."""
         v = freestream(alpha, beta)
         W, wa, wn, local_alpha, cross, norm = self._state(G, v, self.u_a, self.u_n)
-        cl, cd, cm, _, _ = self.polar(local_alpha) if not np.iscomplexobj(local_alpha) else self._polar_complex(local_alpha)
+        cl, cd, cm, _, _ = self.polar(local_alpha)
         st, ref = self.st, self.reference
         force = G[:, None] * cross
         w_hat = W / np.sqrt(np.sum(W * W, axis=1, keepdims=True))
@@ -402,15 +394,6 @@ class LiftingLine:
         cdi = force.sum(axis=0) @ v / qS
         cdp = profile.sum(axis=0) @ v / qS
         return np.array([y["CL"], cdi + cdp, cdi, cdp, y["CY"], y["Cl"], y["Cm"], y["Cn"]])
-
-    def _polar_complex(self, alpha):
-        out = [np.zeros(self.st.n, dtype=complex) for _ in range(3)]
-        for polar, idx, wt in self._groups:
-            cl, cd, cm, *_ = polar.evaluate(alpha[idx], self.reynolds[idx])
-            out[0][idx] += wt * cl
-            out[1][idx] += wt * cd
-            out[2][idx] += wt * cm
-        return out[0], out[1], out[2], None, False
 
     def sweep(self, alphas, beta: float = 0.0, start: float | None = None) -> list[LLResult]:
         """Alpha sweep with continuation: from the alpha nearest `start` (default 0) outwards, each solve
@@ -469,6 +452,7 @@ class _HalfLine(LiftingLine):
         self.control_point = line.control_point
         self.st = type("HalfStations", (), {"area": line.st.area[right], "n": len(right), "chord": line.st.chord[right]})()
         self.reynolds = line.reynolds[right]
+        self._res_scale = line._res_scale
         self.dl = line.dl[right]
         self.u_a, self.u_n = line.u_a[right], line.u_n[right]
         self._self_angle = line._self_angle[right]
