@@ -14,3 +14,20 @@ def reference_dir():
     if not REFERENCE.is_dir():
         pytest.skip(f"reference data not found at {REFERENCE} (set MDAO_REFERENCE)")
     return REFERENCE
+
+
+MINIMAL_DRIVER = "driver: {type: optimize, optimizer: SLSQP, maxiter: 30, tol: 1.0e-8}"
+
+
+def minimal_study(path: Path, driver: str | None = None, **replace) -> Path:
+    """tests/data/minimal_study.yaml written to `path` with an absolute aircraft path, optionally another
+    driver line and further text replacements."""
+    data = ROOT / "tests" / "data"
+    text = (data / "minimal_study.yaml").read_text().replace("aircraft: minimal_valid.yaml",
+                                                            f"aircraft: {data / 'minimal_valid.yaml'}")
+    if driver is not None:
+        text = text.replace(MINIMAL_DRIVER, driver)
+    for old, new in replace.items():
+        text = text.replace(old, new)
+    path.write_text(text)
+    return path

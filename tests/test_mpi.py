@@ -8,9 +8,7 @@ import sys
 
 import pytest
 
-from .conftest import ROOT
-
-DATA = ROOT / "tests" / "data"
+from .conftest import ROOT, minimal_study
 
 
 def _mpi_available() -> str | None:
@@ -25,11 +23,7 @@ def _mpi_available() -> str | None:
 
 @pytest.mark.skipif(_mpi_available() is not None, reason=_mpi_available() or "")
 def test_doe_over_two_ranks(tmp_path):
-    study = tmp_path / "doe.yaml"
-    study.write_text((DATA / "minimal_study.yaml").read_text()
-                     .replace("aircraft: minimal_valid.yaml", f"aircraft: {DATA / 'minimal_valid.yaml'}")
-                     .replace("driver: {type: optimize, optimizer: SLSQP, maxiter: 30, tol: 1.0e-8}",
-                              "driver: {type: doe, doe: full_factorial, samples: 2}"))
+    study = minimal_study(tmp_path / "doe.yaml", "driver: {type: doe, doe: full_factorial, samples: 2}")
     out = tmp_path / "results"
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_rmaps_base_oversubscribe="1")
     command = ["mpirun", "-n", "2", sys.executable, "-m", "mdao.cli", "run", str(study), "--out", str(out)]

@@ -9,7 +9,7 @@ from mdao.cli import main
 from mdao.config import load_study
 from mdao.studies.run import build_problem
 
-from .conftest import CONFIGS, ROOT
+from .conftest import CONFIGS, ROOT, minimal_study
 
 DATA = ROOT / "tests" / "data"
 
@@ -52,9 +52,7 @@ def test_doe_records_every_case(tmp_path, capsys):
 
 
 def test_unknown_design_variable_is_a_clear_error(tmp_path, capsys):
-    study = tmp_path / "bad.yaml"
-    study.write_text((DATA / "minimal_study.yaml").read_text().replace("wing:twist", "wing:twirl")
-                     .replace("aircraft: minimal_valid.yaml", f"aircraft: {DATA / 'minimal_valid.yaml'}"))
+    study = minimal_study(tmp_path / "bad.yaml", **{"wing:twist": "wing:twirl"})
     assert main(["run", str(study), "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "wing:twirl" in err[0]
@@ -100,11 +98,7 @@ def test_plugin_api_and_entry_points():
 def test_doe_resume_and_no_silent_overwrite(tmp_path, capsys):
     """A second run refuses to overwrite; --resume runs only the missing DOE cases and keeps the
     finished ones readable; results cover both files."""
-    study = tmp_path / "doe.yaml"
-    text = (DATA / "minimal_study.yaml").read_text().replace("aircraft: minimal_valid.yaml",
-                                                              f"aircraft: {DATA / 'minimal_valid.yaml'}")
-    study.write_text(text.replace("driver: {type: optimize, optimizer: SLSQP, maxiter: 30, tol: 1.0e-8}",
-                                  "driver: {type: doe, doe: lhs, samples: 4}"))
+    study = minimal_study(tmp_path / "doe.yaml", "driver: {type: doe, doe: lhs, samples: 4}")
     out = tmp_path / "results"
     assert main(["run", str(study), "--out", str(out)]) == 0
     first = json.loads(capsys.readouterr().out)
@@ -146,11 +140,7 @@ def test_a_killed_run_leaves_its_finished_cases_readable(tmp_path):
 
     import openmdao.api as om
 
-    study = tmp_path / "long.yaml"
-    study.write_text((DATA / "minimal_study.yaml").read_text()
-                     .replace("aircraft: minimal_valid.yaml", f"aircraft: {DATA / 'minimal_valid.yaml'}")
-                     .replace("driver: {type: optimize, optimizer: SLSQP, maxiter: 30, tol: 1.0e-8}",
-                              "driver: {type: doe, doe: lhs, samples: 2000}"))
+    study = minimal_study(tmp_path / "long.yaml", "driver: {type: doe, doe: lhs, samples: 2000}")
     out = tmp_path / "results"
     proc = subprocess.Popen([sys.executable, "-m", "mdao.cli", "run", str(study), "--out", str(out)], cwd=ROOT,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
