@@ -240,3 +240,22 @@ def test_component_stability_share_and_ratio_outputs():
     data = prob.check_partials(out_stream=None, form="central", step=1e-6, includes=["aero"])
     data = {comp: {k: v for k, v in pairs.items() if k[1] != "flight:mach"} for comp, pairs in data.items()}
     assert_check_partials(data, atol=1e-5, rtol=1e-4)
+
+
+def test_karman_tsien_against_prandtl_glauert():
+    """The Karman-Tsien rule tends to Prandtl-Glauert as the loading vanishes (von Karman 1941: its
+    first-order term is Cp0/beta), and on the TBW-I at Mach 0.7, alpha 2.5 deg, applied to each face's
+    share of dCp, it raises CL_alpha by a few per cent (issue 3: "about 2.5 %"; measured here +1.5 %)."""
+    lat = build_lattice([surface_mesh(rectangular(nc=8, ns=25))])
+    flat_pg, flat_kt = (VLMSystem(lat, Reference(6.0, 1.0, 6.0, np.zeros(3)), 0.7, m) for m in ("pg", "kt"))
+    tiny = Condition(alpha=0.01)  # flat plate, vanishing loading
+    assert flat_kt.solve(tiny).coefficients["CL"] == pytest.approx(flat_pg.solve(tiny).coefficients["CL"], rel=1e-4)
+    ac = load_aircraft(CONFIGS / "tbw")
+    pg, kt = vlm_system(ac, 0.7, "pg"), vlm_system(ac, 0.7, "kt")
+
+    def slope(system):
+        up = system.solve(Condition(alpha=2.55)).coefficients["CL"]
+        down = system.solve(Condition(alpha=2.45)).coefficients["CL"]
+        return (up - down) / np.radians(0.1)
+
+    assert 1.005 < slope(kt) / slope(pg) < 1.04
