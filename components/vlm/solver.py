@@ -271,31 +271,22 @@ class VLMResult:
     @classmethod
     def from_forces(cls, system: VLMSystem, cond: Condition, v, gamma, force, weights):
         lat, ref = system.lattice, system.reference
-        S, c, b = ref.area, ref.chord, ref.span
+        S, c = ref.area, ref.chord
         q = 0.5
-        total = force.sum(axis=0)
-        moment = np.cross(lat.mid - ref.point, force).sum(axis=0)
-        # Body axes (x fwd, y right, z down) = geometry axes with x and z reversed.
-        fb = np.array([-total[0], total[1], -total[2]]) / (q * S)
-        mb = np.array([-moment[0], moment[1], -moment[2]]) / (q * S)
         al, be = cond.alpha * DEG, cond.beta * DEG
-        CX, CY, CZ = fb
-        CL = CX * np.sin(al) - CZ * np.cos(al)
-        CD_near = -CX * np.cos(al) - CZ * np.sin(al)
-        CS = -CX * np.cos(al) * np.sin(be) + CY * np.cos(be) - CZ * np.sin(al) * np.sin(be)
-        Cl_b, Cm_b, Cn_b = mb[0] / b, mb[1] / c, mb[2] / b
-        Cl = Cl_b * np.cos(al) + Cn_b * np.sin(al)
-        Cn = -Cl_b * np.sin(al) + Cn_b * np.cos(al)
+        # The same weights as output_vector, so the two can never disagree.
+        w, m = system.panel_output_weights(cond.alpha)
+        moment = np.cross(lat.mid - ref.point, force).sum(axis=0)
+        y = dict(zip(system.output_names, np.einsum("ioc,ic->o", w, force) + m @ moment))
         di, di_share = system.trefftz_drag(gamma, weights)
-        CDi = float(di) / (q * S)
-        coefficients = dict(CL=CL, CD=CDi, CDi=CDi, CD_nearfield=CD_near, CY=CY, CS=CS, Cl=Cl, Cm=Cm_b, Cn=Cn,
-                            CX=CX, CZ=CZ, Cl_b=Cl_b, Cm_b=Cm_b, Cn_b=Cn_b)
-        lift_dir = np.array([-np.sin(al), 0.0, np.cos(al)])  # geometry axes
-        surface_CL, surface_CY = {}, {}
-        for k, name in enumerate(lat.surfaces):
-            f = force[lat.surface == k].sum(axis=0)
-            surface_CL[name] = float(f @ lift_dir / (q * S))
-            surface_CY[name] = float(f[1] / (q * S))
+        CX, CY, CZ = y["CX"], y["CY"], y["CZ"]
+        coefficients = {k: y[k] for k in OUTPUTS}
+        coefficients.update(
+            CDi=float(di) / (q * S), CD=float(di) / (q * S),
+            CD_nearfield=-CX * np.cos(al) - CZ * np.sin(al),
+            CS=-CX * np.cos(al) * np.sin(be) + CY * np.cos(be) - CZ * np.sin(al) * np.sin(be))
+        surface_CL = {name: float(y[f"CL_{name}"]) for name in lat.surfaces}
+        surface_CY = {name: float(force[lat.surface == k, 1].sum() / (q * S)) for k, name in enumerate(lat.surfaces)}
         n_strips = len(lat.strip_chord)
         f_strip = np.stack([np.bincount(lat.strip, force[:, k], n_strips) for k in range(3)], axis=1)
         d_strip = np.bincount(lat.strip, di_share, n_strips)
