@@ -204,7 +204,44 @@ def cmd_compare(args) -> int:
     return 0
 
 
-cmd_polar = _not_built("polar", "needs the airfoil discipline (TBVOR, issue 5), which is not built yet")
+def cmd_polar(args) -> int:
+    import csv
+    import io
+
+    from components.airfoil.polar import alpha_range, inviscid_polar, panel_airfoil, polar_plot, section
+
+    if not args.inviscid:
+        raise CliError(
+            "mdao polar: viscous polars are not available yet: the coupled boundary-layer solve "
+            "(components/airfoil/viscous.py) does not yet reproduce XFOIL's drag (issue 5); "
+            "--inviscid gives the panel solution")
+    try:
+        alphas = alpha_range(*args.alpha)
+        shape = section(args.airfoil, Path.cwd())
+        panel = panel_airfoil(shape, args.panels)
+        rows = inviscid_polar(panel, alphas, args.mach)
+    except ValueError as exc:
+        raise CliError(f"mdao polar: {args.airfoil}: {exc}") from None
+    meta = {"airfoil": shape.name, "model": "inviscid linear-vorticity panel method",
+            "mach": args.mach, "compressibility": "karman-tsien" if args.mach else "none",
+            "panels": args.panels, "trailing_edge_gap": panel.te_gap}
+    if args.plot:
+        polar_plot(rows, args.plot, f"{shape.name} inviscid, M {args.mach}")
+        print(f"written: {args.plot}")
+    elif args.json:
+        print(json.dumps({**meta, "points": rows}, indent=2))
+    elif args.csv:
+        buf = io.StringIO()
+        writer = csv.DictWriter(buf, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+        print(buf.getvalue(), end="")
+    else:
+        print(f"{shape.name}: {meta['model']}, {args.panels} panels, M {args.mach}")
+        print(f"{'alpha':>7} {'cl':>8} {'cm':>8} {'cp_min':>8}")
+        for r in rows:
+            print(f"{r['alpha_deg']:7.2f} {r['cl']:8.4f} {r['cm']:8.4f} {r['cp_min']:8.3f}")
+    return 0
 
 
 def cmd_sweep(args) -> int:
@@ -322,8 +359,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_compare)
 
     p = sub.add_parser("polar", help="airfoil polar")
-    p.add_argument("airfoil")
-    p.add_argument("--re", type=float, required=True)
+    p.add_argument("airfoil", help="NACA designation (naca2412) or coordinate file")
+    p.add_argument("--inviscid", action="store_true", help="panel solution only (no boundary layer)")
+    p.add_argument("--re", type=float, help="chord Reynolds number (viscous polars)")
+    p.add_argument("--mach", type=float, default=0.0, help="Karman-Tsien compressibility, 0 <= M < 1")
+    p.add_argument("--panels", type=int, default=160)
     p.add_argument("--alpha", type=float, nargs=3, required=True, metavar=("START", "STOP", "STEP"))
     p.add_argument("--ncrit", type=float, default=11.0)
     p.add_argument("--xtr", type=float, nargs=2, metavar=("UPPER", "LOWER"))

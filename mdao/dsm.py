@@ -94,7 +94,7 @@ DISCIPLINES: tuple[Discipline, ...] = (
     ),
     Discipline(
         "airfoil", "2D section polars over alpha, Re, Mach", "airfoil",
-        {"tbvor": Implementation(None, "not built yet: TBVOR viscous/inviscid code (issue 5)"),
+        {"tbvor": Implementation(None, "not built yet: panel method built (mdao polar --inviscid), viscous coupling not validated (issue 5)"),
          "table": Implementation(None, "polar tables from files, read by the lifting line itself (no separate component)")},
         inputs=("<s>:sections_le", "flight:kinematic_viscosity", "flight:mach"),
         outputs=("polar:cl", "polar:cd", "polar:cm"),

@@ -38,12 +38,6 @@ def test_dsm_writes_n2(tmp_path, capsys):
     assert out.stat().st_size > 10_000
 
 
-def test_unbuilt_verb_is_a_one_line_error(capsys):
-    assert main(["polar", "naca2412", "--re", "1e6", "--alpha", "0", "5", "1"]) == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "not built yet" in err[0]
-
-
 def test_bad_flag_is_a_one_line_error(capsys):
     assert main(["analyze", str(CONFIGS / "tbw"), "--alpha", "two"]) == 2
     err = capsys.readouterr().err.strip().splitlines()

@@ -1,0 +1,1 @@
+"""Airfoil discipline: panel method, integral boundary layer, viscous/inviscid coupling, polars."""

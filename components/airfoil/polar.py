@@ -1,0 +1,80 @@
+"""Airfoil polars from the panel method (and, once validated, the viscous/inviscid coupling).
+
+`inviscid_polar` gives lift, quarter-chord moment and minimum pressure coefficient per angle, with
+the Karman-Tsien rule for Mach. One factorisation of the influence matrix serves every angle.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from components.geometry.airfoils import Airfoil, PolarTable, load_airfoil
+
+from .panels import PanelAirfoil, karman_tsien, repanel
+
+DEFAULT_PANELS = 160
+
+
+def section(spec: str, base_dir: Path | None = None) -> Airfoil:
+    """A NACA designation (naca2412, naca23015) or a coordinate file (Selig or Lednicer)."""
+    shape = load_airfoil(spec, base_dir)
+    if isinstance(shape, PolarTable):
+        raise ValueError(f"'{spec}' is a polar table, not airfoil coordinates")
+    return shape
+
+
+def panel_airfoil(shape: Airfoil, n_panels: int = DEFAULT_PANELS) -> PanelAirfoil:
+    if n_panels < 40:
+        raise ValueError(f"at least 40 panels are needed, got {n_panels}")
+    return PanelAirfoil(repanel(shape.x, shape.y, n_panels + 1))
+
+
+def alpha_range(start: float, stop: float, step: float) -> np.ndarray:
+    if step == 0 or (stop - start) * step < 0:
+        raise ValueError(f"--alpha {start} {stop} {step}: the step must be non-zero and point from start to stop")
+    count = int(np.floor((stop - start) / step + 1e-9)) + 1
+    return start + step * np.arange(count)
+
+
+def inviscid_polar(panel: PanelAirfoil, alphas_deg, mach: float = 0.0) -> list[dict]:
+    """cl, cm (quarter chord, nose up) and cp_min per angle; Mach by Karman-Tsien."""
+    rows = []
+    for alpha_deg in np.atleast_1d(alphas_deg):
+        alpha = np.radians(alpha_deg)
+        gamma = panel.inviscid.gamma(alpha)
+        cp = karman_tsien(1.0 - gamma**2, mach)
+        cl, cm, _ = panel.forces_from_cp(cp, alpha)
+        rows.append({"alpha_deg": float(alpha_deg), "cl": cl, "cm": cm, "cp_min": float(cp.min())})
+    return rows
+
+
+def zero_lift_angle(panel: PanelAirfoil) -> float:
+    """Zero-lift angle (deg) of the inviscid solution, from cl(0) and cl(1 deg) (linear in sin alpha)."""
+    cl0 = inviscid_polar(panel, [0.0])[0]["cl"]
+    cl1 = inviscid_polar(panel, [1.0])[0]["cl"]
+    return float(-cl0 / (cl1 - cl0))
+
+
+def polar_plot(rows: list[dict], path: str, title: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    alpha = [r["alpha_deg"] for r in rows]
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(9, 3.8))
+    ax1.plot(alpha, [r["cl"] for r in rows], "o-")
+    ax1.set_xlabel("alpha [deg]")
+    ax1.set_ylabel("cl")
+    ax2.plot(alpha, [r["cm"] for r in rows], "s-", color="C1")
+    ax2.set_xlabel("alpha [deg]")
+    ax2.set_ylabel("cm (c/4)")
+    for ax in (ax1, ax2):
+        ax.grid(True, alpha=0.3)
+    fig.suptitle(title)
+    fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

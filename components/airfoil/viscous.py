@@ -1,0 +1,575 @@
+"""Viscous/inviscid interaction: the boundary layer and the panel solution solved together by Newton.
+
+Unknowns at every airfoil and wake node: (s, theta, dstar, ue). Residuals: the three boundary-layer
+equations of the interval that ends at the node (or the similarity, or the trailing-edge junction
+condition), and the edge-velocity equation
+
+    ue_i = ue_inviscid_i(alpha) + sum_j E_ij * ue_j * dstar_j
+
+where E is the change of edge velocity with the mass defect m = ue dstar, through the sources
+sigma = dm/ds that displace the inviscid flow (Drela 1989; Drela & Giles 1987). The system is
+solved simultaneously, so separated flow needs no inverse mode in the coupled solve.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .boundary_layer import LAMINAR, SIMILARITY, TRANSITION, TURBULENT, WAKE, interval_jacobians, interval_residuals
+from .closures import CTRCEX, CTRCON, secondary
+from .panels import PanelAirfoil, source_psi, source_velocity, vortex_velocity
+
+JUNCTION = 5
+HK_MIN = 1.02
+
+
+@dataclass
+class ViscousPoint:
+    """One converged (or flagged) operating point. Coefficients per unit chord and dynamic pressure;
+    cm about the quarter chord, nose-up positive; x/c positions of transition, separation and
+    reattachment per side (nan where there is none)."""
+
+    alpha_deg: float
+    cl: float
+    cd: float
+    cdp: float
+    cdf: float
+    cm: float
+    converged: bool
+    residual: float
+    iterations: int
+    xtr_upper: float
+    xtr_lower: float
+    separation_upper: list = field(default_factory=list)
+    separation_lower: list = field(default_factory=list)
+    message: str = ""
+
+
+def _derivative_matrix(s: np.ndarray) -> np.ndarray:
+    """Nodal d/ds on a non-uniform grid (three-point, one-sided at the ends)."""
+    n = len(s)
+    D = np.zeros((n, n))
+    h = np.diff(s)
+    for i in range(1, n - 1):
+        hm, hp = h[i - 1], h[i]
+        D[i, i - 1] = -hp / (hm * (hm + hp))
+        D[i, i] = (hp - hm) / (hm * hp)
+        D[i, i + 1] = hm / (hp * (hm + hp))
+    D[0, 0], D[0, 1] = -1.0 / h[0], 1.0 / h[0]
+    D[-1, -2], D[-1, -1] = -1.0 / h[-1], 1.0 / h[-1]
+    return D
+
+
+class ViscousAirfoil:
+    """Viscous analysis of one airfoil at one Reynolds number and n_crit; reuse for a sweep."""
+
+    def __init__(self, panel: PanelAirfoil, reynolds: float, ncrit: float = 9.0,
+                 xtr_upper: float = 1.0, xtr_lower: float = 1.0, n_wake: int | None = None,
+                 wake_length: float = 1.0):
+        if not reynolds > 0:
+            raise ValueError(f"Reynolds number must be positive, got {reynolds}")
+        self.panel = panel
+        self.re = float(reynolds)
+        self.ncrit = float(ncrit)
+        self.xtr = (float(xtr_upper), float(xtr_lower))
+        self.n_wake = n_wake or max(12, panel.n // 8 + 4)
+        self.wake_length = wake_length
+        p = panel
+        n = p.n
+        # airfoil sources on airfoil nodes (alpha-independent): psi and gamma response
+        # cuts leave the surface outwards: psi on the sheet is then its interior-side value, and
+        # psi = psi0 keeps the interior stagnant with the sources blowing wholly outwards
+        cut = np.stack([p.tangent[:, 1], -p.tangent[:, 0]], axis=1)
+        ca, cb = source_psi(p.nodes, p.a, p.b, cut, contour_order=True)
+        psi = np.zeros((n, n))
+        psi[:, :-1] += ca
+        psi[:, 1:] += cb
+        self._gamma_per_airfoil_source = p.source_response(psi)
+        self._d_airfoil = _derivative_matrix(p.s)
+        self.state = None
+        self.verbose = False
+
+    # ---- geometry and influence for one angle
+    def _wake(self, alpha):
+        p = self.panel
+        gamma = p.inviscid.gamma(alpha)
+        nw = self.n_wake
+        ds0 = 0.5 * (p.panel_length[0] + p.panel_length[-1])
+        # geometric spacing from the TE spacing to the wake length
+        ratio = _geometric_ratio(ds0, self.wake_length, nw - 1)
+        steps = ds0 * ratio ** np.arange(nw - 1)
+        pts = np.zeros((nw, 2))
+        pts[0] = p.te_point + 1e-5 * p.te_bisector if not p.sharp else p.te_point
+        direction = p.te_bisector
+        for k in range(nw - 1):
+            if k > 0:
+                v = p.velocity(pts[k : k + 1], gamma, alpha)[0]
+                direction = v / np.linalg.norm(v)
+            pts[k + 1] = pts[k] + steps[k] * direction
+        return pts
+
+    def _influence(self, alpha):
+        p = self.panel
+        n, nw = p.n, self.n_wake
+        wpts = self._wake(alpha)
+        wa, wb = wpts[:-1], wpts[1:]
+        wt = (wb - wa) / np.linalg.norm(wb - wa, axis=1)[:, None]
+        # wake sources: psi at airfoil nodes (cut downstream along each panel), gamma response
+        ca, cb = source_psi(p.nodes, wa, wb, wt)
+        psi_w = np.zeros((n, nw))
+        psi_w[:, :-1] += ca
+        psi_w[:, 1:] += cb
+        g_w = p.source_response(psi_w)
+        g_all = np.hstack([self._gamma_per_airfoil_source, g_w])  # (n, n+nw) per nodal sigma
+        # velocities at wake nodes along the wake tangent
+        node_dir = np.vstack([wt, wt[-1:]])
+        va, vb = vortex_velocity(wpts, p.a, p.b)
+        vel_g = np.zeros((nw, n, 2))
+        vel_g[:, :-1] += va
+        vel_g[:, 1:] += vb
+        if not p.sharp:
+            te = p.te_velocity(wpts)
+            vel_g[:, 0] += te[:, 0]
+            vel_g[:, -1] += te[:, 1]
+        q_per_gamma = np.einsum("ijk,ik->ij", vel_g, node_dir)
+        sa, sb = source_velocity(wpts, p.a, p.b)
+        vel_sa = np.zeros((nw, n, 2))
+        vel_sa[:, :-1] += sa
+        vel_sa[:, 1:] += sb
+        sa_w, sb_w = source_velocity(wpts, wa, wb)
+        vel_sw = np.zeros((nw, nw, 2))
+        vel_sw[:, :-1] += sa_w
+        vel_sw[:, 1:] += sb_w
+        q_per_sigma = np.hstack([np.einsum("ijk,ik->ij", vel_sa, node_dir),
+                                 np.einsum("ijk,ik->ij", vel_sw, node_dir)])
+        gamma_inv = p.inviscid.gamma(alpha)
+        q_inf = node_dir @ np.array([np.cos(alpha), np.sin(alpha)])
+        q_wake_inv = q_inf + q_per_gamma @ gamma_inv
+        dq_dsigma = np.vstack([g_all, q_per_gamma @ g_all + q_per_sigma])
+        s_w = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(wpts, axis=0), axis=1))]
+        dsig = np.zeros((n + nw, n + nw))
+        dsig[:n, :n] = self._d_airfoil
+        dsig[n:, n:] = _derivative_matrix(s_w)
+        dq_dm = dq_dsigma @ dsig
+        return dict(wake=wpts, s_wake=s_w, q_inv=np.r_[gamma_inv, q_wake_inv], dq_dm=dq_dm)
+
+    # ---- residuals and Jacobian of the coupled system
+    def _assemble(self, topo: _Topology, u: np.ndarray, need_jacobian=True):
+        m = topo.m
+        n = topo.n
+        res = np.zeros((m, 4))
+        bl = np.nonzero(topo.itype != JUNCTION)[0]
+        p = topo.prev[bl]
+        args = (u[p], u[bl], topo.xi[p], topo.xi[bl], topo.dw[p], topo.dw[bl], topo.itype[bl],
+                self.ncrit, self.re, topo.x_forced[bl])
+        if need_jacobian:
+            r, d1, d2, xt = interval_jacobians(*args)
+        else:
+            r, xt = interval_residuals(*args)
+        res[bl, :3] = r
+        # trailing-edge junction: the wake starts with the sum of both surfaces' layers
+        up, lo, w = 0, n - 1, n
+        tu, tl = u[up, 1], u[lo, 1]
+        res[w, 0] = u[w, 0] - (u[up, 0] * tu + u[lo, 0] * tl) / (tu + tl)
+        res[w, 1] = u[w, 1] - (tu + tl)
+        res[w, 2] = u[w, 2] - (u[up, 2] + u[lo, 2] + self.panel.te_gap * (not self.panel.sharp))
+        # edge velocity
+        sgn = topo.sign
+        E = sgn[:, None] * self._geo["dq_dm"] * sgn[None, :]
+        mass = u[:, 3] * u[:, 2]
+        ue_inv = sgn * self._geo["q_inv"]
+        res[:, 3] = u[:, 3] - ue_inv - E @ mass
+        self._xt = (bl, xt)
+        if not need_jacobian:
+            return res, None
+        J = np.zeros((m, 4, m, 4))
+        J[bl, :3, p, :] += d1
+        J[bl, :3, bl, :] += d2
+        J[w, 0, w, 0] = 1.0
+        J[w, 0, up, 0] = -tu / (tu + tl)
+        J[w, 0, lo, 0] = -tl / (tu + tl)
+        J[w, 0, up, 1] = -(u[up, 0] - u[lo, 0]) * tl / (tu + tl) ** 2
+        J[w, 0, lo, 1] = -(u[lo, 0] - u[up, 0]) * tu / (tu + tl) ** 2
+        J[w, 1, w, 1] = 1.0
+        J[w, 1, up, 1] = J[w, 1, lo, 1] = -1.0
+        J[w, 2, w, 2] = 1.0
+        J[w, 2, up, 2] = J[w, 2, lo, 2] = -1.0
+        J[:, 3, :, 3] = np.eye(m) - E * u[None, :, 2]
+        J[:, 3, :, 2] = -E * u[None, :, 3]
+        return res, J.reshape(4 * m, 4 * m)
+
+    # ---- initial boundary layer by marching with the inviscid edge velocity
+    def _march(self, topo: _Topology, ue_edge: np.ndarray) -> np.ndarray:
+        m = topo.m
+        u = np.zeros((m, 4))
+        u[:, 3] = np.maximum(ue_edge, 1e-3)
+        for side, order in enumerate((topo.upper, topo.lower, topo.wake)):
+            for j, i in enumerate(order):
+                kind = topo.itype[i]
+                if kind == JUNCTION:
+                    up, lo = 0, topo.n - 1
+                    u[i, 1] = u[up, 1] + u[lo, 1]
+                    u[i, 2] = u[up, 2] + u[lo, 2] + (0.0 if self.panel.sharp else self.panel.te_gap)
+                    u[i, 0] = (u[up, 0] * u[up, 1] + u[lo, 0] * u[lo, 1]) / u[i, 1]
+                    continue
+                p = topo.prev[i]
+                if kind == SIMILARITY:
+                    theta = 0.29234 * np.sqrt(topo.xi[i] / (self.re * u[i, 3]))
+                    u[i, :3] = [0.0, theta, 2.216 * theta]
+                else:
+                    u[i, :3] = u[p, :3]
+                    if kind in (TURBULENT, WAKE) and topo.itype[p] in (LAMINAR, SIMILARITY):
+                        u[i, 0] = 0.03
+                self._march_station(topo, u, i, p, kind)
+                if kind == LAMINAR and (u[i, 0] >= self.ncrit or topo.xi[i] >= topo.x_forced[i]):
+                    # transition inside the interval ending here: the rest of the side is turbulent
+                    topo.itype[i] = TRANSITION
+                    topo.itype[order[j + 1 :]] = TURBULENT
+                    topo.turbulent_from[side] = i
+                    u[i, :3] = u[p, :3]
+                    self._make_turbulent(topo, u, [i])
+                    self._march_station(topo, u, i, p, TRANSITION)
+        return u
+
+    def _march_station(self, topo, u, i, p, kind):
+        hmax = 3.8 if kind in (LAMINAR, SIMILARITY) else 2.5
+        inverse = False
+        for _ in range(25):
+            r, _d1, d2, _xt = interval_jacobians(
+                u[p : p + 1], u[i : i + 1], topo.xi[p : p + 1], topo.xi[i : i + 1], topo.dw[p : p + 1],
+                topo.dw[i : i + 1], topo.itype[i : i + 1], self.ncrit, self.re, topo.x_forced[i : i + 1])
+            r, jac = r[0], d2[0]
+            if not inverse:
+                try:
+                    du = np.linalg.solve(jac[:, :3], -r)
+                except np.linalg.LinAlgError:
+                    break
+                trial = u[i, :3] + du
+                hk_trial = (trial[2] - topo.dw[i]) / max(trial[1], 1e-12)
+                if kind != SIMILARITY and hk_trial > hmax and trial[1] > 0:
+                    inverse = True
+                    continue
+                step = np.r_[du, 0.0]
+            else:
+                hk_prev = (u[p, 2] - topo.dw[p]) / u[p, 1]
+                dx = topo.xi[i] - topo.xi[p]
+                if kind in (LAMINAR, TRANSITION):
+                    htarg = max(hk_prev + 0.03 * dx / u[p, 1], hmax)
+                else:
+                    htarg = max(hk_prev - 0.15 * dx / u[p, 1], hmax)
+                a4 = np.zeros((4, 4))
+                a4[:3] = jac
+                a4[3, 1] = -htarg
+                a4[3, 2] = 1.0
+                r4 = np.r_[r, (u[i, 2] - topo.dw[i]) - htarg * u[i, 1]]
+                try:
+                    step = np.linalg.solve(a4, -r4)
+                except np.linalg.LinAlgError:
+                    break
+            rlx = 1.0
+            for k_var in (1, 2):
+                if step[k_var] < -0.5 * u[i, k_var]:
+                    rlx = min(rlx, 0.5 * u[i, k_var] / -step[k_var])
+            if kind not in (LAMINAR, SIMILARITY) and step[0] < -0.5 * u[i, 0]:
+                rlx = min(rlx, 0.5 * u[i, 0] / -step[0])
+            u[i] += rlx * step
+            u[i, 2] = max(u[i, 2], topo.dw[i] + HK_MIN * u[i, 1])
+            u[i, 3] = max(u[i, 3], 1e-4)
+            if np.max(np.abs(rlx * step[1:3] / u[i, 1:3])) < 1e-6:
+                break
+
+    # ---- transition and stagnation bookkeeping between Newton steps
+    def _update_transition(self, topo: _Topology, u: np.ndarray) -> bool:
+        """Move each side's transition interval by whole stations (XFOIL's TRCHEK logic): upstream
+        to the first laminar station whose n already reached n_crit, or one station downstream when
+        n_crit is not reached inside the current interval."""
+        changed = False
+        bl, xt = self._xt
+        for side, order in enumerate((topo.upper, topo.lower)):
+            idx = list(order)
+            t = topo.turbulent_from[side]
+            j_t = idx.index(t)
+            ahead = [j for j in range(1, j_t) if u[order[j], 0] >= self.ncrit
+                     or topo.xi[order[j]] > topo.x_forced[order[j]]]
+            if ahead:
+                j = ahead[0]
+                self._make_turbulent(topo, u, order[j : j_t])
+                topo.turbulent_from[side] = order[j]
+                changed = True
+                continue
+            if j_t >= len(idx) - 1:
+                continue
+            i, p = order[j_t], order[j_t - 1]
+            xt_i = xt[np.nonzero(bl == i)[0][0]]
+            if xt_i >= topo.xi[i] * (1.0 - 1e-12) and topo.xi[i] < topo.x_forced[i]:
+                n_pred = self._predict_n(topo, u, p, i)
+                if n_pred < self.ncrit:
+                    u[i, 0] = max(n_pred, 0.0)
+                    topo.turbulent_from[side] = order[j_t + 1]
+                    changed = True
+        return changed
+
+    def _predict_n(self, topo, u, p, i):
+        a = secondary(u[p, 1], u[p, 2] - topo.dw[p], u[p, 0], u[p, 3], self.re, 1)
+        b = secondary(u[i, 1], u[i, 2] - topo.dw[i], self.ncrit, u[i, 3], self.re, 1)
+        from .boundary_layer import _axset
+
+        ax = _axset(a, b, u[p, 0], self.ncrit, self.ncrit)
+        return float(u[p, 0] + ax * (topo.xi[i] - topo.xi[p]))
+
+    def _make_turbulent(self, topo, u, stations):
+        for i in stations:
+            v = secondary(u[i, 1], u[i, 2] - topo.dw[i], 0.0, u[i, 3], self.re, 2)
+            ctr = CTRCON * np.exp(-CTRCEX / (v["hk"] - 1.0))
+            u[i, 0] = float(np.clip(ctr * v["cq"], 1e-4, 0.3))
+
+    def _topology(self, k, u_or_ue, turbulent_from):
+        ue = u_or_ue if u_or_ue.ndim == 1 else u_or_ue[:, 3]
+        topo = _Topology(self, k, ue, turbulent_from)
+        return topo
+
+    # ---- one operating point
+    def solve(self, alpha_deg: float, max_iterations: int = 40, tolerance: float = 1e-5) -> ViscousPoint:
+        alpha = np.radians(alpha_deg)
+        self._geo = self._influence(alpha)
+        n = self.panel.n
+        q_inv = self._geo["q_inv"]
+        warm = self.state is not None
+        if warm:
+            k, u, turb = self.state
+        else:
+            k = int(np.nonzero(q_inv[:n] > 0)[0][0]) - 1 if np.any(q_inv[:n] > 0) else n // 2
+            k = int(np.clip(k, 1, n - 3))
+            turb = (None, None)
+            topo = self._topology(k, np.abs(q_inv), turb)
+            u = self._march(topo, topo.sign * q_inv)
+            turb = tuple(topo.turbulent_from)
+        u = u.copy()
+        topo = self._topology(k, u, turb)
+        residual = np.inf
+        converged = False
+        it = 0
+        for it in range(1, max_iterations + 1):
+            res, J = self._assemble(topo, u)
+            residual = float(np.sqrt(np.mean(res**2)))
+            try:
+                du = np.linalg.solve(J, -res.ravel()).reshape(-1, 4)
+            except np.linalg.LinAlgError:
+                break
+            if not np.all(np.isfinite(du)):
+                break
+            rlx = self._relaxation(topo, u, du)
+            u += rlx * du
+            self._clip(topo, u)
+            change = np.max(np.abs(rlx * du[:, 1:3] / u[:, 1:3]))
+            moved = self._move_stagnation(topo, u)
+            if moved is not None:
+                topo = moved
+            # move the transition interval only once the solution has settled around it, so that
+            # re-initialised stations do not upset a Newton step that is still far from converged
+            tr_changed = change < 1e-2 and self._update_transition(topo, u)
+            if tr_changed:
+                topo = self._topology(topo.k, u, tuple(topo.turbulent_from))
+            if self.verbose:
+                print(f"  it {it:2d} res {residual:.2e} rlx {rlx:.3f} change {change:.2e} k {topo.k} "
+                      f"transition {topo.turbulent_from} moved {moved is not None} tr {tr_changed}")
+            if change < tolerance and rlx == 1.0 and moved is None and not tr_changed:
+                converged = True
+                break
+        res, _ = self._assemble(topo, u, need_jacobian=False)
+        residual = float(np.sqrt(np.mean(res**2)))
+        finite = np.all(np.isfinite(u))
+        if converged and finite:
+            self.state = (topo.k, u.copy(), tuple(topo.turbulent_from))
+        point = self._forces(alpha_deg, topo, u, converged and finite, residual, it)
+        return point
+
+    def _relaxation(self, topo, u, du):
+        rlx = 1.0
+        for k_var, lo, hi in ((1, -0.5, 1.5), (2, -0.5, 1.5)):
+            ratio = du[:, k_var] / u[:, k_var]
+            if ratio.min() < lo:
+                rlx = min(rlx, lo / ratio.min())
+            if ratio.max() > hi:
+                rlx = min(rlx, hi / ratio.max())
+        kinds = topo.kinds()
+        turb = kinds >= 2
+        if np.any(turb):
+            ratio = du[turb, 0] / u[turb, 0]
+            if ratio.min() < -0.5:
+                rlx = min(rlx, -0.5 / ratio.min())
+            if ratio.max() > 1.5:
+                rlx = min(rlx, 1.5 / ratio.max())
+        lam = ~turb
+        if np.any(lam):
+            big = np.abs(du[lam, 0]).max()
+            if big > 2.0:
+                rlx = min(rlx, 2.0 / big)
+        due = np.abs(du[:, 3]).max()
+        if due > 0.3:
+            rlx = min(rlx, 0.3 / due)
+        return rlx
+
+    def _clip(self, topo, u):
+        kinds = topo.kinds()
+        u[:, 1] = np.maximum(u[:, 1], 1e-9)
+        hmin = np.where(kinds == 3, 1.00005, HK_MIN)
+        u[:, 2] = np.maximum(u[:, 2], topo.dw + hmin * u[:, 1])
+        turb = kinds >= 2
+        u[turb, 0] = np.clip(u[turb, 0], 1e-7, 0.5)
+        lam = ~turb
+        u[lam, 0] = np.maximum(u[lam, 0], 0.0)
+
+    def _move_stagnation(self, topo, u):
+        """Shift the stagnation point by whole nodes when a first station's edge velocity turns."""
+        k = topo.k
+        n = topo.n
+        moved = False
+        while u[k, 3] < 0 and k > 1:
+            # node k now flows to the lower side
+            u[k, 3] = -u[k, 3]
+            u[k, :3] = u[k + 1, :3]
+            k -= 1
+            moved = True
+        while u[k + 1, 3] < 0 and k < n - 3:
+            u[k + 1, 3] = -u[k + 1, 3]
+            u[k + 1, :3] = u[k, :3]
+            k += 1
+            moved = True
+        if not moved:
+            return None
+        u[:, 3] = np.maximum(u[:, 3], 1e-6)
+        turb = list(topo.turbulent_from)
+        for side, order in enumerate((np.arange(k, -1, -1), np.arange(k + 1, n))):
+            if turb[side] not in order or list(order).index(turb[side]) < 2:
+                turb[side] = None
+        new = self._topology(k, u, tuple(turb))
+        # stations near the new stagnation point are laminar
+        for i in (k, k + 1):
+            if new.itype[i] == SIMILARITY:
+                u[i, 0] = 0.0
+        return new
+
+    # ---- loads
+    def _forces(self, alpha_deg, topo, u, converged, residual, iterations):
+        p = self.panel
+        n = p.n
+        alpha = np.radians(alpha_deg)
+        q = topo.sign[:n] * u[:n, 3]
+        cl, cm, _ = p.pressure_forces(q, alpha)
+        w = topo.m - 1
+        th, ue = u[w, 1], u[w, 3]
+        hw = (u[w, 2] - topo.dw[w]) / th
+        cd = float(2.0 * th * ue ** ((hw + 5.0) / 2.0))
+        kinds = topo.kinds()
+        v = secondary(u[:n, 1], u[:n, 2], u[:n, 0], u[:n, 3], self.re, kinds[:n])
+        tau = 0.5 * v["cf"] * u[:n, 3] ** 2
+        wind = np.array([np.cos(alpha), np.sin(alpha)])
+        cdf = 0.0
+        sep = ([], [])
+        for side, order in enumerate((topo.upper, topo.lower)):
+            xy = p.nodes[order]
+            seg = np.diff(xy, axis=0)
+            tau_mid = 0.5 * (tau[order][1:] + tau[order][:-1])
+            cdf += float(np.sum(2.0 * tau_mid * (seg @ wind)))
+            cf = v["cf"][order]
+            for j in range(1, len(order)):
+                if cf[j - 1] > 0 >= cf[j]:
+                    sep[side].append(("separation", float(xy[j, 0])))
+                elif cf[j - 1] <= 0 < cf[j]:
+                    sep[side].append(("reattachment", float(xy[j, 0])))
+        bl, xt = self._xt
+        xtr = []
+        for side, order in enumerate((topo.upper, topo.lower)):
+            t = topo.turbulent_from[side]
+            j = list(order).index(t)
+            pidx, i = order[j - 1], order[j]
+            xt_i = xt[np.nonzero(bl == i)[0][0]]
+            f = (xt_i - topo.xi[pidx]) / (topo.xi[i] - topo.xi[pidx])
+            xtr.append(float(p.nodes[pidx, 0] + f * (p.nodes[i, 0] - p.nodes[pidx, 0])))
+        return ViscousPoint(alpha_deg=float(alpha_deg), cl=float(cl), cd=cd, cdp=cd - cdf, cdf=cdf,
+                            cm=float(cm), converged=bool(converged), residual=residual,
+                            iterations=iterations, xtr_upper=xtr[0], xtr_lower=xtr[1],
+                            separation_upper=sep[0], separation_lower=sep[1])
+
+
+def _geometric_ratio(first, total, count):
+    """Ratio r with first * (1 + r + ... + r^(count-1)) = total."""
+    from scipy.optimize import brentq
+
+    if first * count >= total:
+        return 1.0
+    return brentq(lambda r: first * (r**count - 1.0) / (r - 1.0) - total, 1.0 + 1e-9, 3.0)
+
+
+class _Topology:
+    """Which nodes belong to which side, their distance from the stagnation point and the interval
+    that ends at each node. Upper side: nodes k, k-1, ..., 0; lower: k+1, ..., n-1; then the wake."""
+
+    def __init__(self, solver: ViscousAirfoil, k: int, ue: np.ndarray, turbulent_from: tuple[int, int]):
+        p = solver.panel
+        n, nw = p.n, solver.n_wake
+        m = n + nw
+        self.k = k
+        self.n, self.nw, self.m = n, nw, m
+        self.sign = np.r_[-np.ones(k + 1), np.ones(n - k - 1), np.ones(nw)]
+        u_up, u_lo = max(ue[k], 1e-9), max(ue[k + 1], 1e-9)
+        s_st = p.s[k] + u_up / (u_up + u_lo) * (p.s[k + 1] - p.s[k])
+        xi = np.empty(m)
+        xi[: k + 1] = s_st - p.s[: k + 1]
+        xi[k + 1 : n] = p.s[k + 1 :] - s_st
+        xi[:n] = np.maximum(xi[:n], 1e-7)
+        xi[n:] = xi[n - 1] + solver._geo["s_wake"]
+        xi[n] = max(xi[n], xi[n - 1] * (1 + 1e-9))
+        self.xi = xi
+        self.upper = np.arange(k, -1, -1)
+        self.lower = np.arange(k + 1, n)
+        self.wake = np.arange(n, m)
+        prev = np.arange(m)
+        prev[: k] = np.arange(1, k + 1)
+        prev[k + 2 : n] = np.arange(k + 1, n - 1)
+        prev[n + 1 :] = np.arange(n, m - 1)
+        self.prev = prev
+        itype = np.full(m, LAMINAR)
+        itype[k] = itype[k + 1] = SIMILARITY
+        itype[n] = JUNCTION
+        itype[n + 1 :] = WAKE
+        self.turbulent_from = list(turbulent_from)
+        for side, order in enumerate((self.upper, self.lower)):
+            t = turbulent_from[side]
+            idx = list(order)
+            if t is None or t not in idx or idx.index(t) == 0:
+                t = idx[-1]  # forced transition at the trailing edge
+                self.turbulent_from[side] = t
+            j = idx.index(t)
+            itype[order[j]] = TRANSITION
+            itype[order[j + 1 :]] = TURBULENT
+        self.itype = itype
+        dw = np.zeros(m)
+        if not p.sharp:
+            z = np.clip(solver._geo["s_wake"] / (2.5 * p.te_gap), 0.0, 1.0)
+            dw[n:] = p.te_gap * (1.0 + 2.0 * z) * (1.0 - z) ** 2
+        self.dw = dw
+        # forced transition positions as distance from the stagnation point
+        xf = np.full(m, np.inf)
+        for side, order in enumerate((self.upper, self.lower)):
+            xtr = solver.xtr[side]
+            xs = p.nodes[order, 0]
+            if xtr < 1.0:
+                # first node at or behind the requested x/c, walking from the leading edge
+                beyond = np.nonzero(xs >= xtr)[0]
+                beyond = beyond[beyond > np.argmin(xs)] if len(beyond) else beyond
+                if len(beyond):
+                    j = beyond[0]
+                    f = (xtr - xs[j - 1]) / (xs[j] - xs[j - 1]) if j > 0 else 0.0
+                    xf[order] = xi[order[j - 1]] + f * (xi[order[j]] - xi[order[j - 1]])
+            xf[order[-1]] = min(xf[order[-1]], xi[order[-1]])
+        self.x_forced = xf
+
+    def kinds(self):
+        """Station kinds (1 laminar, 2 turbulent, 3 wake)."""
+        kind = np.where(np.isin(self.itype, (TURBULENT, TRANSITION)), 2, 1)
+        kind[self.n :] = 3
+        return kind
