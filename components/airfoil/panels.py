@@ -119,7 +119,6 @@ def _cut_crossings(points, a, cut_direction):
     """+1 where the contour segment (P_i, P_i+1) crosses panel j's cut from its +y' to -y' side, -1 the
     other way (y' the cut frame's second axis), 0 elsewhere. The cut is the ray a_j + lam * dir_j."""
     p0, p1 = points[:-1], points[1:]
-    seg = p1 - p0
     rel0 = p0[:, None, :] - a[None, :, :]
     rel1 = p1[:, None, :] - a[None, :, :]
     ex = -cut_direction
@@ -133,7 +132,6 @@ def _cut_crossings(points, a, cut_direction):
         frac = y0 / (y0 - y1)
     x_cross = x0 + frac * (x1 - x0)
     crossed = changes & (x_cross < 0)
-    del seg
     return np.where(crossed, np.where(y0 > 0, 1.0, -1.0), 0.0)
 
 
@@ -162,15 +160,12 @@ def source_velocity(points, a, b):
     return ua[..., None] * t + va[..., None] * n, ub[..., None] * t + vb[..., None] * n
 
 
-def _accumulate(coef_a, coef_b, n_nodes, closed=False):
+def _accumulate(coef_a, coef_b, n_nodes):
     """Panel end coefficients -> node coefficients (panel j spans nodes j, j+1)."""
     out = np.zeros(coef_a.shape[:1] + (n_nodes,) + coef_a.shape[2:])
     m = coef_a.shape[1]
     out[:, :m] += coef_a
-    if closed:
-        out[:, 1 : m + 1] += coef_b[:, : m]
-    else:
-        out[:, 1 : m + 1] += coef_b
+    out[:, 1 : m + 1] += coef_b
     return out
 
 
