@@ -95,6 +95,37 @@ def test_every_reference_file_gives_a_panel_solution(name):
         assert not panel.sharp and panel.te_gap == pytest.approx(0.00252, abs=2e-4)
 
 
+def test_sources_blow_outwards_with_a_stagnant_interior():
+    """The Dirichlet condition psi = psi0 with surface sources must leave the interior at rest, so
+    that just outside the sheet the normal velocity equals the source strength and the tangential
+    velocity equals gamma (potential-flow jump conditions across source and vortex sheets)."""
+    from components.airfoil.panels import source_velocity, vortex_velocity
+    from components.airfoil.viscous import ViscousAirfoil
+
+    panel = panel_airfoil(read_coordinates(AIRFOILS / "coords" / "naca4415.dat"))
+    solver = ViscousAirfoil(panel, 1e6)
+    sigma = 0.002 + 0.001 * np.sin(np.pi * panel.s / panel.s[-1])
+    gamma = solver._gamma_per_airfoil_source @ sigma
+    for j in (10, 60, 100, 150):
+        mid = 0.5 * (panel.a[j] + panel.b[j])
+        t = panel.tangent[j]
+        n_out = np.array([t[1], -t[0]])
+        for side in (1.0, -1.0):
+            point = (mid + side * 1e-6 * n_out)[None]
+            va, vb = vortex_velocity(point, panel.a, panel.b)
+            sa, sb = source_velocity(point, panel.a, panel.b)
+            vel = (np.einsum("ijk,j->ik", va, gamma[:-1]) + np.einsum("ijk,j->ik", vb, gamma[1:])
+                   + np.einsum("ijk,j->ik", sa, sigma[:-1]) + np.einsum("ijk,j->ik", sb, sigma[1:]))
+            if not panel.sharp:
+                te = panel.te_velocity(point)
+                vel += te[:, 0] * gamma[0] + te[:, 1] * gamma[-1]
+            outside = side > 0
+            sig_j = 0.5 * (sigma[j] + sigma[j + 1])
+            assert vel[0] @ n_out == pytest.approx(sig_j if outside else 0.0, abs=2e-4)
+            tangential = 0.5 * (gamma[j] + gamma[j + 1]) if outside else 0.0
+            assert vel[0] @ t == pytest.approx(tangential, abs=2e-4)
+
+
 def test_coincident_nodes_are_refused():
     nodes, _ = joukowski(-0.08 + 0.08j, 81)
     nodes = np.insert(nodes, 40, nodes[40], axis=0)

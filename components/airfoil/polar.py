@@ -51,7 +51,7 @@ def inviscid_polar(panel: PanelAirfoil, alphas_deg, mach: float = 0.0) -> list[d
 
 
 def zero_lift_angle(panel: PanelAirfoil) -> float:
-    """Zero-lift angle (deg) of the inviscid solution, from cl(0) and cl(1 deg) (linear in sin alpha)."""
+    """Zero-lift angle (deg) of the inviscid solution, by linear interpolation of cl(0) and cl(1 deg)."""
     cl0 = inviscid_polar(panel, [0.0])[0]["cl"]
     cl1 = inviscid_polar(panel, [1.0])[0]["cl"]
     return float(-cl0 / (cl1 - cl0))
