@@ -221,7 +221,9 @@ def derive(case: str) -> tuple[str, dict]:
     w("  density: 0.0006    # [S0] slug/ft^3")
     w("  alpha: 2.5         # [S0] lift-curve-slope condition")
     w("  beta: 0.0")
-    w("fidelity: {aero: vlm, airfoil: table, compressibility: pg}")
+    w("fidelity:")
+    w("  aero: {method: vlm, compressibility: pg, bodies: plates}")
+    w("  airfoil: {method: table}")
     return "\n".join(L) + "\n", facts
 
 

@@ -94,31 +94,24 @@ def cmd_schema(args) -> int:
 def cmd_dsm(args) -> int:
     import openmdao.api as om
 
-    from .dsm import build_group, matrix_text
+    from .dsm import matrix_of, matrix_text
 
     ac = _load(args.config)
     override = {"aero": args.fidelity} if args.fidelity else None
-    print(matrix_text(ac, override))
+    try:
+        matrix, prob = matrix_of(ac, override)
+    except ValueError as exc:
+        raise CliError(f"mdao dsm: {ac.path}: {exc}") from None
+    print(matrix_text(matrix))
     out = Path(args.out) if args.out else Path("results") / ac.name / "n2.html"
     out.parent.mkdir(parents=True, exist_ok=True)
-    prob = om.Problem(build_group(ac, override), reports=False)
-    prob.setup()
     prob.final_setup()
     om.n2(prob, outfile=str(out), show_browser=False, title=f"{ac.name}: design structure matrix")
-    print(f"\nN2 page written to {out}")
+    print(f"\nN2 page written to {out} (the same model)")
     return 0
 
 
-# ----------------------------------------------------------------------------- verbs of later stages
-
-
-def _not_built(verb: str, what: str):
-    def handler(args) -> int:
-        if getattr(args, "config", None):
-            _load(args.config)  # a bad config is still reported as such
-        raise CliError(f"mdao {verb}: {what}")
-
-    return handler
+# ----------------------------------------------------------------------------- analyses
 
 
 def cmd_analyze(args) -> int:
@@ -168,14 +161,15 @@ def analysis_text(out: dict) -> str:
 
 
 def cmd_stability(args) -> int:
-    from .studies.stability import run_stability, stab_text, summary, write_outputs
+    from .io.stab import stab_text, write_stability
+    from .studies.stability import run_stability, summary
 
     ac = _load(args.config)
     altitude = None if args.altitude is None else args.altitude * length_factor_of(ac)
     st = run_stability(ac, args.alpha, args.mach, beta=args.beta, compressibility=args.compressibility,
-                       altitude=altitude)
+                       altitude=altitude, fidelity=args.fidelity)
     out = Path(args.out) if args.out else Path("results") / ac.name
-    paths = write_outputs(st, out)
+    paths = write_stability(st, out)
     if args.json:
         print(json.dumps(summary(st)))
     else:
@@ -360,7 +354,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("dsm", help="print the design structure matrix and write the N2 page")
     p.add_argument("config")
-    p.add_argument("--fidelity", choices=["vlm", "lifting_line"], help="override fidelity.aero")
+    p.add_argument("--fidelity", choices=["vlm", "lifting_line"], help="override fidelity.aero.method")
     p.add_argument("--out", help="N2 HTML file (default results/<name>/n2.html)")
     p.set_defaults(func=cmd_dsm)
 
@@ -404,6 +398,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--beta", type=float, default=0.0, help="deg")
     p.add_argument("--altitude", type=float, help="ISA altitude in the config's length unit (default: config)")
     p.add_argument("--compressibility", choices=["none", "pg", "kt"])
+    p.add_argument("--fidelity", choices=["vlm", "lifting_line"], help="override fidelity.aero.method")
     p.add_argument("--out", help="folder for the .stab, .csv and .json files (default results/<name>)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_stability)

@@ -1,27 +1,39 @@
-"""The design structure matrix: the one place that says which disciplines run, in what order,
-coupled by which variables, at which fidelity for a configuration, and builds its OpenMDAO group.
+"""The design structure matrix: which disciplines run, at which fidelity, in what order, and the
+OpenMDAO group they make for a configuration.
 
-A discipline whose implementation is not built yet is *absent*: it appears in the printed matrix
-marked as such and contributes nothing to the group. No placeholder ever returns numbers.
+Each discipline has one builder per method (its `fidelity.<discipline>.method`); a discipline
+whose method is not built yet is *absent*: it is listed as such and adds nothing to the group (no
+placeholder returns numbers). Stages that run outside the OpenMDAO group (the time simulation) and
+coupled blocks with their own solver (the trim loop) have their place in the same table.
 
-Variable names are promoted names: `flight:*` for the flight condition, `<surface>:*` for geometry
-(`wing:span`, `strut:attach_eta`, ...), `aero:*` for aerodynamic coefficients, `stab:*` for derivatives.
+The matrix that `mdao dsm` prints is *derived from the built OpenMDAO model*: rows are the group's
+disciplines, and a coupling is an output of one discipline that is connected to an input of another,
+read from the model after setup. The N2 page is drawn by OpenMDAO from the same model, so the two
+cannot disagree. Each discipline also declares what it consumes and produces (`Discipline.declares`,
+in vocabulary names); a test checks, for every configuration, that the declared couplings are
+exactly the model's.
+
+Builders live here, in the workflow layer: they translate the validated configuration into the
+plain options of each discipline's OpenMDAO wrapper, so no discipline ever sees the configuration.
 """
 from __future__ import annotations
 
+import dataclasses
+from collections import defaultdict
 from dataclasses import dataclass, field
 from typing import Callable, Optional
 
 import openmdao.api as om
 
 from .config.loader import LoadedAircraft
+from .config.schema import Fidelity
 
 
 @dataclass(frozen=True)
-class Implementation:
-    """One fidelity of a discipline: a builder (aircraft -> OpenMDAO system) or None if not built yet."""
+class Method:
+    """One fidelity of a discipline: a builder (PointContext -> OpenMDAO system), or None if not built."""
 
-    builder: Optional[Callable[[LoadedAircraft], om.System]]
+    builder: Optional[Callable[["PointContext"], om.System]]
     status: str  # what it is, or which issue builds it
 
 
@@ -29,125 +41,278 @@ class Implementation:
 class Discipline:
     name: str
     purpose: str
-    fidelity_key: Optional[str]  # key in the config's `fidelity:` block, None if single-fidelity
-    implementations: dict[str, Implementation]
-    inputs: tuple[str, ...]  # coupling variables consumed (patterns, <s> = each surface)
-    outputs: tuple[str, ...]  # coupling variables produced
-    applies: Callable[[dict], bool] = field(default=lambda fidelity: True)  # does it run at this fidelity?
+    methods: dict[str, Method]
+    # (ctx) -> (inputs consumed, outputs produced) in vocabulary names: the declared couplings
+    declares: Callable[["PointContext"], tuple[set, set]]
+    fidelity_key: Optional[str] = None  # block of `fidelity:` that chooses the method
+    applies: Callable[["PointContext"], bool] = lambda ctx: True
+    placement: str = "group"  # group | outside (runs after the group, e.g. time simulation)
+    block: Optional[str] = None  # coupled block it belongs to (solved together with a solver)
 
 
-def _build_flight(ac: LoadedAircraft) -> om.System:
+@dataclass
+class PointContext:
+    """What the builders of one analysis point need: the aircraft, the fidelity, the point's Mach, and
+    objects shared between the point's components (the lattice cache, the lifting line)."""
+
+    aircraft: LoadedAircraft
+    fidelity: Fidelity
+    mach: float
+    shared: dict = field(default_factory=dict)
+
+    @property
+    def aero(self) -> str:
+        return self.fidelity.aero.method
+
+    @property
+    def surfaces(self) -> dict:
+        return self.aircraft.surfaces
+
+    def lifting_line_surfaces(self) -> list[str]:
+        from components.lifting_line.stations import LIFTING_ROLES
+
+        return [n for n, s in self.surfaces.items() if s.role in LIFTING_ROLES]
+
+    def controls(self) -> list[str]:
+        return sorted({c.name for s in self.surfaces.values() for c in s.controls})
+
+
+# ----------------------------------------------------------------------------- builders
+
+
+def x_cg_of(ac: LoadedAircraft) -> float:
+    return float((ac.si.mass.cg if ac.si.mass is not None else ac.si.reference.cg)[0])
+
+
+def _build_flight(ctx: PointContext) -> om.System:
     from components.atmosphere.component import FlightConditionComp
 
-    return FlightConditionComp(mode="altitude" if ac.si.flight.altitude is not None else "speed_density")
+    return FlightConditionComp(mode="altitude" if ctx.aircraft.si.flight.altitude is not None else "speed_density")
 
 
-def _build_vlm(ac: LoadedAircraft) -> om.System:
-    from components.geometry.aircraft import aircraft_distributions, aircraft_meshes
-    from components.vlm.component import VLMComp
-
-    from .studies.analyze import reference_of
-
-    meshes = aircraft_meshes(ac.surfaces, distributions=aircraft_distributions(ac.surfaces))
-    plates = aircraft_meshes({}, ac.si.bodies, ac.config.fidelity.bodies)
-    compressibility = ac.config.fidelity.compressibility
-    if compressibility == "kt":
-        compressibility = "pg"  # the component's partials cover pg; kt runs from `mdao analyze`
-    x_cg = None
-    if ac.config.fidelity.stability_outputs:
-        x_cg = float((ac.si.mass.cg if ac.si.mass is not None else ac.si.reference.cg)[0])
-    return VLMComp(meshes=meshes, fixed_meshes=plates, reference=reference_of(ac), compressibility=compressibility,
-                   x_cg=x_cg)
-
-
-def _build_lifting_line(ac: LoadedAircraft) -> om.System:
-    from components.lifting_line.component import LiftingLineComp
-
-    from .studies.analyze import lifting_line_of
-    from .studies.stability import flight_at
-
-    f = ac.si.flight
-    line, _ = lifting_line_of(ac, flight_at(ac, f.mach, f.alpha, f.beta))
-    twists = {name: ac.surfaces[name].twist for name in line.st.names}
-    return LiftingLineComp(line=line, section_twist=twists)
-
-
-def _build_geometry(ac: LoadedAircraft) -> om.System:
+def _build_geometry(ctx: PointContext) -> om.System:
     from components.geometry.group import GeometryComp
 
-    return GeometryComp(surfaces=ac.surfaces)
+    return GeometryComp(surfaces=ctx.surfaces)
+
+
+def _build_airfoil(ctx: PointContext) -> om.System:
+    from components.airfoil.component import AirfoilStageComp
+
+    airfoil = ctx.fidelity.airfoil
+    names = ctx.lifting_line_surfaces()
+    return AirfoilStageComp(surfaces={n: ctx.surfaces[n] for n in names}, method=airfoil.method,
+                            post_stall=airfoil.post_stall)
+
+
+def lattice_cache(ctx: PointContext):
+    """The point's factorised-lattice cache (shared by its aero and stability components)."""
+    if "lattice" not in ctx.shared:
+        from components.geometry.aircraft import aircraft_distributions, aircraft_meshes
+        from components.vlm.component import LatticeCache
+
+        ac, aero = ctx.aircraft, ctx.fidelity.aero
+        meshes = aircraft_meshes(ac.surfaces, distributions=aircraft_distributions(ac.surfaces))
+        plates = aircraft_meshes({}, ac.si.bodies, aero.bodies)
+        ctx.shared["lattice"] = LatticeCache(meshes, plates, reference_of(ac), aero.compressibility)
+    return ctx.shared["lattice"]
+
+
+def line_source(ctx: PointContext):
+    """The point's lifting line and the inputs it reads (shared by its aero and stability components)."""
+    if "line" not in ctx.shared:
+        from components.lifting_line import LiftingLine, build_stations
+        from components.lifting_line.component import LineSource
+        from components.lifting_line.polars import LinearPolar
+
+        ac = ctx.aircraft
+        # The stations' geometry; their polars come from the airfoil stage at run time.
+        stations, _ = build_stations(ac.surfaces, polar_override=LinearPolar())
+        f = flight_state_of(ac, ctx.mach)
+        line = LiftingLine(stations, reference_of(ac), f.kinematic_viscosity, f.speed, ctx.fidelity.aero.control_point)
+        twists = {name: ac.surfaces[name].twist for name in line.st.names}
+        ctx.shared["line"] = LineSource(line, twists, airfoil_stage=True)
+    return ctx.shared["line"]
+
+
+def _build_vlm(ctx: PointContext) -> om.System:
+    from components.vlm.component import VLMComp
+
+    return VLMComp(lattice=lattice_cache(ctx))
+
+
+def _build_lifting_line(ctx: PointContext) -> om.System:
+    from components.lifting_line.component import LiftingLineComp
+
+    return LiftingLineComp(source=line_source(ctx))
+
+
+def drag_parts(ctx: PointContext) -> tuple[str, ...]:
+    """The drag parts the point's built stages produce, summed into aero:CD."""
+    return ("aero:CDi",) if ctx.aero == "vlm" else ("aero:CDi", "aero:CDp")
+
+
+def _build_drag_total(ctx: PointContext) -> om.System:
+    from components.aero.component import DragTotalComp
+
+    return DragTotalComp(parts=drag_parts(ctx))
+
+
+def _build_stability(ctx: PointContext) -> om.System:
+    from components.stability.component import StabilityComp
+
+    source = lattice_cache(ctx) if ctx.aero == "vlm" else line_source(ctx)
+    return StabilityComp(source=source, x_cg=x_cg_of(ctx.aircraft))
+
+
+# ----------------------------------------------------------------------------- declared couplings
+
+
+def _flight_io(ctx):
+    altitude = ctx.aircraft.si.flight.altitude is not None
+    inputs = {"flight:mach"} | ({"flight:altitude"} if altitude else {"flight:speed", "flight:density"})
+    outputs = {"flight:dynamic_pressure", "flight:kinematic_viscosity"}
+    return inputs, outputs | ({"flight:speed", "flight:density"} if altitude else set())
+
+
+def _geometry_io(ctx):
+    outputs = set()
+    for s in ctx.surfaces:
+        outputs |= {f"{s}:{v}" for v in ("mesh", "incidence", "sections_le", "area", "aspect_ratio", "mac",
+                                         "projected_span")}
+    return set(), outputs  # its inputs are design variables (no discipline produces them)
+
+
+def _airfoil_io(ctx):
+    return {"flight:speed", "flight:kinematic_viscosity", "flight:mach"}, {"airfoil:section_polars"}
+
+
+def _aero_inputs(ctx) -> set:
+    if ctx.aero == "vlm":
+        names = {f"{s}:{v}" for s in ctx.surfaces for v in ("mesh", "incidence")}
+        names |= {f"flight:{k}" for k in ("alpha", "beta", "mach", "p_hat", "q_hat", "r_hat")}
+        return names | {f"control:{c}" for c in ctx.controls()}
+    names = {f"{s}:twist" for s in ctx.lifting_line_surfaces()}
+    return names | {"flight:alpha", "flight:beta", "flight:speed", "flight:kinematic_viscosity",
+                    "airfoil:section_polars"}
+
+
+def _aero_io(ctx):
+    outputs = {f"aero:{k}" for k in ("CL", "CDi", "CY", "Cl", "Cm", "Cn")}
+    if ctx.aero == "vlm":
+        outputs |= {f"aero:{k}" for k in ("CX", "CZ", "Cl_b", "Cm_b", "Cn_b")}
+        outputs |= {f"aero:CL_{s}" for s in lattice_cache(ctx).surfaces}
+    else:
+        outputs.add("aero:CDp")
+    return _aero_inputs(ctx), outputs
+
+
+def _drag_io(ctx):
+    return {"aero:CL"} | set(drag_parts(ctx)), {"aero:CD", "aero:L_over_D"}
+
+
+def _stability_io(ctx):
+    from components.stability.component import OUTPUTS
+
+    return _aero_inputs(ctx), set(OUTPUTS)
+
+
+def _nothing(ctx):
+    return set(), set()
 
 
 DISCIPLINES: tuple[Discipline, ...] = (
-    Discipline(
-        "flight", "flight condition: ISA atmosphere, speed, dynamic pressure, viscosity", None,
-        {"isa": Implementation(_build_flight, "ISA 1976, analytic partials")},
-        inputs=("flight:mach", "flight:altitude | flight:speed, flight:density"),
-        outputs=("flight:speed", "flight:density", "flight:dynamic_pressure", "flight:kinematic_viscosity"),
-    ),
-    Discipline(
-        "geometry", "planform design variables -> sections, lattice meshes, derived planform; members follow hosts",
-        None,
-        {"sections": Implementation(_build_geometry, "complex-step partials through the kernel")},
-        inputs=("<s>:span", "<s>:chord", "<s>:twist", "<s>:delta_sweep", "<s>:delta_dihedral", "<s>:attach_eta"),
-        outputs=("<s>:mesh", "<s>:incidence", "<s>:sections_le", "<s>:area", "<s>:aspect_ratio", "<s>:mac"),
-    ),
-    Discipline(
-        "airfoil", "2D section polars over alpha, Re, Mach", "airfoil",
-        {"tbvor": Implementation(None, "viscous panel code (mdao polar); the lifting line computes and caches its "
-                                       "section tables itself (no separate component); no post-stall vortex model yet"),
-         "table": Implementation(None, "polar tables from files, read by the lifting line itself (no separate component)")},
-        inputs=("<s>:sections_le", "flight:kinematic_viscosity", "flight:mach"),
-        outputs=("polar:cl", "polar:cd", "polar:cm"),
-        applies=lambda fid: fid["aero"] == "lifting_line",
-    ),
-    Discipline(
-        "aero", "forces, moments and spanwise loads", "aero",
-        {"vlm": Implementation(_build_vlm, "vortex lattice, Prandtl-Glauert-Goethert, adjoint partials"),
-         "lifting_line": Implementation(_build_lifting_line, "nonlinear lifting line (NLWING), complex-step partials")},
-        inputs=("<s>:mesh", "<s>:incidence", "flight:mach", "flight:alpha", "flight:beta", "flight:p_hat",
-                "flight:q_hat", "flight:r_hat", "control:<c>", "polar:cl"),
-        outputs=("aero:CL", "aero:CD", "aero:CDi", "aero:CY", "aero:Cl", "aero:Cm", "aero:Cn"),
-    ),
-    Discipline(
-        "stability", "stability derivatives, neutral point, static margin", None,
-        {"unit_solutions": Implementation(None, "the full derivative set runs as the `mdao stability` / "
-                                                "`mdao compare` stage (components/stability); in the group, the VLM "
-                                                "component gives stab:CLa, Cma, Xnp, static_margin with "
-                                                "fidelity.stability_outputs")},
-        inputs=("aero:CL", "aero:Cm", "aero:Cn"),
-        outputs=("stab:CLa", "stab:Cma", "stab:Cnb", "stab:Xnp"),
-    ),
+    Discipline("flight", "flight condition: ISA atmosphere, speed, dynamic pressure, viscosity",
+               {"isa": Method(_build_flight, "ISA 1976, analytic partials")}, _flight_io),
+    Discipline("geometry", "planform design variables -> sections, lattice meshes, derived planform; members "
+               "follow hosts", {"sections": Method(_build_geometry, "complex-step partials through the kernel")},
+               _geometry_io),
+    Discipline("airfoil", "section polars over alpha and Re for the lifting line, extended past stall",
+               {"table": Method(_build_airfoil, "the sections' configured polar tables"),
+                "viscous_panel": Method(_build_airfoil, "viscous panel code (mdao polar), disk-cached tables at "
+                                                        "the point's Reynolds numbers; optional post-stall vortex")},
+               _airfoil_io, fidelity_key="airfoil", applies=lambda ctx: ctx.aero == "lifting_line"),
+    Discipline("aero", "lifting-surface forces and moments",
+               {"vlm": Method(_build_vlm, "vortex lattice, Prandtl-Glauert-Goethert, adjoint partials"),
+                "lifting_line": Method(_build_lifting_line, "nonlinear lifting line (NLWING), complex-step partials")},
+               _aero_io, fidelity_key="aero"),
+    Discipline("drag", "total drag: the sum of the drag parts the built stages give, and L/D",
+               {"sum": Method(_build_drag_total, "analytic partials")}, _drag_io),
+    Discipline("stability", "static stability derivatives, neutral point, static margin",
+               {"none": Method(None, "not in the model (fidelity.stability.method derivatives adds it; "
+                                     "`mdao stability` gives the full derivative set)"),
+                "derivatives": Method(_build_stability, "CLa, Cma, CYb, Clb, Cnb, Xnp, static margin of the "
+                                                        "aero model; partials from its exact sensitivities")},
+               _stability_io, fidelity_key="stability"),
+    Discipline("trim", "alpha and pitch control for lift = weight and Cm = 0 (a coupled block with its solver)",
+               {"balance": Method(None, "not built yet (issue: flying the project's own aircraft)")}, _nothing,
+               block="trim"),
+    Discipline("simulation", "6-DOF time simulation of the trimmed aircraft",
+               {"six_dof": Method(None, "not built yet (issue: flight-dynamics stage)")}, _nothing,
+               placement="outside"),
 )
+
+AIRCRAFT_LEVEL = ("geometry",)  # shared by every analysis point of a study
 
 
 @dataclass(frozen=True)
 class Row:
     discipline: Discipline
     choice: str
-    implementation: Implementation
+    method: Method
 
     @property
     def built(self) -> bool:
-        return self.implementation.builder is not None
+        return self.method.builder is not None
+
+    @property
+    def name(self) -> str:
+        return self.discipline.name
 
 
-def fidelity_of(ac: LoadedAircraft, override: Optional[dict] = None) -> dict:
-    fid = ac.config.fidelity.model_dump()
-    fid.update({k: v for k, v in (override or {}).items() if v is not None})
+def fidelity_of(ac: LoadedAircraft, override: Optional[dict] = None) -> Fidelity:
+    """The configuration's fidelity with overrides: {"aero": "lifting_line"} (a method) or
+    {"aero": {"method": "vlm", "compressibility": "none"}} (block fields); None values are ignored."""
+    fid = ac.config.fidelity
+    for key, value in (override or {}).items():
+        if value is None:
+            continue
+        if key not in Fidelity.model_fields:
+            raise ValueError(f"fidelity override '{key}' is not one of {', '.join(Fidelity.model_fields)}")
+        block = getattr(fid, key)
+        changes = {"method": value} if isinstance(value, str) else dict(value)
+        fid = fid.model_copy(update={key: block.model_validate({**block.model_dump(), **changes})})
     return fid
 
 
-def rows_for(ac: LoadedAircraft, override: Optional[dict] = None) -> list[Row]:
-    """The disciplines that apply to this configuration, in execution order, with their chosen fidelity."""
-    fid = fidelity_of(ac, override)
+def context_of(ac: LoadedAircraft, override: Optional[dict] = None, mach: Optional[float] = None) -> PointContext:
+    return PointContext(ac, fidelity_of(ac, override), ac.si.flight.mach if mach is None else mach)
+
+
+def rows_for(ctx: PointContext) -> list[Row]:
+    """The disciplines that apply to this configuration, in execution order, with their chosen method."""
     rows = []
     for d in DISCIPLINES:
-        if not d.applies(fid):
+        if not d.applies(ctx):
             continue
-        choice = fid[d.fidelity_key] if d.fidelity_key else next(iter(d.implementations))
-        rows.append(Row(d, choice, d.implementations[choice]))
+        choice = getattr(ctx.fidelity, d.fidelity_key).method if d.fidelity_key else next(iter(d.methods))
+        rows.append(Row(d, choice, d.methods[choice]))
     return rows
+
+
+def _add(group: om.Group, row: Row, ctx: PointContext):
+    group.add_subsystem(row.name, row.method.builder(ctx), promotes=["*"])
+
+
+def populate_group(group: om.Group, ac: LoadedAircraft, fidelity: Optional[dict] = None) -> om.Group:
+    """Add the configuration's built disciplines to `group` (call from a Group's setup): one analysis
+    point at the configuration's flight condition, every variable promoted."""
+    ctx = context_of(ac, fidelity)
+    for row in rows_for(ctx):
+        if row.built and row.discipline.placement == "group":
+            _add(group, row, ctx)
+    set_flight_defaults(group, ac, ctx.mach)
+    return group
 
 
 def build_group(ac: LoadedAircraft, fidelity: Optional[dict] = None) -> om.Group:
@@ -155,58 +320,148 @@ def build_group(ac: LoadedAircraft, fidelity: Optional[dict] = None) -> om.Group
     return populate_group(om.Group(), ac, fidelity)
 
 
-def populate_group(group: om.Group, ac: LoadedAircraft, fidelity: Optional[dict] = None) -> om.Group:
-    """Add the configuration's built disciplines to `group` (call from a Group's setup)."""
-    for row in rows_for(ac, fidelity):
-        if row.built:
-            group.add_subsystem(row.discipline.name, row.implementation.builder(ac), promotes=["*"])
-    f = ac.si.flight
-    group.set_input_defaults("flight:mach", f.mach)
-    group.set_input_defaults("flight:alpha", f.alpha, units="deg")
-    group.set_input_defaults("flight:beta", f.beta, units="deg")
+def point_group(ac: LoadedAircraft, fidelity: Optional[dict], mach: float) -> om.Group:
+    """The disciplines of one analysis point (all but the aircraft-level geometry), for multipoint studies."""
+    ctx = context_of(ac, fidelity, mach)
+    group = om.Group()
+    for row in rows_for(ctx):
+        if row.built and row.discipline.placement == "group" and row.name not in AIRCRAFT_LEVEL:
+            _add(group, row, ctx)
+    set_flight_defaults(group, ac, mach)
     return group
 
 
-def _expand(patterns, surfaces) -> set[str]:
-    out = set()
-    for p in patterns:
-        for alt in p.replace(",", "|").split("|"):
-            alt = alt.strip()
-            out.update(alt.replace("<s>", s) for s in surfaces) if "<s>" in alt else out.add(alt)
+def set_flight_defaults(group: om.Group, ac: LoadedAircraft, mach: float):
+    """The flight condition of the YAML as the group's input defaults (SI)."""
+    f = ac.si.flight
+    group.set_input_defaults("flight:mach", mach)
+    group.set_input_defaults("flight:alpha", f.alpha, units="deg")
+    group.set_input_defaults("flight:beta", f.beta, units="deg")
+    if f.altitude is not None:
+        group.set_input_defaults("flight:altitude", f.altitude, units="m")
+    else:
+        group.set_input_defaults("flight:speed", f.speed, units="m/s")
+        group.set_input_defaults("flight:density", f.density, units="kg/m**3")
+
+
+def reference_of(ac: LoadedAircraft):
+    from components.vlm import Reference
+
+    r = ac.si.reference
+    import numpy as np
+
+    return Reference(r.area, r.chord, r.span, np.array(r.cg, dtype=float))
+
+
+def flight_state_of(ac: LoadedAircraft, mach: float, alpha: float | None = None, beta: float | None = None,
+                    altitude: float | None = None):
+    """Flight state at Mach `mach`: ISA at the given or configured altitude, else the configured density
+    with the configured speed of sound (speed scaled by mach / configured mach)."""
+    from components.atmosphere import flight_state
+
+    f = ac.si.flight
+    alpha = f.alpha if alpha is None else alpha
+    beta = f.beta if beta is None else beta
+    if altitude is not None or f.altitude is not None:
+        return flight_state(mach, alpha, beta, altitude=altitude if altitude is not None else f.altitude)
+    sound = f.speed / f.mach if f.mach > 0 else None
+    speed = f.speed if sound is None else mach * sound
+    return flight_state(mach, alpha, beta, speed=speed, density=f.density)
+
+
+# ----------------------------------------------------------------------------- the matrix, from the model
+
+
+@dataclass
+class Matrix:
+    """The design structure matrix of a built model."""
+
+    aircraft: LoadedAircraft
+    rows: list[Row]  # every applicable discipline, built or not
+    couplings: dict  # (producer, consumer) -> sorted promoted names
+    free_inputs: dict  # discipline -> promoted inputs no discipline produces (design variables, flight state)
+
+    @property
+    def in_group(self) -> list[Row]:
+        return [r for r in self.rows if r.built and r.discipline.placement == "group"]
+
+
+def model_couplings(prob: om.Problem) -> tuple[dict, dict]:
+    """From a set-up problem: (producer, consumer) -> promoted names connected between two top-level
+    subsystems, and subsystem -> its promoted inputs fed by no subsystem (auto-IVC)."""
+    model = prob.model
+    producer_of, consumers = {}, defaultdict(set)
+    for abs_name, m in model.get_io_metadata(iotypes="output", return_rel_names=False).items():
+        producer_of[m["prom_name"]] = abs_name.split(".", 1)[0]
+    for abs_name, m in model.get_io_metadata(iotypes="input", return_rel_names=False).items():
+        consumers[m["prom_name"]].add(abs_name.split(".", 1)[0])
+    couplings, free = defaultdict(set), defaultdict(set)
+    for name, users in consumers.items():
+        for user in users:
+            src = producer_of.get(name)
+            if src is None or src.startswith("_auto_ivc"):
+                free[user].add(name)
+            elif src != user:
+                couplings[(src, user)].add(name)
+    return ({k: sorted(v) for k, v in couplings.items()}, {k: sorted(v) for k, v in free.items()})
+
+
+def declared_couplings(ctx: PointContext, rows: list[Row]) -> dict:
+    """(producer, consumer) -> names, from the disciplines' declarations, for the built group rows."""
+    io = {r.name: r.discipline.declares(ctx) for r in rows}
+    out = {}
+    for a in rows:
+        for b in rows:
+            if a is not b:
+                shared = io[a.name][1] & io[b.name][0]
+                if shared:
+                    out[(a.name, b.name)] = sorted(shared)
     return out
 
 
-def couplings(rows: list[Row], surfaces) -> dict[tuple[int, int], list[str]]:
-    """(i, j) -> variables that discipline i produces and discipline j consumes."""
-    result = {}
-    for i, a in enumerate(rows):
-        produced = _expand(a.discipline.outputs, surfaces)
-        for j, b in enumerate(rows):
-            if i != j:
-                shared = sorted(produced & _expand(b.discipline.inputs, surfaces))
-                if shared:
-                    result[(i, j)] = shared
-    return result
+def matrix_of(ac: LoadedAircraft, override: Optional[dict] = None) -> tuple[Matrix, om.Problem]:
+    """Build and set up the configuration's model, and read its matrix from it."""
+    prob = om.Problem(build_group(ac, override), reports=False)
+    prob.setup()
+    couplings, free = model_couplings(prob)
+    return Matrix(ac, rows_for(context_of(ac, override)), couplings, free), prob
 
 
-def matrix_text(ac: LoadedAircraft, override: Optional[dict] = None) -> str:
-    """The DSM as text: disciplines on the diagonal, coupling counts off it (row feeds column)."""
-    rows = rows_for(ac, override)
-    links = couplings(rows, ["<s>"])
-    width = max(len(r.discipline.name) for r in rows) + 4
-    lines = [f"Design structure matrix: {ac.name} ({ac.path})", "row feeds column; x = coupled", ""]
-    header = " " * width + "".join(f"{i + 1:>4}" for i in range(len(rows)))
-    lines.append(header)
-    for i, r in enumerate(rows):
-        cells = "".join(f"{('#' if i == j else ('x' if (i, j) in links else '.')):>4}" for j in range(len(rows)))
-        lines.append(f"{i + 1:>2} {r.discipline.name:<{width - 3}}{cells}")
+def matrix_text(matrix: Matrix) -> str:
+    """The DSM as text: disciplines on the diagonal, x where the row's outputs feed the column."""
+    ac, group = matrix.aircraft, matrix.in_group
+    index = {r.name: i for i, r in enumerate(group)}
+    width = max(len(r.name) for r in group) + 4
+    lines = [f"Design structure matrix: {ac.name} ({ac.path}), read from the OpenMDAO model",
+             "row feeds column; x = coupled", "", " " * width + "".join(f"{i + 1:>4}" for i in range(len(group)))]
+    for i, r in enumerate(group):
+        cells = "".join(f"{('#' if i == j else ('x' if (r.name, c.name) in matrix.couplings else '.')):>4}"
+                        for j, c in enumerate(group))
+        lines.append(f"{i + 1:>2} {r.name:<{width - 3}}{cells}")
     lines.append("")
-    for i, r in enumerate(rows):
-        state = "built" if r.built else "ABSENT"
-        lines.append(f"{i + 1:>2} {r.discipline.name}: {r.choice} [{state}] - {r.implementation.status}")
+    for r in matrix.rows:
+        where = f"{index[r.name] + 1:>2}" if r.name in index else " -"
+        if not r.built:
+            state = "ABSENT"
+        elif r.discipline.placement == "outside":
+            state = "outside the group"
+        else:
+            state = "built"
+        block = f", coupled block '{r.discipline.block}'" if r.discipline.block else ""
+        lines.append(f"{where} {r.name}: {r.choice} [{state}{block}] - {r.method.status}")
         lines.append(f"   {r.discipline.purpose}")
-    lines.append("")
-    lines.append("couplings:")
-    for (i, j), names in sorted(links.items()):
-        lines.append(f"  {rows[i].discipline.name} -> {rows[j].discipline.name}: {', '.join(names)}")
+    lines += ["", "couplings (from the model's connections):"]
+    for (a, b), names in sorted(matrix.couplings.items(), key=lambda kv: (index[kv[0][0]], index[kv[0][1]])):
+        lines.append(f"  {a} -> {b}: {', '.join(names)}")
+    lines += ["", "inputs no discipline produces (design variables and flight state):"]
+    for r in group:
+        names = matrix.free_inputs.get(r.name, [])
+        if names:
+            shown = ", ".join(names[:8]) + (f", ... ({len(names)} in all)" if len(names) > 8 else "")
+            lines.append(f"  {r.name}: {shown}")
     return "\n".join(lines)
+
+
+def with_fidelity(ac: LoadedAircraft, fidelity: Fidelity) -> LoadedAircraft:
+    """The same aircraft with another fidelity block."""
+    return dataclasses.replace(ac, config=ac.config.model_copy(update={"fidelity": fidelity}))

@@ -23,7 +23,8 @@ from .dsm import populate_group
 
 
 def build_group(config: str | Path | LoadedAircraft, fidelity: dict | None = None) -> om.Group:
-    """The design-structure-matrix group of an aircraft YAML (or folder, or loaded aircraft)."""
+    """The design-structure-matrix group of an aircraft YAML (or folder, or loaded aircraft).
+    fidelity: per-discipline overrides, {"aero": "lifting_line"} or {"aero": {"method": "vlm", ...}}."""
     ac = config if isinstance(config, LoadedAircraft) else load_aircraft(config)
     return _build_from_loaded(ac, fidelity)
 

@@ -271,12 +271,12 @@ mass:
   cg: [0.25, 0.0, 0.0]
   inertia: {{Ixx: 500.0, Iyy: 800.0, Izz: 1200.0, Ixz: 0.0}}
 flight: {{mach: 0.129, speed: 43.8, density: 1.225, alpha: 4.0}}
-fidelity: {{aero: lifting_line, airfoil: {fidelity}}}
+fidelity: {{aero: {{method: lifting_line}}, airfoil: {{method: {fidelity}}}}}
 """
 
 
 def test_lifting_line_on_computed_polars_matches_it_on_xfoil_polars(tmp_path, monkeypatch):
-    """fidelity.airfoil tbvor: the lifting line computes its section polars (NACA 2412, Re about 3e6
+    """fidelity.airfoil viscous_panel: the lifting line computes its section polars (NACA 2412, Re about 3e6
     at 43.8 m/s on a 1 m chord). An AR 8 rectangular wing at 4 deg gives CL within 2 % of the same
     lifting line on XFOIL's NACA 2412 polar at Re 3e6 (peer_polars/naca2412_xfoil_n9_single.csv)."""
     from mdao.config import load_aircraft
@@ -289,7 +289,7 @@ def test_lifting_line_on_computed_polars_matches_it_on_xfoil_polars(tmp_path, mo
     table.write_text("alpha,cl,cd,cm\n" + "".join(f"{a},{xfoil[a]['cl']},{xfoil[a]['cd']},{xfoil[a]['cm']}\n"
                                                    for a in sorted(xfoil)))
     (tmp_path / "computed.yaml").write_text(WING_YAML.format(name="computed", airfoil=coords, polars="",
-                                                             fidelity="tbvor"))
+                                                             fidelity="viscous_panel"))
     (tmp_path / "xfoil.yaml").write_text(WING_YAML.format(name="xfoil", airfoil=coords, fidelity="table",
                                                           polars=f", polars: [{{file: {table}, re: 3.0e6}}]"))
     computed = analyze(load_aircraft(tmp_path / "computed.yaml"), alpha=4.0)
@@ -299,24 +299,25 @@ def test_lifting_line_on_computed_polars_matches_it_on_xfoil_polars(tmp_path, mo
 
 
 def test_lifting_line_post_stall_switch_lowers_the_stalled_wing_lift(tmp_path, monkeypatch):
-    """fidelity.airfoil_post_stall: the computed section tables carry the trailing-edge vortex, so
+    """fidelity.airfoil.post_stall: the computed section tables carry the trailing-edge vortex, so
     the same AR 8 wing (NACA 2412, Re about 3e6) keeps its lift at 4 deg (attached flow: within
-    0.5 %) and loses lift at 16 deg, where the sections separate ahead of the edge (more than 2 %
-    lower; measured: CL 1.472 -> 1.409, section cl at Re 3e6 and 16 deg 1.709 -> 1.680, at 18 deg
-    1.754 -> 1.650)."""
+    0.5 %) and loses lift at 18 deg, where its sections (local incidence near 16 deg) separate ahead
+    of the edge: more than 2 % lower. Measured on this code: CL 1.576 -> 1.457 at 18 deg. (At 16 deg
+    the stations stay below 14 deg, where the tables differ by under 1 %: 1.472 both ways. The
+    1.472 -> 1.409 quoted before came from tables computed before the refined-panel restarts.)"""
     from mdao.config import load_aircraft
     from mdao.studies.analyze import analyze
 
     monkeypatch.setenv("MDAO_AERO_CACHE", str(tmp_path / "cache"))
     coords = AIRFOILS / "coords" / "naca2412.dat"
-    plain = WING_YAML.format(name="plain", airfoil=coords, polars="", fidelity="tbvor")
+    plain = WING_YAML.format(name="plain", airfoil=coords, polars="", fidelity="viscous_panel")
     (tmp_path / "plain.yaml").write_text(plain)
-    (tmp_path / "vortex.yaml").write_text(plain.replace("airfoil: tbvor}", "airfoil: tbvor, airfoil_post_stall: true}"))
+    (tmp_path / "vortex.yaml").write_text(plain.replace("airfoil: {method: viscous_panel}", "airfoil: {method: viscous_panel, post_stall: true}"))
     lift = {}
     for name in ("plain", "vortex"):
         ac = load_aircraft(tmp_path / f"{name}.yaml")
-        assert ac.config.fidelity.airfoil_post_stall == (name == "vortex")
-        lift[name] = [analyze(ac, alpha=a).result.coefficients["CL"] for a in (4.0, 16.0)]
+        assert ac.config.fidelity.airfoil.post_stall == (name == "vortex")
+        lift[name] = [analyze(ac, alpha=a).result.coefficients["CL"] for a in (4.0, 18.0)]
     assert lift["vortex"][0] == pytest.approx(lift["plain"][0], rel=0.005)
     assert lift["vortex"][1] < 0.98 * lift["plain"][1]
 

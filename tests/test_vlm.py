@@ -216,15 +216,12 @@ def test_asymmetric_geometry_uses_the_full_system():
 
 
 def test_component_stability_share_and_ratio_outputs():
-    """stab:CLa / Cma / Xnp / static_margin (partials: central differences in alpha of exact
-    sensitivities), per-surface CL shares and L/D: partials against central differences, and the
-    neutral point consistent with the stability stage."""
-    import dataclasses as dc
-
+    """The stability stage in the group (stab:CLa, Cma, CYb, Clb, Cnb, Xnp, static_margin; partials:
+    central differences in alpha and beta of exact sensitivities), per-surface CL shares and the drag
+    stage's L/D: partials against central differences, and every derivative equal to the `mdao
+    stability` kernel's (the same interface, to 1e-9)."""
     ac = load_aircraft(ROOT / "tests" / "data" / "minimal_valid.yaml")
-    ac = dc.replace(ac, config=ac.config.model_copy(
-        update={"fidelity": ac.config.fidelity.model_copy(update={"stability_outputs": True})}))
-    prob = om.Problem(build_group(ac), reports=False)
+    prob = om.Problem(build_group(ac, {"stability": "derivatives"}), reports=False)
     prob.setup()
     prob.set_val("flight:alpha", 3.0)
     prob.set_val("flight:beta", 2.0)
@@ -237,7 +234,10 @@ def test_component_stability_share_and_ratio_outputs():
     stage = stability_derivatives(lambda m: vlm_system(ac, m, "pg"), Condition(alpha=3.0, beta=2.0), 0.1,
                                   ac.si.mass.cg[0])
     assert prob.get_val("stab:Xnp")[0] == pytest.approx(stage.x_np, rel=1e-9)
-    data = prob.check_partials(out_stream=None, form="central", step=1e-6, includes=["aero"])
+    for name, key in (("CLa", ("CL", "alpha")), ("Cma", ("Cm", "alpha")), ("CYb", ("CY", "beta")),
+                      ("Clb", ("Cl", "beta")), ("Cnb", ("Cn", "beta"))):
+        assert prob.get_val(f"stab:{name}")[0] == pytest.approx(stage.derivatives[key], rel=1e-9, abs=1e-12)
+    data = prob.check_partials(out_stream=None, form="central", step=1e-6, includes=["aero", "stability", "drag"])
     data = {comp: {k: v for k, v in pairs.items() if k[1] != "flight:mach"} for comp, pairs in data.items()}
     assert_check_partials(data, atol=1e-5, rtol=1e-4)
 

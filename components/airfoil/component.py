@@ -91,3 +91,42 @@ class SectionPolarComp(om.ExplicitComponent):
         for i, out in enumerate(("cl", "cd", "cm")):
             partials[out, "alpha"] = d_alpha[i]
             partials[out, "re"] = d_re[i]
+
+
+class AirfoilStageComp(om.ExplicitComponent):
+    """The airfoil stage of the OpenMDAO model: the section polars the lifting line reads.
+
+    Inputs flight:speed, flight:kinematic_viscosity, flight:mach; discrete output
+    airfoil:section_polars ({surface: [SectionPolar per section]}, see components.airfoil.sections).
+    With method `table` the output is the configured tables; with `viscous_panel` it is recomputed
+    (from the disk cache where it can) when a section's Reynolds number moves to another tenth of a
+    decade or the Mach number changes. Discrete: no derivatives flow through it; the lifting line's
+    own partials cover the Reynolds-number dependence within the tables."""
+
+    def initialize(self):
+        self.options.declare("surfaces", types=dict, desc="name -> SurfaceGeometry (SI)")
+        self.options.declare("method", values=("table", "viscous_panel"), default="table")
+        self.options.declare("post_stall", types=bool, default=False)
+
+    def setup(self):
+        from components.vocabulary import add_input, add_output
+
+        add_input(self, "flight:speed", val=100.0)
+        add_input(self, "flight:kinematic_viscosity", val=1.5e-5)
+        add_input(self, "flight:mach", val=0.0)
+        add_output(self, "airfoil:section_polars", val=None)
+        self._key = None
+
+    def compute(self, inputs, outputs, discrete_inputs=None, discrete_outputs=None):
+        from .sections import airfoil_stage, reynolds_key
+
+        speed, nu, mach = (float(inputs[k][0]) for k in ("flight:speed", "flight:kinematic_viscosity", "flight:mach"))
+        surfaces, method = self.options["surfaces"], self.options["method"]
+        key = ("table",) if method == "table" else (reynolds_key(surfaces, speed, nu), round(mach, 6))
+        if key != self._key:
+            try:
+                self._polars = airfoil_stage(surfaces, method, speed, nu, mach, self.options["post_stall"])
+            except ValueError as exc:
+                raise om.AnalysisError(f"{self.pathname}: {exc}") from None
+            self._key = key
+        discrete_outputs["airfoil:section_polars"] = self._polars

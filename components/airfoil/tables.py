@@ -88,7 +88,7 @@ def write_table_csv(rows: list[dict], handle, header: dict | None = None) -> Non
             writer.writerow([f"{float(values[c]):.6g}" for c in TABLE_COLUMNS])
 
 
-# section polars for the lifting line (fidelity.airfoil tbvor): the angles span stall, the Reynolds
+# section polars for the lifting line (fidelity.airfoil.method viscous_panel): the angles span stall, the Reynolds
 # numbers bracket the section's own (the lifting line interpolates in log Re between tables)
 LIFTING_LINE_ALPHAS = tuple(float(a) for a in np.arange(-8.0, 22.01, 1.0))
 LIFTING_LINE_RE_FACTORS = (0.6, 1.6)

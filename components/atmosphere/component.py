@@ -11,6 +11,8 @@ from __future__ import annotations
 import numpy as np
 import openmdao.api as om
 
+from components.vocabulary import add_input, add_output
+
 from .isa import G0, R_AIR, SUTHERLAND_S, _H, _LAPSE, density_altitude, isa
 
 
@@ -30,22 +32,22 @@ class FlightConditionComp(om.ExplicitComponent):
         self.options.declare("mode", values=("altitude", "speed_density"))
 
     def setup(self):
-        self.add_input("flight:mach", val=0.5, desc="free-stream Mach number")
+        add_input(self, "flight:mach", val=0.5)
         if self.options["mode"] == "altitude":
-            self.add_input("flight:altitude", val=0.0, units="m", desc="ISA geopotential altitude")
-            self.add_output("flight:speed", val=100.0, units="m/s", desc="true airspeed")
-            self.add_output("flight:density", val=1.0, units="kg/m**3")
+            add_input(self, "flight:altitude", val=0.0)
+            add_output(self, "flight:speed", val=100.0)
+            add_output(self, "flight:density", val=1.0)
             self.declare_partials("flight:speed", ["flight:mach", "flight:altitude"])
             self.declare_partials("flight:density", "flight:altitude")
             self.declare_partials("flight:dynamic_pressure", ["flight:mach", "flight:altitude"])
             self.declare_partials("flight:kinematic_viscosity", "flight:altitude")
         else:
-            self.add_input("flight:speed", val=100.0, units="m/s", desc="true airspeed")
-            self.add_input("flight:density", val=1.0, units="kg/m**3")
+            add_input(self, "flight:speed", val=100.0)
+            add_input(self, "flight:density", val=1.0)
             self.declare_partials("flight:dynamic_pressure", ["flight:speed", "flight:density"])
             self.declare_partials("flight:kinematic_viscosity", "flight:density")
-        self.add_output("flight:dynamic_pressure", val=1e4, units="Pa")
-        self.add_output("flight:kinematic_viscosity", val=1.5e-5, units="m**2/s")
+        add_output(self, "flight:dynamic_pressure", val=1e4)
+        add_output(self, "flight:kinematic_viscosity", val=1.5e-5)
 
     def compute(self, inputs, outputs):
         mach = inputs["flight:mach"][0]

@@ -21,6 +21,8 @@ from __future__ import annotations
 import numpy as np
 import openmdao.api as om
 
+from components.vocabulary import add_input, add_output
+
 from .aircraft import aircraft_distributions
 from .surface import (
     SurfaceGeometry, apply_design, follow_hosts, follow_stations, planform_properties, resolve_order, surface_mesh,
@@ -44,23 +46,22 @@ class GeometryComp(om.ExplicitComponent):
         for name, surf in self._base.items():
             n_sec = surf.n_sections
             props = planform_properties(surf.le, surf.chord, surf.symmetric)
-            self.add_input(f"{name}:chord", val=surf.chord, units="m", desc="section chords, root to tip")
-            self.add_input(f"{name}:twist", val=surf.twist, units="deg", desc="section incidence, nose up")
+            add_input(self, f"{name}:chord", val=surf.chord)
+            add_input(self, f"{name}:twist", val=surf.twist)
             if is_follower(surf):
-                self.add_input(f"{name}:attach_eta", val=np.array([a.eta for a in surf.attach]),
-                               desc="host spanwise fractions of the attached ends")
+                add_input(self, f"{name}:attach_eta", val=np.array([a.eta for a in surf.attach]))
             else:
-                self.add_input(f"{name}:span", val=props.span, units="m", desc="span along the surface (y-z plane)")
-                self.add_input(f"{name}:delta_sweep", val=0.0, units="deg", desc="leading-edge sweep added")
-                self.add_input(f"{name}:delta_dihedral", val=0.0, units="deg", desc="dihedral added")
+                add_input(self, f"{name}:span", val=props.span)
+                add_input(self, f"{name}:delta_sweep", val=0.0)
+                add_input(self, f"{name}:delta_dihedral", val=0.0)
             mesh = surface_mesh(surf, self._dist[name])
-            self.add_output(f"{name}:sections_le", val=surf.le, units="m", shape=(n_sec, 3))
-            self.add_output(f"{name}:mesh", val=mesh.points, units="m", desc="vortex-lattice mesh, full span")
-            self.add_output(f"{name}:incidence", val=mesh.incidence, units="deg", desc="strip incidence")
-            self.add_output(f"{name}:area", val=props.area, units="m**2")
-            self.add_output(f"{name}:aspect_ratio", val=props.aspect_ratio)
-            self.add_output(f"{name}:mac", val=props.mac, units="m")
-            self.add_output(f"{name}:projected_span", val=props.projected_span, units="m")
+            add_output(self, f"{name}:sections_le", val=surf.le, shape=(n_sec, 3))
+            add_output(self, f"{name}:mesh", val=mesh.points)
+            add_output(self, f"{name}:incidence", val=mesh.incidence)
+            add_output(self, f"{name}:area", val=props.area)
+            add_output(self, f"{name}:aspect_ratio", val=props.aspect_ratio)
+            add_output(self, f"{name}:mac", val=props.mac)
+            add_output(self, f"{name}:projected_span", val=props.projected_span)
         for name, surf in self._base.items():
             shape_inputs = [f"{host}:{var}" for host in self._hosts_of(name) for var in self._shape_inputs(host)]
             shape_inputs += [f"{m}:attach_eta" for m, ms in self._base.items()

@@ -1,64 +1,114 @@
 """OpenMDAO component of the nonlinear lifting line.
 
-Inputs: flight:alpha, flight:beta (deg); <s>:twist (deg, per section) of every lifting-line surface
-(the same promoted name the geometry group takes, so one design variable drives both).
-Outputs: aero:CL, aero:CD (induced + profile), aero:CDi, aero:CDp, aero:CY, aero:Cl, aero:Cm, aero:Cn.
-Partials: complex step through the Newton solve (the kernel is complex-step safe; one extra exact
-Newton step converges the perturbation). A solve that does not converge raises AnalysisError, so a
-driver backs off instead of using a wrong point.
+Inputs: flight:alpha, flight:beta (deg); flight:speed (m/s) and flight:kinematic_viscosity (m**2/s),
+which set the stations' Reynolds numbers; <s>:twist (deg, per section) of every lifting-line surface
+(the same promoted name the geometry group takes, so one design variable drives both); and, when the
+airfoil stage is in the model, the discrete airfoil:section_polars it produces.
+Outputs: aero:CL, aero:CDi (induced), aero:CDp (profile), aero:CY, aero:Cl, aero:Cm, aero:Cn; the
+total aero:CD is the drag-total stage's sum of the parts.
+Partials: complex step through the Newton solve for twist, alpha and beta (the kernel is complex-step
+safe; one extra exact Newton step converges the perturbation); finite differences for the speed and
+viscosity, which enter through the Reynolds-number blending of the tables. Every solve starts from
+the linear lifting line, so a result never depends on the previous call. A solve that does not
+converge raises AnalysisError, so a driver backs off instead of using a wrong point.
 """
 from __future__ import annotations
 
 import numpy as np
 import openmdao.api as om
 
+from components.aero.interface import Condition
+from components.vlm.solver import freestream
+from components.vocabulary import add_input, add_output
+
+from .model import LiftingLineModel
 from .solver import LiftingLine
+from .stations import station_polars
 
-LL_OUTPUTS = ("CL", "CD", "CDi", "CDp", "CY", "Cl", "Cm", "Cn")
+LL_OUTPUTS = ("CL", "CDi", "CDp", "CY", "Cl", "Cm", "Cn")
 
 
-class LiftingLineComp(om.ExplicitComponent):
-    def initialize(self):
-        self.options.declare("line", types=LiftingLine)
-        self.options.declare("section_twist", types=dict, desc="surface name -> baseline section twists (deg)")
+class LineSource:
+    """The lifting line of one analysis point and the inputs it reads, shared by the point's aero and
+    stability components (each sets the twist and flight state from its own inputs before solving)."""
 
-    def setup(self):
-        line = self.options["line"]
-        for name, twist in self.options["section_twist"].items():
-            self.add_input(f"{name}:twist", val=np.asarray(twist, float), units="deg")
-        self.add_input("flight:alpha", val=0.0, units="deg")
-        self.add_input("flight:beta", val=0.0, units="deg")
-        for out in LL_OUTPUTS:
-            self.add_output(f"aero:{out}", val=0.0)
-        self.declare_partials("*", "*", method="cs")
-        self._names = list(line.st.names)
-        self._guess = None
+    def __init__(self, line: LiftingLine, section_twist: dict, airfoil_stage: bool = False):
+        self.line, self.section_twist, self.airfoil_stage = line, section_twist, airfoil_stage
+        self.reference = line.reference
+        self.names = list(line.st.names)
+        self._flight = None
+
+    def declare_inputs(self, comp: om.ExplicitComponent):
+        for name, twist in self.section_twist.items():
+            add_input(comp, f"{name}:twist", val=np.asarray(twist, float))
+        for name in ("flight:alpha", "flight:beta"):
+            add_input(comp, name, val=0.0)
+        add_input(comp, "flight:speed", val=100.0)
+        add_input(comp, "flight:kinematic_viscosity", val=1.5e-5)
+        if self.airfoil_stage:
+            add_input(comp, "airfoil:section_polars", val=None)
+
+    @property
+    def cs_wrt(self) -> list[str]:
+        return [f"{n}:twist" for n in self.section_twist] + ["flight:alpha", "flight:beta"]
 
     def _station_twist(self, inputs):
-        st = self.options["line"].st
-        twist = np.zeros(st.n, dtype=np.result_type(*(inputs[f"{n}:twist"] for n in self._names)))
-        for k, name in enumerate(self._names):
+        st = self.line.st
+        twist = np.zeros(st.n, dtype=np.result_type(*(inputs[f"{n}:twist"] for n in self.names)))
+        for k, name in enumerate(self.names):
             sel = st.surface == k
             t = inputs[f"{name}:twist"]
             i, w = st.section_index[sel], st.section_weight[sel]
             twist[sel] = (1 - w) * t[i] + w * t[i + 1]
         return twist
 
-    def compute(self, inputs, outputs):
-        line = self.options["line"]
+    def prepare(self, inputs, discrete_inputs) -> LiftingLine:
+        """The line with this point's section polars, Reynolds numbers and twist."""
+        line = self.line
+        speed, nu = (float(np.real(inputs[k][0])) for k in ("flight:speed", "flight:kinematic_viscosity"))
+        polars = discrete_inputs["airfoil:section_polars"] if self.airfoil_stage else None
+        key = (speed, nu, id(polars))
+        if key != self._flight:
+            line.set_flight(speed, nu, None if polars is None else station_polars(line.st, polars))
+            self._flight = key
         line.set_twist(self._station_twist(inputs))
-        alpha, beta = inputs["flight:alpha"][0], inputs["flight:beta"][0]
-        from components.vlm.solver import freestream
+        return line
 
+    # the stability stage's source (components.stability.component.StabilityComp)
+    def model(self, inputs, discrete_inputs=None) -> LiftingLineModel:
+        return LiftingLineModel(self.prepare(inputs, discrete_inputs))
+
+    def condition(self, inputs) -> Condition:
+        return Condition(alpha=float(inputs["flight:alpha"][0]), beta=float(inputs["flight:beta"][0]))
+
+    def declare_slope_partials(self, comp, outputs):
+        """Finite differences: the slopes are themselves complex-step derivatives of the Newton solve."""
+        comp.declare_partials(list(outputs), self.cs_wrt + ["flight:speed", "flight:kinematic_viscosity"],
+                              method="fd", form="central", step=1e-4)
+
+
+class LiftingLineComp(om.ExplicitComponent):
+    def initialize(self):
+        self.options.declare("source", types=LineSource)
+
+    def setup(self):
+        source = self.options["source"]
+        source.declare_inputs(self)
+        for out in LL_OUTPUTS:
+            add_output(self, f"aero:{out}", val=0.0)
+        self.declare_partials("*", source.cs_wrt, method="cs")
+        self.declare_partials("*", ["flight:speed", "flight:kinematic_viscosity"], method="fd", form="central",
+                              step=1e-6, step_calc="rel")
+
+    def compute(self, inputs, outputs, discrete_inputs=None, discrete_outputs=None):
+        line = self.options["source"].prepare(inputs, discrete_inputs)
+        alpha, beta = inputs["flight:alpha"][0], inputs["flight:beta"][0]
         v = freestream(alpha, beta)
-        guess = self._guess if self._guess is not None and not np.iscomplexobj(alpha) else None
-        G0 = line.initial_guess(v, line.u_a, line.u_n) if guess is None else guess.astype(np.result_type(alpha, float))
+        G0 = line.initial_guess(v, line.u_a, line.u_n)
         G, ok, its, res = line._newton(G0, v, line.u_a, line.u_n)
         if not ok:
             raise om.AnalysisError(f"{self.pathname}: lifting line did not converge at alpha {np.real(alpha):g} deg "
                                    f"(residual {res:.2e} after {its} Newton iterations)")
-        if not np.iscomplexobj(G):
-            self._guess = G
-        y = line.output_vector(alpha, beta, G)
-        for k, out in enumerate(LL_OUTPUTS):
-            outputs[f"aero:{out}"] = y[k]
+        y = line.coefficient_dict(alpha, beta, G)
+        for out in LL_OUTPUTS:
+            outputs[f"aero:{out}"] = y[out]

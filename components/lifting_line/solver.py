@@ -117,7 +117,6 @@ class LiftingLine:
             raise LiftingLineError(f"control_point '{control_point}' is not quarter or three_quarter")
         self.st, self.reference, self.control_point = stations, reference, control_point
         self._res_scale = max(float(np.max(np.abs(stations.area))), 1e-12)  # residuals relative to this
-        self.reynolds = speed * stations.chord / kinematic_viscosity
         core = CORE_FRACTION * stations.chord
         self.V = horseshoe_velocity(stations.cp, stations.left, stations.right, core)  # (n, n, 3), at c/4
         if control_point == "three_quarter":
@@ -135,22 +134,32 @@ class LiftingLine:
         self._dcross = np.ascontiguousarray(np.cross(self.V, self.dl[:, None, :]).transpose(2, 0, 1))  # (3, n, n)
         self.set_twist(stations.twist)
         self._V2 = self.V.transpose(0, 2, 1).copy()  # (n, 3, n) for W = V2 @ G
+        self._mirror = _station_mirror(stations)
+        self._half = None
+        self.station_polars = stations.polars
+        self.set_flight(speed, kinematic_viscosity)
+
+    def set_flight(self, speed: float, kinematic_viscosity: float, station_polars: tuple | None = None):
+        """Station Reynolds numbers from the flight state, and optionally new station polars
+        ((polar_a, polar_b, weight) per station, as StationSet.polars): the airfoil stage's output."""
+        self.reynolds = speed * self.st.chord / kinematic_viscosity
+        if station_polars is not None:
+            self.station_polars = station_polars
         # Stations grouped by polar object, each station once per group (weights of both sides merged).
         groups: dict[int, tuple] = {}
-        for i, (pa, pb, w) in enumerate(stations.polars):
+        for i, (pa, pb, w) in enumerate(self.station_polars):
             for polar, weight in ((pa, 1 - w), (pb, w)):
                 entry = groups.setdefault(id(polar), (polar, {}))
                 entry[1][i] = entry[1].get(i, 0.0) + weight
         self._groups = [(p, np.array(list(d)), np.array(list(d.values()))) for p, d in groups.values()]
         self.alpha_stall, self.clmax = self._clmax()
-        self._mirror = _station_mirror(stations)
-        self._half = None
+        self._half = None  # the folded half problem holds the polar groups and Reynolds numbers
 
     def _clmax(self):
         st = self.st
         a = np.zeros(st.n)
         c = np.zeros(st.n)
-        for (pa, pb, w), i in zip(st.polars, range(st.n)):
+        for (pa, pb, w), i in zip(self.station_polars, range(st.n)):
             aa, ca = pa.clmax(self.reynolds[i:i + 1])
             ab, cb = pb.clmax(self.reynolds[i:i + 1])
             a[i] = (1 - w) * aa[0] + w * ab[0]
@@ -218,11 +227,6 @@ class LiftingLine:
         cross[:, 2] = W[:, 0] * dl[:, 1] - W[:, 1] * dl[:, 0]
         norm = np.sqrt(np.einsum("ij,ij->i", cross, cross))
         return W, wa, wn, alpha, cross, norm
-
-    def residual(self, G, v, u_a, u_n):
-        W, wa, wn, alpha, cross, norm = self._state(G, v, u_a, u_n)
-        cl, _ = self.lift(alpha)
-        return 2 * norm * G - cl * self.st.area
 
     def _evaluate(self, G, v, u_a, u_n):
         """Residual R, its max norm relative to the largest station area, and the Jacobian's state."""
@@ -377,8 +381,9 @@ class LiftingLine:
         return LLResult(alpha, beta, bool(ok), int(its), float(res), method, {k: float(v_) for k, v_ in coefficients.items()},
                         G, local_alpha, cl, cd, self.reynolds, stalled, clipped, continued_from, surface_CL)
 
-    def output_vector(self, alpha, beta, G) -> np.ndarray:
-        """(CL, CD, CDi, CDp, CY, Cl, Cm, Cn) of a solved circulation; complex-step safe."""
+    def coefficient_dict(self, alpha, beta, G) -> dict:
+        """Every coefficient of a solved circulation (components.aero.interface names: stability and
+        body axes, CD = CDi + CDp); complex-step safe."""
         v = freestream(alpha, beta)
         W, wa, wn, local_alpha, cross, norm = self._state(G, v, self.u_a, self.u_n)
         cl, cd, cm, _, _ = self.polar(local_alpha)
@@ -391,9 +396,15 @@ class LiftingLine:
         f_dir, m_dir = output_directions(ref, alpha)
         y = dict(zip(OUTPUTS, f_dir @ (force + profile).sum(axis=0) + m_dir @ moment.sum(axis=0)))
         qS = 0.5 * ref.area
-        cdi = force.sum(axis=0) @ v / qS
-        cdp = profile.sum(axis=0) @ v / qS
-        return np.array([y["CL"], cdi + cdp, cdi, cdp, y["CY"], y["Cl"], y["Cm"], y["Cn"]])
+        y["CDi"] = force.sum(axis=0) @ v / qS
+        y["CDp"] = profile.sum(axis=0) @ v / qS
+        y["CD"] = y["CDi"] + y["CDp"]
+        return y
+
+    def output_vector(self, alpha, beta, G) -> np.ndarray:
+        """(CL, CD, CDi, CDp, CY, Cl, Cm, Cn) of a solved circulation; complex-step safe."""
+        y = self.coefficient_dict(alpha, beta, G)
+        return np.array([y[k] for k in ("CL", "CD", "CDi", "CDp", "CY", "Cl", "Cm", "Cn")])
 
     def sweep(self, alphas, beta: float = 0.0, start: float | None = None) -> list[LLResult]:
         """Alpha sweep with continuation: from the alpha nearest `start` (default 0) outwards, each solve

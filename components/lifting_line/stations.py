@@ -1,6 +1,8 @@
 """Lifting-line stations of an aircraft from its surfaces and section polars."""
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from components.geometry.airfoils import PolarTable
@@ -18,7 +20,7 @@ def section_polar(surf: SurfaceGeometry, index: int, aspect_ratio: float, cache:
     """The section's polar; identical tables on one surface share one object (evaluated once per solve).
 
     polar_source(surface, section index) -> ((PolarTable, Re), ...) computes tables for a section that
-    has none (fidelity.airfoil tbvor); configured tables take precedence."""
+    has none (fidelity.airfoil.method viscous_panel); configured tables take precedence."""
     cache = {} if cache is None else cache
     tables = surf.section_polars[index] if surf.section_polars else ()
     if not tables and surf.airfoils and isinstance(surf.airfoils[index], PolarTable):
@@ -33,7 +35,24 @@ def section_polar(surf: SurfaceGeometry, index: int, aspect_ratio: float, cache:
         return cache[key]
     raise LiftingLineError(f"surface '{surf.name}' section {index}: the lifting line needs section polars "
                            "(sections[].polars: [{file, re}], or a polar-table airfoil), or fidelity.airfoil "
-                           "tbvor to compute them from the section shape")
+                           "{method: viscous_panel} to compute them from the section shape")
+
+
+def section_polars(surfaces: dict[str, SurfaceGeometry], polar_source=None) -> dict[str, list]:
+    """The polar of every section of every lifting-line surface (see section_polar): the airfoil
+    stage's product, which the lifting line blends onto its stations."""
+    out, cache = {}, {}
+    for name, surf in surfaces.items():
+        if surf.role in LIFTING_ROLES:
+            ar = planform_properties(surf.le, surf.chord, surf.symmetric).aspect_ratio
+            out[name] = [section_polar(surf, i, ar, cache, polar_source) for i in range(surf.n_sections)]
+    return out
+
+
+def station_polars(st: StationSet, polars: dict[str, list]) -> tuple:
+    """(polar_a, polar_b, weight) per station: each station blends the polars of its bounding sections."""
+    return tuple((polars[st.names[k]][i], polars[st.names[k]][i + 1], w)
+                 for k, i, w in zip(st.surface, st.section_index, st.section_weight))
 
 
 def build_stations(surfaces: dict[str, SurfaceGeometry], polar_override=None,
@@ -44,15 +63,13 @@ def build_stations(surfaces: dict[str, SurfaceGeometry], polar_override=None,
     polar_source: computes tables for sections without configured ones (see section_polar).
     """
     dist = aircraft_distributions(surfaces)
-    parts = {k: [] for k in ("left", "right", "cp", "chord", "width", "twist", "surface", "polars", "span", "index",
+    parts = {k: [] for k in ("left", "right", "cp", "chord", "width", "twist", "surface", "span", "index",
                              "weight")}
-    names, skipped, cache = [], [], {}
+    names, skipped = [], []
     for name, surf in surfaces.items():
         if surf.role not in LIFTING_ROLES:
             skipped.append(name)
             continue
-        ar = planform_properties(surf.le, surf.chord, surf.symmetric).aspect_ratio
-        polars = [polar_override or section_polar(surf, i, ar, cache, polar_source) for i in range(surf.n_sections)]
         st = lifting_line_stations(surf, dist[name])
         k = len(names)
         names.append(name)
@@ -65,15 +82,19 @@ def build_stations(surfaces: dict[str, SurfaceGeometry], polar_override=None,
         parts["surface"].append(np.full(len(st.chord), k))
         parts["index"].append(st.section_index)
         parts["weight"].append(st.section_weight)
-        parts["polars"].extend((polars[i], polars[i + 1], w) for i, w in zip(st.section_index, st.section_weight))
         d = st.right_edge - st.left_edge
         parts["span"].append(d / np.linalg.norm(d, axis=1, keepdims=True))
     if not names:
         raise LiftingLineError("no wing or tail surface for the lifting line")
-    cat = {k: (np.concatenate(v) if k != "polars" else tuple(v)) for k, v in parts.items()}
+    cat = {k: np.concatenate(v) for k, v in parts.items()}
     u_a, u_n, u_a0, u_n0 = section_axes(cat["span"], np.zeros(len(cat["chord"])))
-    return StationSet(tuple(names), cat["left"], cat["right"], cat["cp"], cat["chord"], cat["width"], cat["twist"],
-                      cat["surface"], cat["polars"], (u_a0, u_n0, cat["span"]), cat["index"], cat["weight"]), skipped
+    stations = StationSet(tuple(names), cat["left"], cat["right"], cat["cp"], cat["chord"], cat["width"],
+                          cat["twist"], cat["surface"], (), (u_a0, u_n0, cat["span"]), cat["index"], cat["weight"])
+    if polar_override is not None:
+        polars = {name: [polar_override] * surfaces[name].n_sections for name in names}
+    else:
+        polars = section_polars(surfaces, polar_source)
+    return dataclasses.replace(stations, polars=station_polars(stations, polars)), skipped
 
 
-__all__ = ["build_stations", "LinearPolar"]
+__all__ = ["build_stations", "section_polars", "station_polars", "LinearPolar", "SectionPolar"]

@@ -1,4 +1,4 @@
-"""Stability and control derivatives of a vortex-lattice model.
+"""Stability and control derivatives of any aerodynamic model (components.aero.interface).
 
 Sign conventions (AVL's):
 - alpha, beta in radians for the derivatives (inputs in degrees); beta positive = wind from the right.
@@ -11,9 +11,12 @@ Sign conventions (AVL's):
   coefficients of a linear model).
 Coefficients: stability axes CL, CD, CS (wind-axis side force), CY, Cl, Cm, Cn (roll and yaw about the
 stability x and z axes); body axes (x fwd, z down) CFx, CFy, CFz, CMx, CMy, CMz.
-Derivatives with respect to alpha, beta, rates and controls are exact (complex step through the
-post-solve of the unit solutions: the factorised matrix does not depend on them); Mach and u use
-central differences with dM = 1e-3, so the truncation error is ~1e-7 relative.
+Each model gives the derivatives of the variables it models (`model.variables`, `model.controls`):
+the VLM all of them, the lifting line alpha and beta. They are exact where the model is complex-step
+safe (the VLM: complex step through the post-solve of the unit solutions, the factorised matrix does
+not depend on them; the lifting line: one complex Newton step from the converged circulation), else
+central differences. Mach and u (models whose `mach_dependent` is true) use central differences with
+dM = 1e-3, so the truncation error is ~1e-7 relative.
 Neutral point (AVL): x_np = x_ref - (Cm_alpha / CL_alpha) c_ref; static margin (x_np - x_cg) / c_ref.
 """
 from __future__ import annotations
@@ -23,23 +26,31 @@ from typing import Callable
 
 import numpy as np
 
-from components.vlm.solver import DEG, OUTPUTS, Condition, VLMSystem
+from components.aero.interface import DEG, AeroModel, Condition, neutral_point, side_force_CS
 
 COEFFICIENTS = ("CL", "CD", "CS", "CY", "Cl", "Cm", "Cn", "CFx", "CFy", "CFz", "CMx", "CMy", "CMz")
 VARIABLES = ("alpha", "beta", "p", "q", "r", "mach", "u")
 SUFFIX = {"alpha": "a", "beta": "b", "p": "p", "q": "q", "r": "r", "mach": "M", "u": "u"}
 UNITS = {"alpha": "per rad", "beta": "per rad", "p": "per pb/2V", "q": "per qc/2V", "r": "per rb/2V",
          "mach": "per Mach", "u": "per u/V"}
+_CONDITION_NAME = {"alpha": "alpha", "beta": "beta", "p": "p_hat", "q": "q_hat", "r": "r_hat"}
 MACH_STEP = 1e-3
 H = 1e-30
+FD_STEP = 1e-4  # deg or rate units, central differences for models that are not complex-step safe
 
 
-def coefficient_vector(system: VLMSystem, cond: Condition) -> np.ndarray:
-    """COEFFICIENTS of a condition (complex-step safe)."""
-    y = dict(zip(OUTPUTS, system.output_vector(cond)))
-    a, b = cond.alpha * DEG, cond.beta * DEG
-    cs = -y["CX"] * np.cos(a) * np.sin(b) + y["CY"] * np.cos(b) - y["CZ"] * np.sin(a) * np.sin(b)
-    return np.array([y["CL"], y["CDi"], cs, y["CY"], y["Cl"], y["Cm"], y["Cn"],
+def as_model(model) -> AeroModel:
+    """An AeroModel; a bare VLMSystem is wrapped (the lattice is the common case)."""
+    from components.vlm.model import VLMModel
+    from components.vlm.solver import VLMSystem
+
+    return VLMModel(model) if isinstance(model, VLMSystem) else model
+
+
+def coefficient_vector(model, cond: Condition) -> np.ndarray:
+    """COEFFICIENTS of a condition (complex-step safe where the model is)."""
+    y = as_model(model).coefficients(cond)
+    return np.array([y["CL"], y["CD"], side_force_CS(y, cond.alpha, cond.beta), y["CY"], y["Cl"], y["Cm"], y["Cn"],
                      y["CX"], y["CY"], y["CZ"], y["Cl_b"], y["Cm_b"], y["Cn_b"]])
 
 
@@ -54,6 +65,8 @@ class StabilityResult:
     static_margin: float | None
     reference: object
     controls: tuple = field(default_factory=tuple)
+    computed: tuple = VARIABLES  # the variables this model has derivatives for, in VARIABLES order
+    model: str = ""  # the model's one-line description
 
     def name(self, coefficient: str, variable: str) -> str:
         """AVL-style name: CLa, Cnb, CLM, CLu; controls CLd_<control>."""
@@ -69,41 +82,63 @@ class StabilityResult:
         return out
 
     def variables(self) -> list[str]:
-        return list(VARIABLES) + [f"d:{c}" for c in self.controls]
+        return list(self.computed) + [f"d:{c}" for c in self.controls]
 
 
-def stability_derivatives(system_at: Callable[[float], VLMSystem], cond: Condition, mach: float,
+def _column(model: AeroModel, cond: Condition, variable: str) -> np.ndarray:
+    """d COEFFICIENTS / d(one condition variable, or "d:<control>" per degree), exact by complex step
+    where the model allows it."""
+    def shifted(h):
+        if variable.startswith("d:"):
+            ctl = variable[2:]
+            return Condition(**{**cond.__dict__,
+                                "deflections": {**cond.deflections, ctl: cond.deflections.get(ctl, 0.0) + h}})
+        return Condition(**{**cond.__dict__, variable: getattr(cond, variable) + h})
+
+    if model.complex_step:
+        return coefficient_vector(model, shifted(1j * H)).imag / H
+    return (coefficient_vector(model, shifted(FD_STEP)) - coefficient_vector(model, shifted(-FD_STEP))) / (2 * FD_STEP)
+
+
+def stability_derivatives(model_at: Callable[[float], AeroModel], cond: Condition, mach: float,
                           x_cg: float | None = None) -> StabilityResult:
-    """All derivatives at one condition; `system_at(M)` returns the factorised lattice at Mach M."""
-    system = system_at(mach)
-    base = coefficient_vector(system, cond)
-    derivs = {}
-
-    def complex_step(**changes):
-        return coefficient_vector(system, Condition(**{**cond.__dict__, **changes})).imag / H
-
-    per_rad = 1.0 / DEG
-    columns = {
-        "alpha": complex_step(alpha=cond.alpha + 1j * H) * per_rad,
-        "beta": complex_step(beta=cond.beta + 1j * H) * per_rad,
-        "p": complex_step(p_hat=cond.p_hat + 1j * H),
-        "q": complex_step(q_hat=cond.q_hat + 1j * H),
-        "r": complex_step(r_hat=cond.r_hat + 1j * H),
-    }
-    lo, hi = max(0.0, mach - MACH_STEP), mach + MACH_STEP
-    columns["mach"] = (coefficient_vector(system_at(hi), cond) - coefficient_vector(system_at(lo), cond)) / (hi - lo)
-    columns["u"] = mach * columns["mach"]
-    controls = system.lattice.control_names
-    for ctl in controls:
-        deflections = dict(cond.deflections)
-        deflections[ctl] = deflections.get(ctl, 0.0) + 1j * H
-        columns[f"d:{ctl}"] = complex_step(deflections=deflections)
-    for variable, column in columns.items():
-        for k, coefficient in enumerate(COEFFICIENTS):
-            derivs[(coefficient, variable)] = float(np.real(column[k]))
-    ref = system.reference
-    cla, cma = derivs[("CL", "alpha")], derivs[("Cm", "alpha")]
-    x_np = ref.point[0] - cma / cla * ref.chord
+    """All derivatives a model has at one condition; `model_at(M)` returns the model at Mach M (an
+    AeroModel, or a factorised VLMSystem)."""
+    model = as_model(model_at(mach))
+    base = coefficient_vector(model, cond)
+    columns = {}
+    for variable in ("alpha", "beta", "p", "q", "r"):
+        name = _CONDITION_NAME[variable]
+        if name in model.variables:
+            column = _column(model, cond, name)
+            columns[variable] = column / DEG if variable in ("alpha", "beta") else column
+    if getattr(model, "mach_dependent", False):
+        lo, hi = max(0.0, mach - MACH_STEP), mach + MACH_STEP
+        columns["mach"] = (coefficient_vector(model_at(hi), cond) - coefficient_vector(model_at(lo), cond)) / (hi - lo)
+        columns["u"] = mach * columns["mach"]
+    for ctl in model.controls:
+        columns[f"d:{ctl}"] = _column(model, cond, f"d:{ctl}")
+    derivs = {(coefficient, variable): float(np.real(column[k]))
+              for variable, column in columns.items() for k, coefficient in enumerate(COEFFICIENTS)}
+    ref = model.reference
+    x_np = neutral_point(ref, derivs[("CL", "alpha")], derivs[("Cm", "alpha")])
     margin = None if x_cg is None else (x_np - x_cg) / ref.chord
-    return StabilityResult(cond, mach, system.compressibility, dict(zip(COEFFICIENTS, np.real(base))), derivs,
-                           x_np, margin, ref, controls)
+    compressibility = getattr(getattr(model, "system", None), "compressibility", "none")
+    computed = tuple(v for v in VARIABLES if v in columns)
+    return StabilityResult(cond, mach, compressibility, dict(zip(COEFFICIENTS, np.real(base))), derivs,
+                           x_np, margin, ref, tuple(model.controls), computed, model.description)
+
+
+def static_derivatives(model, cond: Condition, x_cg: float) -> dict:
+    """CLa, Cma, CYb, Clb, Cnb (per rad), Xnp (m) and static_margin of a model at a condition: the
+    stability stage's outputs in the OpenMDAO model."""
+    model = as_model(model)
+    alpha = _column(model, cond, "alpha") / DEG
+    beta = _column(model, cond, "beta") / DEG
+    k = {c: COEFFICIENTS.index(c) for c in ("CL", "Cm", "CY", "Cl", "Cn")}
+    out = {"CLa": alpha[k["CL"]], "Cma": alpha[k["Cm"]], "CYb": beta[k["CY"]], "Clb": beta[k["Cl"]],
+           "Cnb": beta[k["Cn"]]}
+    out = {name: float(np.real(v)) for name, v in out.items()}
+    out["Xnp"] = float(neutral_point(model.reference, out["CLa"], out["Cma"]))
+    out["static_margin"] = (out["Xnp"] - x_cg) / model.reference.chord
+    return out

@@ -29,6 +29,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 
+from components.aero.interface import DEG, Condition, side_force_CS
+
 from .biot_savart import induced_contracted, normal_wash, trefftz_normal_wash
 from .lattice import Lattice, LatticeError
 from .symmetry import MIRROR, MirrorSolver, mirror_map
@@ -49,17 +51,6 @@ class Reference:
     point: np.ndarray  # (3,) m, geometry axes
 
 
-@dataclass(frozen=True)
-class Condition:
-    alpha: float = 0.0  # deg
-    beta: float = 0.0  # deg
-    p_hat: float = 0.0  # p b / 2V
-    q_hat: float = 0.0  # q c / 2V
-    r_hat: float = 0.0  # r b / 2V
-    deflections: dict = field(default_factory=dict)  # control name -> deg
-
-
-DEG = np.pi / 180.0
 
 # Scalar outputs of a condition, in this order wherever a vector of them is used (derivatives).
 OUTPUTS = ("CL", "CDi", "CY", "Cl", "Cm", "Cn", "CX", "CZ", "Cl_b", "Cm_b", "Cn_b")
@@ -273,18 +264,18 @@ class VLMResult:
         lat, ref = system.lattice, system.reference
         S, c = ref.area, ref.chord
         q = 0.5
-        al, be = cond.alpha * DEG, cond.beta * DEG
+        al = cond.alpha * DEG
         # The same weights as output_vector, so the two can never disagree.
         w, m = system.panel_output_weights(cond.alpha)
         moment = np.cross(lat.mid - ref.point, force).sum(axis=0)
         y = dict(zip(system.output_names, np.einsum("ioc,ic->o", w, force) + m @ moment))
         di, di_share = system.trefftz_drag(gamma, weights)
-        CX, CY, CZ = y["CX"], y["CY"], y["CZ"]
+        CX, CZ = y["CX"], y["CZ"]
         coefficients = {k: y[k] for k in OUTPUTS}
         coefficients.update(
             CDi=float(di) / (q * S), CD=float(di) / (q * S),
             CD_nearfield=-CX * np.cos(al) - CZ * np.sin(al),
-            CS=-CX * np.cos(al) * np.sin(be) + CY * np.cos(be) - CZ * np.sin(al) * np.sin(be))
+            CS=side_force_CS(y, cond.alpha, cond.beta))
         surface_CL = {name: float(y[f"CL_{name}"]) for name in lat.surfaces}
         surface_CY = {name: float(force[lat.surface == k, 1].sum() / (q * S)) for k, name in enumerate(lat.surfaces)}
         n_strips = len(lat.strip_chord)

@@ -50,6 +50,8 @@ flight:
   density: 1.225     # ISA sea level
   alpha: 2.0
   beta: 0.0
-# polars: NeuralFoil tables (configs/airfoils/README.md); fidelity.airfoil tbvor computes them with the
+# polars: NeuralFoil tables (configs/airfoils/README.md); fidelity.airfoil {method: viscous_panel} computes them with the
 # viscous panel code instead (sections without configured tables)
-fidelity: {aero: lifting_line, airfoil: table}
+fidelity:
+  aero: {method: lifting_line, control_point: quarter}
+  airfoil: {method: table}

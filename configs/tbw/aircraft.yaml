@@ -80,4 +80,6 @@ flight:
   density: 0.0006    # [S0] slug/ft^3
   alpha: 2.5         # [S0] lift-curve-slope condition
   beta: 0.0
-fidelity: {aero: vlm, airfoil: table, compressibility: pg}
+fidelity:
+  aero: {method: vlm, compressibility: pg, bodies: plates}
+  airfoil: {method: table}

@@ -21,7 +21,8 @@ Vector3 = Annotated[list[FiniteFloat], Field(min_length=3, max_length=3)]
 
 
 class StrictModel(BaseModel):
-    """Unknown keys are rejected, values are not coerced from strings."""
+    """Unknown keys are rejected. Numbers given as strings (`chordwise: '4'`) are coerced, as pydantic's
+    lax mode does; anything else of the wrong type is refused."""
 
     model_config = ConfigDict(extra="forbid", strict=False, validate_default=True)
 
@@ -170,29 +171,71 @@ class Flight(StrictModel):
         return self
 
 
-class Fidelity(StrictModel):
-    aero: Literal["vlm", "lifting_line"] = "vlm"
-    airfoil: Literal["tbvor", "table"] = Field(
-        "table", description="Section polars for the lifting line: table (configured polar files) or tbvor "
-        "(computed by the viscous panel code for sections without tables, cached on disk)."
-    )
-    airfoil_post_stall: bool = Field(
-        False, description="With airfoil tbvor: add the trailing-edge vortex post-stall model to the computed "
-        "section polars (mdao polar --post-stall); it lowers cl_max towards measured values and over-corrects "
-        "lower-surface separation at negative incidence."
-    )
+class AeroFidelity(StrictModel):
+    """The aerodynamic model of the lifting surfaces and its options."""
+
+    method: Literal["vlm", "lifting_line"] = Field(
+        "vlm", description="vlm (vortex lattice) | lifting_line (nonlinear lifting line on section polars).")
     compressibility: Literal["none", "pg", "kt"] = Field(
-        "pg", description="none | pg (Prandtl-Glauert/Goethert) | kt (Karman-Tsien), for the VLM."
-    )
-    control_point: Literal["quarter", "three_quarter"] = Field(
-        "quarter", description="Lifting line: classical (quarter) or Weissinger-type 3/4-chord control points."
-    )
-    stability_outputs: bool = Field(
-        False, description="VLM component also outputs stab:CLa, stab:Cma, stab:Xnp, stab:static_margin (costs 3x the partials)."
-    )
+        "pg", description="VLM: none | pg (Prandtl-Glauert-Goethert) | kt (Karman-Tsien on each face's loading).")
     bodies: Literal["none", "plates"] = Field(
-        "plates", description="Bodies in the VLM: none, or cruciform flat lifting plates (as VSPAERO / the GT AVL model)."
-    )
+        "plates", description="VLM: bodies as none, or cruciform flat lifting plates (as VSPAERO / the GT AVL model).")
+    control_point: Literal["quarter", "three_quarter"] = Field(
+        "quarter", description="Lifting line: classical (quarter) or Weissinger-type 3/4-chord control points.")
+
+
+class AirfoilFidelity(StrictModel):
+    """Where the lifting line's section polars come from."""
+
+    method: Literal["table", "viscous_panel"] = Field(
+        "table", description="table (the sections' configured polar files) | viscous_panel (computed by the "
+        "viscous panel code for sections without tables, cached on disk; the seed's TBVOR lineage).")
+    post_stall: bool = Field(
+        False, description="With viscous_panel: add the trailing-edge vortex post-stall model to the computed "
+        "polars (mdao polar --post-stall); it lowers cl_max towards measured values and over-corrects "
+        "lower-surface separation at negative incidence.")
+
+
+class StabilityFidelity(StrictModel):
+    """Whether the OpenMDAO model carries the stability stage (stab:* outputs)."""
+
+    method: Literal["none", "derivatives"] = Field(
+        "none", description="none | derivatives (stab:CLa, Cma, CYb, Clb, Cnb, Xnp, static_margin in the group; "
+        "a study that names a stab:* variable switches it on).")
+
+
+# fidelity keys of the flat block before fidelity became per discipline -> where they went
+_MOVED_FIDELITY_KEYS = {
+    "compressibility": "fidelity.aero.compressibility",
+    "bodies": "fidelity.aero.bodies",
+    "control_point": "fidelity.aero.control_point",
+    "airfoil_post_stall": "fidelity.airfoil.post_stall",
+    "stability_outputs": "fidelity.stability: {method: derivatives}",
+}
+
+
+class Fidelity(StrictModel):
+    """Fidelity per discipline, each a block with its `method` and that method's options."""
+
+    aero: AeroFidelity = Field(default_factory=AeroFidelity)
+    airfoil: AirfoilFidelity = Field(default_factory=AirfoilFidelity)
+    stability: StabilityFidelity = Field(default_factory=StabilityFidelity)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _old_flat_keys(cls, data):
+        """The flat block of earlier versions (`fidelity: {aero: vlm, compressibility: pg}`) is refused with
+        the new place of each key, rather than with a generic type error."""
+        if not isinstance(data, dict):
+            return data
+        moved = [f"'{k}' is now {where}" for k, where in _MOVED_FIDELITY_KEYS.items() if k in data]
+        for key in ("aero", "airfoil", "stability"):
+            if isinstance(data.get(key), str):
+                value = "viscous_panel" if data[key] == "tbvor" else data[key]
+                moved.append(f"'{key}: {data[key]}' is now a block: {key}: {{method: {value}}}")
+        if moved:
+            raise ValueError("fidelity is chosen per discipline: " + "; ".join(moved))
+        return data
 
 
 class Aircraft(StrictModel):

@@ -8,10 +8,11 @@ import numpy as np
 
 from components.atmosphere import flight_state
 from components.geometry.aircraft import aircraft_meshes
-from components.vlm import Condition, Reference, VLMResult, VLMSystem, build_lattice
+from components.vlm import Condition, VLMResult, VLMSystem, build_lattice
 from components.vlm.solver import MACH_WARN
 
 from ..config.loader import LoadedAircraft
+from ..dsm import reference_of
 
 
 @dataclass
@@ -24,59 +25,29 @@ class Analysis:
     skipped: list = None  # surfaces the lifting line leaves out (struts, juries, bodies)
 
 
-def reference_of(ac: LoadedAircraft) -> Reference:
-    r = ac.si.reference
-    return Reference(r.area, r.chord, r.span, np.array(r.cg, dtype=float))
-
-
 def vlm_system(ac: LoadedAircraft, mach: float, compressibility: str, bodies: str | None = None,
                surfaces: list[str] | None = None) -> VLMSystem:
     """The factorised lattice of a configuration (optionally a subset of its surfaces)."""
     chosen = {k: v for k, v in ac.surfaces.items() if surfaces is None or k in surfaces}
-    body_model = bodies or ac.config.fidelity.bodies
+    body_model = bodies or ac.config.fidelity.aero.bodies
     meshes = aircraft_meshes(chosen, ac.si.bodies, body_model)
     return VLMSystem(build_lattice(meshes), reference_of(ac), mach, compressibility)
 
 
 def lifting_line_of(ac: LoadedAircraft, state):
-    """The lifting line of a configuration's wing and tail surfaces at a flight state."""
+    """The lifting line of a configuration's wing and tail surfaces at a flight state, with the section
+    polars of its airfoil stage (fidelity.airfoil)."""
+    from components.airfoil.sections import viscous_panel_source
     from components.lifting_line import LiftingLine, build_stations
 
     fidelity = ac.config.fidelity
-    source = computed_polars(state, fidelity.airfoil_post_stall) if fidelity.airfoil == "tbvor" else None
+    source = None
+    if fidelity.airfoil.method == "viscous_panel":
+        source = viscous_panel_source(state.speed, state.kinematic_viscosity, state.mach, fidelity.airfoil.post_stall,
+                                      progress=sys.stderr.isatty())
     stations, skipped = build_stations(ac.surfaces, polar_source=source)
     return LiftingLine(stations, reference_of(ac), state.kinematic_viscosity, state.speed,
-                       ac.config.fidelity.control_point), skipped
-
-
-def computed_polars(state, post_stall: bool = False):
-    """Section polars from the viscous panel code (fidelity.airfoil tbvor), at Reynolds numbers
-    bracketing each section's own at this flight state, Mach by Karman-Tsien, with the trailing-edge
-    vortex past stall when `post_stall`; disk-cached, so each (shape, Re, Mach, model) is computed
-    once."""
-    from components.airfoil.tables import section_tables
-    from components.geometry.airfoils import Airfoil
-    from components.lifting_line.stations import LiftingLineError
-
-    memo = {}
-
-    def source(surf, index):
-        shape = surf.airfoils[index] if surf.airfoils else None
-        if not isinstance(shape, Airfoil):
-            raise LiftingLineError(f"surface '{surf.name}' section {index}: fidelity.airfoil tbvor needs an "
-                                   "airfoil shape (NACA designation or coordinate file)")
-        reynolds = state.speed * float(surf.chord[index]) / state.kinematic_viscosity
-        # one table set per shape and Re decade-step, so neighbouring sections share it
-        key = (shape.name, shape.x.tobytes(), shape.y.tobytes(), round(float(np.log10(reynolds)), 1))
-        if key not in memo:
-            try:
-                memo[key] = section_tables(shape, 10.0 ** key[-1], mach=state.mach, progress=sys.stderr.isatty(),
-                                           post_stall=post_stall)
-            except ValueError as exc:
-                raise LiftingLineError(f"surface '{surf.name}' section {index}: {exc}") from None
-        return memo[key]
-
-    return source
+                       fidelity.aero.control_point), skipped
 
 
 def analyze(ac: LoadedAircraft, alpha: float | None = None, beta: float | None = None, mach: float | None = None,
@@ -85,8 +56,8 @@ def analyze(ac: LoadedAircraft, alpha: float | None = None, beta: float | None =
     alpha = f.alpha if alpha is None else alpha
     beta = f.beta if beta is None else beta
     mach = f.mach if mach is None else mach
-    fidelity = fidelity or ac.config.fidelity.aero
-    compressibility = compressibility or ac.config.fidelity.compressibility
+    fidelity = fidelity or ac.config.fidelity.aero.method
+    compressibility = compressibility or ac.config.fidelity.aero.compressibility
     state = flight_state(mach, alpha, beta, altitude=f.altitude,
                          speed=None if f.altitude is not None else f.speed,
                          density=None if f.altitude is not None else f.density)

@@ -59,7 +59,7 @@ def run_compare(configs: list[LoadedAircraft], alphas: list[float], machs: list[
         for mach in machs:
             st = run_stability(ac, derivative_alpha, mach, systems=cache)
             cmp.stability[(ac.name, mach)] = st
-            system = cache[(ac.config.fidelity.compressibility, round(mach, 12))]
+            system = cache[(ac.config.fidelity.aero.compressibility, round(mach, 12))]
             for alpha in alphas:
                 r = system.solve(Condition(alpha=alpha))
                 cmp.coefficients[(ac.name, mach, alpha)] = dict(r.coefficients, strips=r.strips, lattice=system.lattice)
@@ -86,7 +86,7 @@ def lift_slope_breakdown(ac: LoadedAircraft, cache: dict, mach: float = 0.7, alp
         out[f"{label} (pg)"] = lift_slope(vlm_system(ac, mach, "pg", bodies="none", surfaces=present), alpha)
     for model in ("none", "pg", "kt"):
         key = (model, round(mach, 12))
-        if key not in cache or ac.config.fidelity.bodies != "plates":
+        if key not in cache or ac.config.fidelity.aero.bodies != "plates":
             cache[key] = vlm_system(ac, mach, model, bodies="plates")
         out[f"+ bodies ({model})"] = lift_slope(cache[key], alpha)
     return out
@@ -106,7 +106,7 @@ def _table(header: list[str], rows: list[list]) -> str:
 
 def markdown(cmp: Comparison) -> str:
     names = [ac.name for ac in cmp.configs]
-    fid = {ac.name: f"vlm ({ac.config.fidelity.compressibility}, bodies {ac.config.fidelity.bodies})" for ac in cmp.configs}
+    fid = {ac.name: f"vlm ({ac.config.fidelity.aero.compressibility}, bodies {ac.config.fidelity.aero.bodies})" for ac in cmp.configs}
     out = [f"# Configuration comparison: {', '.join(names)}", "",
            "Fidelity: " + "; ".join(f"{n}: {fid[n]}" for n in names) + ".",
            "Reference areas and points: each configuration's own (`reference:` of its aircraft.yaml).",
@@ -151,7 +151,7 @@ def markdown(cmp: Comparison) -> str:
     out += ["## Neutral point and static margin", "", _table(["config", "Mach", "x_np (config length unit)", "static margin"], rows), ""]
     if cmp.lift_slope:
         out += ["## TBW-I lift-curve slope, alpha 2.5 deg, Mach 0.7 (thesis Table 4.9)", ""]
-        ours = cmp.lift_slope["+ bodies (" + _tbw(cmp).config.fidelity.compressibility + ")"]
+        ours = cmp.lift_slope["+ bodies (" + _tbw(cmp).config.fidelity.aero.compressibility + ")"]
         rows = [[label, value, 100 * (ours - value) / value] for label, value in PUBLISHED_LIFT_SLOPE]
         rows.append([f"this project, {fid['tbw']}", ours, 0.0])
         out += [_table(["method", "CL_alpha (1/rad)", "this project vs it (%)"], rows), "",

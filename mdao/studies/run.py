@@ -9,7 +9,6 @@ study files name them by `name` plus `point`.
 from __future__ import annotations
 
 import contextlib
-import dataclasses
 import io
 import json
 import time
@@ -19,7 +18,8 @@ import numpy as np
 import openmdao.api as om
 
 from ..config.loader import LoadedStudy
-from ..dsm import rows_for
+from ..config.schema import StabilityFidelity
+from ..dsm import context_of, point_group, rows_for, with_fidelity
 
 PER_POINT_PREFIXES = ("flight:", "aero:", "control:", "stab:")
 
@@ -34,29 +34,38 @@ def _aircraft_for(loaded: LoadedStudy):
     study = loaded.study
     names = [d.name for d in study.design_variables] + [c.name for c in study.constraints]
     names += [study.objective.name] if study.objective else []
-    if any(n.startswith("stab:") for n in names):  # stability outputs only when the study uses them
-        fidelity = fidelity.model_copy(update={"stability_outputs": True})
-    return dataclasses.replace(ac, config=ac.config.model_copy(update={"fidelity": fidelity}))
+    if any(n.startswith("stab:") for n in names):  # the stability stage only when the study uses it
+        fidelity = fidelity.model_copy(update={"stability": StabilityFidelity(method="derivatives")})
+    return with_fidelity(ac, fidelity)
 
 
 def build_study_model(loaded: LoadedStudy) -> om.Group:
+    """The geometry (aircraft level) and one point group per analysis point (dsm.point_group)."""
     ac = _aircraft_for(loaded)
-    rows = {r.discipline.name: r for r in rows_for(ac)}
-    aero = rows["aero"]
-    if not aero.built:
-        raise StudyError(f"aero fidelity '{aero.choice}' is not built")
+    ctx = context_of(ac)
+    rows = {r.name: r for r in rows_for(ctx)}
+    if not rows["aero"].built:
+        raise StudyError(f"aero fidelity '{rows['aero'].choice}' is not built")
     model = om.Group()
-    model.add_subsystem("geometry", rows["geometry"].implementation.builder(ac), promotes=["*"])
-    shared = ["*:mesh", "*:incidence"] if aero.choice == "vlm" else ["*:twist"]  # geometry -> every point
+    model.add_subsystem("geometry", rows["geometry"].method.builder(ctx), promotes=["*"])
+    shared = [f"{s}:{v}" for s in ac.surfaces for v in ("mesh", "incidence", "twist")]  # geometry -> every point
     points = om.ParallelGroup()
     for point in loaded.study.points:
         mach = ac.si.flight.mach if point.mach is None else point.mach
-        at_mach = dataclasses.replace(ac, si=ac.si.model_copy(update={"flight": ac.si.flight.model_copy(update={"mach": mach})}))
-        group = om.Group()
-        group.add_subsystem("aero", aero.implementation.builder(at_mach), promotes=["*"])
-        points.add_subsystem(point.name, group, promotes_inputs=shared)
-    model.add_subsystem("points", points, promotes_inputs=shared)
+        group = point_group(ac, None, mach)
+        promoted = [n for n in shared if _point_reads(group, n, ctx)]
+        points.add_subsystem(point.name, group, promotes_inputs=promoted)
+    model.add_subsystem("points", points, promotes_inputs=[n for n in shared if _point_reads(None, n, ctx)])
     return model
+
+
+def _point_reads(group, name: str, ctx) -> bool:
+    """Does a point's aero model read this geometry variable (VLM: meshes and incidences; lifting
+    line: twists)?"""
+    kind = name.rsplit(":", 1)[1]
+    if ctx.aero == "vlm":
+        return kind in ("mesh", "incidence")
+    return kind == "twist" and name.split(":")[0] in ctx.lifting_line_surfaces()
 
 
 def _path(name: str, point: str | None, study) -> str:
@@ -117,8 +126,7 @@ def build_problem(loaded: LoadedStudy, recorder_path: Path | None = None) -> om.
         mach = ac.si.flight.mach if point.mach is None else point.mach
         for name, value in values.items():
             prob.set_val(f"{base}.{name}", value, units="deg")
-        if ac.config.fidelity.aero == "vlm":
-            prob.set_val(f"{base}.flight:mach", mach)
+        prob.set_val(f"{base}.flight:mach", mach)
     return prob
 
 

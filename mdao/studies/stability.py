@@ -1,17 +1,14 @@
-"""The stability stage of a configuration at one condition (the `mdao stability` verb)."""
+"""The stability stage of a configuration at one condition (the `mdao stability` verb): any aero model.
+Its files (.stab, CSV, JSON) are written by mdao.io.stab."""
 from __future__ import annotations
 
-import csv
-import io
-import json
 from dataclasses import dataclass
-from pathlib import Path
 
-from components.atmosphere import flight_state
-from components.stability import COEFFICIENTS, StabilityResult, stability_derivatives
+from components.stability import StabilityResult, stability_derivatives
 from components.vlm import Condition
 
 from ..config.loader import LoadedAircraft, length_factor
+from ..dsm import flight_state_of, x_cg_of
 from .analyze import vlm_system
 
 
@@ -24,21 +21,23 @@ class StabilityStudy:
     panels: int
 
 
-def flight_at(ac: LoadedAircraft, mach: float, alpha: float, beta: float, altitude: float | None = None):
-    """Flight state at Mach `mach`: ISA at the given or configured altitude, else the configured density
-    with the configured speed of sound (speed scaled by mach / configured mach)."""
-    f = ac.si.flight
-    if altitude is not None or f.altitude is not None:
-        return flight_state(mach, alpha, beta, altitude=altitude if altitude is not None else f.altitude)
-    sound = f.speed / f.mach if f.mach > 0 else None
-    speed = f.speed if sound is None else mach * sound
-    return flight_state(mach, alpha, beta, speed=speed, density=f.density)
-
-
 def run_stability(ac: LoadedAircraft, alpha: float, mach: float, beta: float = 0.0, compressibility: str | None = None,
-                  altitude: float | None = None, systems: dict | None = None) -> StabilityStudy:
-    """Derivatives at (alpha, beta, mach). `systems` caches factorised lattices by (compressibility, Mach)."""
-    compressibility = compressibility or ac.config.fidelity.compressibility
+                  altitude: float | None = None, systems: dict | None = None,
+                  fidelity: str | None = None) -> StabilityStudy:
+    """Derivatives at (alpha, beta, mach) of the configuration's aero model (or `fidelity`: vlm,
+    lifting_line). `systems` caches factorised lattices by (compressibility, Mach)."""
+    method = fidelity or ac.config.fidelity.aero.method
+    state = flight_state_of(ac, mach, alpha, beta, altitude)
+    x_cg = x_cg_of(ac)
+    if method == "lifting_line":
+        from components.lifting_line.model import LiftingLineModel
+
+        from .analyze import lifting_line_of
+
+        model = LiftingLineModel(lifting_line_of(ac, state)[0])
+        result = stability_derivatives(lambda m: model, Condition(alpha=alpha, beta=beta), mach, x_cg)
+        return StabilityStudy(ac, result, state, "lifting_line", model.line.st.n)
+    compressibility = compressibility or ac.config.fidelity.aero.compressibility
     cache = systems if systems is not None else {}
 
     def system_at(m: float):
@@ -47,9 +46,8 @@ def run_stability(ac: LoadedAircraft, alpha: float, mach: float, beta: float = 0
             cache[key] = vlm_system(ac, m, compressibility)
         return cache[key]
 
-    x_cg = (ac.si.mass.cg if ac.si.mass is not None else ac.si.reference.cg)[0]
     result = stability_derivatives(system_at, Condition(alpha=alpha, beta=beta), mach, x_cg)
-    return StabilityStudy(ac, result, flight_at(ac, mach, alpha, beta, altitude), "vlm", system_at(mach).lattice.n_panels)
+    return StabilityStudy(ac, result, state, "vlm", system_at(mach).lattice.n_panels)
 
 
 def summary(st: StabilityStudy) -> dict:
@@ -62,68 +60,3 @@ def summary(st: StabilityStudy) -> dict:
     out.update(r.as_dict())
     out["Xnp"] = r.x_np / L
     return out
-
-
-def stab_text(st: StabilityStudy) -> str:
-    """A `.stab` file laid out like VSPAERO's: reference and condition block, base and derivative table,
-    then the perturbation cases, then neutral point and static margin."""
-    ac, r, ref = st.aircraft, st.result, st.result.reference
-    L = length_factor(ac.config)
-    u = ac.config.units.length
-    bar = "*" * 120
-    lines = [bar, f"mdao stability: {ac.name} ({ac.path}), fidelity {st.fidelity} ({r.compressibility}), "
-                  f"{st.panels} panels", bar, "", "# Name                   Value      Units"]
-    rows = [("Sref_", ref.area / L**2, f"{u}^2"), ("Cref_", ref.chord / L, u), ("Bref_", ref.span / L, u),
-            ("Xcg_", ref.point[0] / L, u), ("Ycg_", ref.point[1] / L, u), ("Zcg_", ref.point[2] / L, u),
-            ("Mach_", r.mach, "no_unit"), ("AoA_", r.condition.alpha, "deg"), ("Beta_", r.condition.beta, "deg"),
-            ("Rho_", st.flight.density, "kg/m^3"), ("Vinf_", st.flight.speed, "m/s"),
-            ("ReCref_", st.flight.reynolds(ref.chord), "no_unit"),
-            ("Roll__Rate", 0.0, "rad/s"), ("Pitch_Rate", 0.0, "rad/s"), ("Yaw___Rate", 0.0, "rad/s")]
-    lines += [f"{name:<22}{value:>14.6g}   {unit}" for name, value, unit in rows]
-    lines += ["", bar, ""]
-    variables = r.variables()
-    header = f"{'Coef':<8}{'Total':>13}" + "".join(f"{v.replace('d:', ''):>13}" for v in variables)
-    units = f"{'':<8}{'-':>13}" + "".join(f"{('per deg' if v.startswith('d:') else _UNITS[v]):>13}" for v in variables)
-    lines += [header, units]
-    for c in COEFFICIENTS:
-        lines.append(f"{c:<8}{r.base[c]:>13.7f}" + "".join(f"{r.derivatives[(c, v)]:>13.7f}" for v in variables))
-    lines += ["", bar, "", "Perturbation cases (first-order, from the derivatives above):",
-              f"{'Case':<12}{'Delta':>10}  {'Units':<10}" + "".join(f"{c:>12}" for c in COEFFICIENTS)]
-    deltas = {"alpha": (1.0, "deg"), "beta": (1.0, "deg"), "p": (0.01, "pb/2V"), "q": (0.01, "qc/2V"),
-              "r": (0.01, "rb/2V"), "mach": (0.01, "Mach"), "u": (0.01, "u/V")}
-    lines.append(f"{'Base_Aero':<12}{0.0:>10.4f}  {'-':<10}" + "".join(f"{r.base[c]:>12.6f}" for c in COEFFICIENTS))
-    for v in variables:
-        delta, unit = deltas.get(v, (1.0, "deg"))
-        scale = delta * (3.141592653589793 / 180 if v in ("alpha", "beta") else 1.0)
-        lines.append(f"{v.replace('d:', ''):<12}{delta:>10.4f}  {unit:<10}"
-                     + "".join(f"{r.base[c] + r.derivatives[(c, v)] * scale:>12.6f}" for c in COEFFICIENTS))
-    lines += ["", bar, ""]
-    margin = "n/a" if r.static_margin is None else f"{r.static_margin:.6f}"
-    lines += [f"SM  {margin}", f"X_np {r.x_np / L:.6f} {u}", ""]
-    return "\n".join(lines)
-
-
-_UNITS = {"alpha": "per_rad", "beta": "per_rad", "p": "per_pb/2V", "q": "per_qc/2V", "r": "per_rb/2V",
-          "mach": "per_Mach", "u": "per_u/V"}
-
-
-def stab_csv(st: StabilityStudy) -> str:
-    r = st.result
-    buf = io.StringIO()
-    writer = csv.writer(buf)
-    variables = r.variables()
-    writer.writerow(["coefficient", "total"] + [v.replace("d:", "d_") for v in variables])
-    for c in COEFFICIENTS:
-        writer.writerow([c, f"{r.base[c]:.10g}"] + [f"{r.derivatives[(c, v)]:.10g}" for v in variables])
-    return buf.getvalue()
-
-
-def write_outputs(st: StabilityStudy, folder: Path) -> list[Path]:
-    folder.mkdir(parents=True, exist_ok=True)
-    r = st.result
-    stem = f"{st.aircraft.name}_a{r.condition.alpha:g}_m{r.mach:g}_{st.fidelity}_{r.compressibility}"
-    paths = [folder / f"{stem}.stab", folder / f"{stem}.csv", folder / f"{stem}.json"]
-    paths[0].write_text(stab_text(st))
-    paths[1].write_text(stab_csv(st))
-    paths[2].write_text(json.dumps(summary(st), indent=2) + "\n")
-    return paths

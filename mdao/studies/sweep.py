@@ -7,7 +7,7 @@ from components.vlm import Condition
 
 from ..config.loader import LoadedAircraft
 from .analyze import lifting_line_of, vlm_system
-from .stability import flight_at
+from ..dsm import flight_state_of
 
 
 def run_sweep(ac: LoadedAircraft, start: float, stop: float, step: float, fidelity: str | None = None,
@@ -15,13 +15,13 @@ def run_sweep(ac: LoadedAircraft, start: float, stop: float, step: float, fideli
     if step <= 0 or stop < start:
         raise ValueError("sweep needs START <= STOP and STEP > 0")
     alphas = np.arange(start, stop + 0.5 * step, step)
-    fidelity = fidelity or ac.config.fidelity.aero
+    fidelity = fidelity or ac.config.fidelity.aero.method
     mach = ac.si.flight.mach if mach is None else mach
     rows = []
     if fidelity == "lifting_line":
         from components.lifting_line import stall_summary
 
-        line, skipped = lifting_line_of(ac, flight_at(ac, mach, 0.0, 0.0))
+        line, skipped = lifting_line_of(ac, flight_state_of(ac, mach, 0.0, 0.0))
         results = line.sweep(alphas)
         for r in results:
             rows.append(dict(alpha=r.alpha, CL=r.coefficients["CL"], CD=r.coefficients["CD"], CDi=r.coefficients["CDi"],
@@ -30,7 +30,7 @@ def run_sweep(ac: LoadedAircraft, start: float, stop: float, step: float, fideli
         summary = stall_summary(results, line)
         summary.update(not_modelled=skipped, control_point=line.control_point)
     else:
-        system = vlm_system(ac, mach, compressibility or ac.config.fidelity.compressibility)
+        system = vlm_system(ac, mach, compressibility or ac.config.fidelity.aero.compressibility)
         for a in alphas:
             c = system.solve(Condition(alpha=float(a))).coefficients
             rows.append(dict(alpha=float(a), CL=c["CL"], CD=c["CD"], CDi=c["CDi"], Cm=c["Cm"], converged=True,

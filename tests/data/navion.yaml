@@ -40,4 +40,5 @@ mass:
   cg: [2.285, 0.0, -0.1312]
   inertia: {Ixx: 1420.9, Iyy: 4067.5, Izz: 4786.0, Ixz: 0.0}   # [S40b]
 flight: {mach: 0.158, speed: 53.645, density: 1.2250, alpha: 0.0, beta: 0.0}   # [S40a] 176 ft/s, sea level
-fidelity: {aero: vlm, compressibility: pg, bodies: plates}
+fidelity:
+  aero: {method: vlm, compressibility: pg, bodies: plates}
