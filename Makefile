@@ -26,6 +26,7 @@ demo: $(STAMP)
 	$(BIN)/mdao run configs/tbw/doe.yaml --out results/tbw/doe --overwrite
 
 test: $(STAMP) mpi-ci
+	$(BIN)/ruff check .
 	$(BIN)/python -m pytest -q
 
 # MPI for the parallel DOE test: Debian's Open MPI and the mpi4py wheel (about 25 s). `make mpi` on

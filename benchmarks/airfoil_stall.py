@@ -26,7 +26,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 from components.airfoil.polar import panel_airfoil, viscous_polar
 from components.geometry.airfoils import read_coordinates
-from tests.test_airfoil_viscous import _first_local_maximum, _naca0012_sharp_edged
+from tests.components.airfoil.test_viscous import _first_local_maximum, _naca0012_sharp_edged
 
 EXPERIMENT = ROOT.parent / "shared" / "reference" / "airfoils" / "experiment"
 

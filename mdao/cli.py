@@ -55,7 +55,8 @@ def check_report(ac, planform_properties) -> str:
     L = length_factor(ac.config)
     u = ac.config.units.length
     lines = [f"{ac.path}: {ac.name}: OK (lengths in {u}, masses in {ac.config.units.mass}, angles in deg)"]
-    head = f"  {'surface':<11}{'role':<7}{'span':>9}{'proj.span':>10}{'area':>10}{'AR':>7}{'MAC':>8}{'taper':>7}{'sweep c/4':>10}{'dihedral':>9}"
+    head = (f"  {'surface':<11}{'role':<7}{'span':>9}{'proj.span':>10}{'area':>10}{'AR':>7}{'MAC':>8}{'taper':>7}"
+            f"{'sweep c/4':>10}{'dihedral':>9}")
     lines.append(head)
     for name, s in ac.surfaces.items():
         p = planform_properties(s.le, s.chord, s.symmetric)
@@ -227,7 +228,7 @@ def _print_inviscid_polar(args, shape, panel, rows) -> int:
     import csv
     import io
 
-    from components.airfoil.polar import polar_plot
+    from .report.plots import polar_plot
 
     meta = {"airfoil": shape.name, "model": "inviscid linear-vorticity panel method",
             "mach": args.mach, "compressibility": "karman-tsien" if args.mach else "none",
@@ -255,7 +256,7 @@ def _viscous_polar(args, shape, panel, alphas) -> int:
     import io
     import math
 
-    from components.airfoil.polar import polar_plot
+    from .report.plots import polar_plot
     from components.airfoil.tables import cached_polar, write_table_csv
 
     xtr = tuple(args.xtr) if args.xtr else (1.0, 1.0)
@@ -296,7 +297,8 @@ def _viscous_polar(args, shape, panel, alphas) -> int:
 
 
 def cmd_sweep(args) -> int:
-    from .studies.sweep import run_sweep, sweep_plot, sweep_text
+    from .report.plots import sweep_plot
+    from .studies.sweep import run_sweep, sweep_text
 
     ac = _load(args.config)
     out = run_sweep(ac, *args.alpha, fidelity=args.fidelity, mach=args.mach, compressibility=args.compressibility)
@@ -322,7 +324,8 @@ def cmd_run(args) -> int:
 
 
 def cmd_results(args) -> int:
-    from .studies.run import case_files, history_plot, summarise
+    from .report.plots import history_plot
+    from .studies.run import case_files, summarise
 
     folder = Path(args.folder)
     files = case_files(folder)

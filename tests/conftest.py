@@ -9,11 +9,20 @@ CONFIGS = ROOT / "configs"
 REFERENCE = Path(os.environ.get("MDAO_REFERENCE", ROOT.parent / "shared" / "reference"))
 
 
-@pytest.fixture(scope="session")
-def reference_dir():
+def reference(*parts: str) -> Path:
+    """A path under the reference data; the calling test skips with the reason when the data is absent.
+    Every test that reads ../shared/reference goes through this (or the fixture below)."""
+    path = REFERENCE.joinpath(*parts)
     if not REFERENCE.is_dir():
         pytest.skip(f"reference data not found at {REFERENCE} (set MDAO_REFERENCE)")
-    return REFERENCE
+    if not path.exists():
+        pytest.skip(f"reference file {path} is missing")
+    return path
+
+
+@pytest.fixture(scope="session")
+def reference_dir():
+    return reference()
 
 
 MINIMAL_DRIVER = "driver: {type: optimize, optimizer: SLSQP, maxiter: 30, tol: 1.0e-8}"

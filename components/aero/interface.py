@@ -83,7 +83,7 @@ def side_force_CS(coefficients: dict, alpha_deg, beta_deg):
 
 
 def neutral_point(reference, cl_alpha, cm_alpha):
-    """x of the neutral point (AVL): x_ref - (Cm_alpha / CL_alpha) c_ref; geometry axes, m."""
+    """X of the neutral point (AVL): x_ref - (Cm_alpha / CL_alpha) c_ref; geometry axes, m."""
     return reference.point[0] - cm_alpha / cl_alpha * reference.chord
 
 

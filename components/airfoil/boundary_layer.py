@@ -410,10 +410,15 @@ def _batch_shared(u1, u2, x1, x2, dw1, dw2, itype, ncrit, re, x_forced, upstream
 
 
 def _args(u1, u2, x1, x2, dw1, dw2, itype, x_forced):
-    f = lambda v: np.ascontiguousarray(np.asarray(v, dtype=float))
+    def f(v):
+        return np.ascontiguousarray(np.asarray(v, dtype=float))
+
     u1, u2 = f(u1).reshape(-1, 4), f(u2).reshape(-1, 4)
     n = len(u1)
-    b = lambda v: np.ascontiguousarray(np.broadcast_to(np.asarray(v, dtype=float), (n,)))
+
+    def b(v):
+        return np.ascontiguousarray(np.broadcast_to(np.asarray(v, dtype=float), (n,)))
+
     it = np.ascontiguousarray(np.broadcast_to(np.asarray(itype, dtype=np.int64), (n,)))
     return u1, u2, b(x1), b(x2), b(dw1), b(dw2), it, b(x_forced)
 

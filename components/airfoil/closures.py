@@ -21,7 +21,7 @@ jit = njit(cache=True, error_model="numpy")
 
 # G-beta locus and shear-lag constants (XFOIL BLPINI)
 SCCON, GACON, GBCON, GCCON, DLCON = 5.6, 6.70, 0.75, 18.0, 0.9
-CTRCON, CTRCEX, DUXCON = 1.8, 3.3, 1.0
+CTRCON, CTRCEX = 1.8, 3.3
 CTCON = 0.5 / (GACON**2 * GBCON)
 HK_MIN_WALL, HK_MIN_WAKE = 1.05, 1.00005
 

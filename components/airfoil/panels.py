@@ -345,7 +345,7 @@ class PanelAirfoil:
         return lu_solve(self.lu, rhs)
 
     def _te_panel_psi(self, points):
-        """psi at points from the blunt-TE panel, per unit gamma_0 and gamma_{N-1} (columns 0, N-1)."""
+        """Psi at points from the blunt-TE panel, per unit gamma_0 and gamma_{N-1} (columns 0, N-1)."""
         a, b = self.nodes[-1:], self.nodes[:1]
         va, vb = vortex_psi(points, a, b)
         sa, sb = source_psi(points, a, b, self.te_bisector[None])

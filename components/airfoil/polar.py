@@ -1,4 +1,5 @@
-"""Airfoil polars from the panel method (and, once validated, the viscous/inviscid coupling).
+"""Airfoil polars from the panel method and from the viscous/inviscid coupling (validated against XFOIL and
+experiment: tests/components/airfoil).
 
 `inviscid_polar` gives lift, quarter-chord moment and minimum pressure coefficient per angle, with
 the Karman-Tsien rule for Mach. One factorisation of the influence matrix serves every angle.
@@ -227,34 +228,3 @@ def zero_lift_angle(panel: PanelAirfoil) -> float:
     cl0 = inviscid_polar(panel, [0.0])[0]["cl"]
     cl1 = inviscid_polar(panel, [1.0])[0]["cl"]
     return float(-cl0 / (cl1 - cl0))
-
-
-def polar_plot(rows: list[dict], path: str, title: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    alpha = [r["alpha_deg"] for r in rows]
-    viscous = bool(rows) and "cd" in rows[0]
-    fig, axes = plt.subplots(1, 3 if viscous else 2, figsize=(13 if viscous else 9, 3.8))
-    ax1, ax2 = axes[0], axes[1]
-    ax1.plot(alpha, [r["cl"] for r in rows], "o-")
-    ax1.set_xlabel("alpha [deg]")
-    ax1.set_ylabel("cl")
-    ax2.plot(alpha, [r["cm"] for r in rows], "s-", color="C1")
-    ax2.set_xlabel("alpha [deg]")
-    ax2.set_ylabel("cm (c/4)")
-    if viscous:  # the drag polar, with its pressure part
-        axes[2].plot([r["cd"] for r in rows], [r["cl"] for r in rows], "o-", color="C2", label="cd")
-        axes[2].plot([r["cdp"] for r in rows], [r["cl"] for r in rows], "--", color="C2", alpha=0.6, label="cd pressure")
-        axes[2].set_xlabel("cd")
-        axes[2].set_ylabel("cl")
-        axes[2].legend(loc="lower right")
-    for ax in axes:
-        ax.grid(True, alpha=0.3)
-    fig.suptitle(title)
-    fig.tight_layout()
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)

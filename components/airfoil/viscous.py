@@ -100,7 +100,7 @@ class ViscousAirfoil:
     def __init__(self, panel: PanelAirfoil, reynolds: float, ncrit: float = 11.0,
                  xtr_upper: float = 1.0, xtr_lower: float = 1.0, n_wake: int | None = None,
                  wake_length: float = 1.0, mach: float = 0.0, post_stall: bool = False):
-        """reynolds on chord and free-stream speed; ncrit the e^n envelope exponent (default 11, the
+        """Reynolds on chord and free-stream speed; ncrit the e^n envelope exponent (default 11, the
         seed code's; XFOIL's is 9); xtr_upper and xtr_lower forced-transition x/c (1 = free
         transition only). mach corrects the surface pressures by Karman-Tsien; the boundary layer
         itself is incompressible. post_stall adds the trailing-edge vortex of a dead-air region to
@@ -292,22 +292,6 @@ class ViscousAirfoil:
         return structured_step(order, topo.prev, topo.n, 0, topo.n - 1, parts["d_own"], parts["d_prev"],
                                np.ascontiguousarray(res[:, :3]), parts["j_upper"], parts["j_lower"],
                                parts["E"], u[:, 3].copy(), u[:, 2].copy(), res[:, 3].copy())
-
-    @staticmethod
-    def _dense_jacobian(topo: _Topology, u: np.ndarray, parts: dict) -> np.ndarray:
-        """The full 4m x 4m Jacobian (for checks; the solve uses its structure)."""
-        m, n = topo.m, topo.n
-        J = np.zeros((m, 4, m, 4))
-        bl = np.nonzero(topo.itype != JUNCTION)[0]
-        J[bl, :3, topo.prev[bl], :] += parts["d_prev"][bl]
-        J[bl, :3, bl, :] += parts["d_own"][bl]
-        J[n, :3, n, :3] = np.eye(3)
-        J[n, :3, 0, :3] = parts["j_upper"]
-        J[n, :3, n - 1, :3] = parts["j_lower"]
-        E = parts["E"]
-        J[:, 3, :, 3] = np.eye(m) - E * u[None, :, 2]
-        J[:, 3, :, 2] = -E * u[None, :, 3]
-        return J.reshape(4 * m, 4 * m)
 
     # ---- boundary-layer marches (initial, and before every Newton step)
     def _march(self, topo: _Topology, ue_edge: np.ndarray) -> np.ndarray:

@@ -75,7 +75,8 @@ class FlightState:
 
 
 def density_altitude(density: float) -> float:
-    """ISA geopotential altitude at which the density equals `density` (m), by bisection-free root find."""
+    """ISA geopotential altitude at which the density equals `density` (m), by Brent's method
+    (scipy brentq: density falls monotonically with altitude, so the root is bracketed by the ISA range)."""
     from scipy.optimize import brentq
 
     lo, hi = H_MIN, H_MAX

@@ -62,7 +62,7 @@ class GeometryComp(om.ExplicitComponent):
             add_output(self, f"{name}:aspect_ratio", val=props.aspect_ratio)
             add_output(self, f"{name}:mac", val=props.mac)
             add_output(self, f"{name}:projected_span", val=props.projected_span)
-        for name, surf in self._base.items():
+        for name in self._base:
             shape_inputs = [f"{host}:{var}" for host in self._hosts_of(name) for var in self._shape_inputs(host)]
             shape_inputs += [f"{m}:attach_eta" for m, ms in self._base.items()
                              if any(a.host == name for a in ms.attach) and f"{m}:attach_eta" not in shape_inputs]

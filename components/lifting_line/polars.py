@@ -59,7 +59,7 @@ def extend_table(alpha, cl, cd, cm, aspect_ratio: float = 10.0):
     cl_lo, cd_lo = viterna(-GRID[lo], -alpha[0], -cl[0], cd[0], cd_max)
     out_cl[hi], out_cd[hi] = cl_hi, cd_hi
     out_cl[lo], out_cd[lo] = -cl_lo, cd_lo
-    for sel, a_end, cm_end, cl_e, cd_e in ((hi, alpha[-1], cm[-1], None, None), (lo, alpha[0], cm[0], None, None)):
+    for sel, a_end, cm_end in ((hi, alpha[-1], cm[-1]), (lo, alpha[0], cm[0])):
         a = np.radians(GRID[sel])
         cn = out_cl[sel] * np.cos(a) + out_cd[sel] * np.sin(a)
         frac = (np.abs(GRID[sel]) - abs(a_end)) / (90.0 - abs(a_end))
@@ -138,7 +138,7 @@ class SectionPolar:
         return W, clipped
 
     def lift(self, alpha_deg, reynolds):
-        """cl and dcl/dalpha (per deg) only: what the Newton iterations need (complex-step safe)."""
+        """Cl and dcl/dalpha (per deg) only: what the Newton iterations need (complex-step safe)."""
         alpha = _clip_grid(np.asarray(alpha_deg))
         if len(self.polars) == 1:
             return self._hermite(0, alpha, 0)

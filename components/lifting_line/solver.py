@@ -200,7 +200,7 @@ class LiftingLine:
         return out[0], out[1], out[2], out[3], clipped
 
     def lift(self, alpha_deg: np.ndarray):
-        """cl and dcl/dalpha (per rad) at each station: the Newton iterations' polar look-up."""
+        """Cl and dcl/dalpha (per rad) at each station: the Newton iterations' polar look-up."""
         dtype = np.result_type(alpha_deg, float)
         cl, dcl = np.zeros(self.st.n, dtype=dtype), np.zeros(self.st.n, dtype=dtype)
         for polar, idx, wt in self._groups:

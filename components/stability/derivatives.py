@@ -86,7 +86,7 @@ class StabilityResult:
 
 
 def _column(model: AeroModel, cond: Condition, variable: str) -> np.ndarray:
-    """d COEFFICIENTS / d(one condition variable, or "d:<control>" per degree), exact by complex step
+    """D COEFFICIENTS / d(one condition variable, or "d:<control>" per degree), exact by complex step
     where the model allows it."""
     def shifted(h):
         if variable.startswith("d:"):

@@ -31,7 +31,7 @@ def stab_text(st) -> str:
     lines += ["", bar, ""]
     variables = r.variables()
     header = f"{'Coef':<8}{'Total':>13}" + "".join(f"{v.replace('d:', ''):>13}" for v in variables)
-    units = f"{'':<8}{'-':>13}" + "".join(f"{('per deg' if v.startswith('d:') else UNITS[v].replace(" ", "_")):>13}" for v in variables)
+    units = f"{'':<8}{'-':>13}" + "".join(f"{_unit(v):>13}" for v in variables)
     lines += [header, units]
     for c in COEFFICIENTS:
         lines.append(f"{c:<8}{r.base[c]:>13.7f}" + "".join(f"{r.derivatives[(c, v)]:>13.7f}" for v in variables))
@@ -50,6 +50,10 @@ def stab_text(st) -> str:
     lines += [f"SM  {margin}", f"X_np {r.x_np / L:.6f} {u}", ""]
     return "\n".join(lines)
 
+
+
+def _unit(variable: str) -> str:
+    return "per deg" if variable.startswith("d:") else UNITS[variable].replace(" ", "_")
 
 
 def stab_csv(st) -> str:

@@ -1,14 +1,20 @@
-"""Plots of a VLM result, like the seed thesis figures: spanwise loading per surface, dCp on the planform."""
+"""The project's own plots: VLM spanwise loading and dCp (like the seed thesis figures), airfoil polars,
+lift sweeps, study histories. Kernels return data; only this module draws."""
 from __future__ import annotations
 
 from pathlib import Path
 
 import matplotlib
+import numpy as np
+from matplotlib.collections import PolyCollection
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.collections import PolyCollection  # noqa: E402
+
+def _figure(*grid, **options):
+    """A figure and its axes on matplotlib's Agg canvas, without pyplot: plotting never changes the
+    caller's backend or leaves figures open."""
+    fig = Figure(figsize=options.pop("figsize", None))
+    return fig, fig.subplots(*grid, **options)
 
 
 def spanwise_plot(result, lattice, path: Path, title: str, length_unit: str = "m", scale: float = 1.0,
@@ -21,9 +27,9 @@ def spanwise_plot_cases(cases, path: Path, title: str, length_unit: str = "m", s
                         show_cdi: bool = False) -> Path:
     """Several cases (strips, lattice, label) on one figure: colour per surface, line style per case."""
     keys = [("cl", "section cl"), ("ccl_cref", "c cl / c_ref")] + ([("cdi", "section cd_i")] if show_cdi else [])
-    fig, axes = plt.subplots(len(keys), 1, figsize=(9, 3.2 * len(keys)), sharex=True)
+    fig, axes = _figure(len(keys), 1, figsize=(9, 3.2 * len(keys)), sharex=True)
     styles = ["-", "--", ":", "-."]
-    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    colours = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
     for c, (st, lattice, label) in enumerate(cases):
         for k, name in enumerate(lattice.surfaces):
             if lattice.roles[k] == "body":
@@ -42,13 +48,12 @@ def spanwise_plot_cases(cases, path: Path, title: str, length_unit: str = "m", s
     axes[0].set_title(title)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
-    plt.close(fig)
     return path
 
 
 def delta_cp_plot(result, lattice, path: Path, title: str, length_unit: str = "m", scale: float = 1.0) -> Path:
     """Top view of every panel coloured by its loading dCp (panels drawn from their bound/control geometry)."""
-    fig, ax = plt.subplots(figsize=(10, 7))
+    fig, ax = _figure(figsize=(10, 7))
     a, b, cp = lattice.a / scale, lattice.b / scale, lattice.cp / scale
     # Panel outline in x-y: bound segment ends, pushed fore/aft by half the bound-to-control distance x 2.
     dx = (cp[:, 0] - 0.5 * (a[:, 0] + b[:, 0])) * 2.0
@@ -73,5 +78,67 @@ def delta_cp_plot(result, lattice, path: Path, title: str, length_unit: str = "m
     ax.set_title(title)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
-    plt.close(fig)
+    return path
+
+
+def polar_plot(rows: list[dict], path: str, title: str) -> None:
+    alpha = [r["alpha_deg"] for r in rows]
+    viscous = bool(rows) and "cd" in rows[0]
+    fig, axes = _figure(1, 3 if viscous else 2, figsize=(13 if viscous else 9, 3.8))
+    ax1, ax2 = axes[0], axes[1]
+    ax1.plot(alpha, [r["cl"] for r in rows], "o-")
+    ax1.set_xlabel("alpha [deg]")
+    ax1.set_ylabel("cl")
+    ax2.plot(alpha, [r["cm"] for r in rows], "s-", color="C1")
+    ax2.set_xlabel("alpha [deg]")
+    ax2.set_ylabel("cm (c/4)")
+    if viscous:  # the drag polar, with its pressure part
+        axes[2].plot([r["cd"] for r in rows], [r["cl"] for r in rows], "o-", color="C2", label="cd")
+        axes[2].plot([r["cdp"] for r in rows], [r["cl"] for r in rows], "--", color="C2", alpha=0.6, label="cd pressure")
+        axes[2].set_xlabel("cd")
+        axes[2].set_ylabel("cl")
+        axes[2].legend(loc="lower right")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    fig.suptitle(title)
+    fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
+
+
+def sweep_plot(out: dict, path) -> None:
+    a = [p["alpha"] for p in out["points"]]
+    fig, (ax1, ax2) = _figure(1, 2, figsize=(10, 4))
+    ax1.plot(a, [p["CL"] for p in out["points"]], ".-")
+    bad = [p for p in out["points"] if not p["converged"]]
+    if bad:
+        ax1.plot([p["alpha"] for p in bad], [p["CL"] for p in bad], "rx", label="not converged")
+        ax1.legend()
+    ax1.set_xlabel("alpha (deg)")
+    ax1.set_ylabel("CL")
+    ax2.plot([p["CD"] for p in out["points"]], [p["CL"] for p in out["points"]], ".-")
+    ax2.set_xlabel("CD")
+    ax2.set_ylabel("CL")
+    for ax in (ax1, ax2):
+        ax.grid(alpha=0.3)
+    fig.suptitle(f"{out['aircraft']}: {out['fidelity']}, Mach {out['mach']:g}")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+def history_plot(case_files, path: Path) -> Path:
+    """The objective of every driver case of a study's case databases, in case order."""
+    from ..studies.run import _driver_cases
+
+    values = []
+    for _, case in _driver_cases(case_files):
+        objectives = case.get_objectives()
+        values.append(float(np.sum(next(iter(objectives.values())))) if objectives else np.nan)
+    fig, ax = _figure(figsize=(7, 4))
+    ax.plot(np.arange(1, len(values) + 1), values, ".-")
+    ax.set_xlabel("driver case")
+    ax.set_ylabel("objective")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
     return path

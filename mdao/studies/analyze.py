@@ -4,7 +4,6 @@ from __future__ import annotations
 import sys
 from dataclasses import dataclass
 
-import numpy as np
 
 from components.atmosphere import flight_state
 from components.geometry.aircraft import aircraft_meshes

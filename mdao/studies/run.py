@@ -153,7 +153,7 @@ def doe_cases(prob: om.Problem, study, seed: int = 0) -> list:
 
 
 def my_share(cases: list) -> list:
-    """This rank's cases (every size-th, starting at its rank); all of them outside MPI."""
+    """The cases of this rank (every size-th, starting at its rank); all of them outside MPI."""
     return cases[mpi_rank()::mpi_size()]
 
 
@@ -239,6 +239,8 @@ def run_study(loaded: LoadedStudy, out: Path | None = None, resume: bool = False
                                            if line.strip() and not line.startswith("---")))
     (folder / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     summary["ranks"] = mpi_size()
+    from ..report.plots import history_plot
+
     history_plot(case_files(folder), folder / "history.png")
     summary["folder"] = str(folder)
     return summary
@@ -315,24 +317,3 @@ def summarise(case_files, study=None) -> dict:
                        "design_variables": {k: np.asarray(v).tolist() for k, v in best.get_design_vars().items()},
                        "constraints": {k: np.asarray(v).tolist() for k, v in best.get_constraints().items()}}
     return out
-
-
-def history_plot(case_files, path: Path) -> Path:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    values = []
-    for _, case in _driver_cases(case_files):
-        objectives = case.get_objectives()
-        values.append(float(np.sum(next(iter(objectives.values())))) if objectives else np.nan)
-    fig, ax = plt.subplots(figsize=(7, 4))
-    ax.plot(np.arange(1, len(values) + 1), values, ".-")
-    ax.set_xlabel("driver case")
-    ax.set_ylabel("objective")
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path

@@ -51,29 +51,3 @@ def sweep_text(out: dict) -> str:
         first = "none" if s["alpha_first_station_stall"] is None else f"{s['alpha_first_station_stall']:.2f} deg"
         lines.append(f"  CL_max {s['CL_max']:.4f} at {s['alpha_CL_max']:g} deg; first station reaches cl_max at {first}")
     return "\n".join(lines)
-
-
-def sweep_plot(out: dict, path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    a = [p["alpha"] for p in out["points"]]
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
-    ax1.plot(a, [p["CL"] for p in out["points"]], ".-")
-    bad = [p for p in out["points"] if not p["converged"]]
-    if bad:
-        ax1.plot([p["alpha"] for p in bad], [p["CL"] for p in bad], "rx", label="not converged")
-        ax1.legend()
-    ax1.set_xlabel("alpha (deg)")
-    ax1.set_ylabel("CL")
-    ax2.plot([p["CD"] for p in out["points"]], [p["CL"] for p in out["points"]], ".-")
-    ax2.set_xlabel("CD")
-    ax2.set_ylabel("CL")
-    for ax in (ax1, ax2):
-        ax.grid(alpha=0.3)
-    fig.suptitle(f"{out['aircraft']}: {out['fidelity']}, Mach {out['mach']:g}")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)

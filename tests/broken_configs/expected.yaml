@@ -82,3 +82,6 @@ zero_area:
 zero_length_segment:
   message: zero-length segment
   path: surfaces[0](wing).sections[2].le
+old_fidelity_keys:
+  message: "'compressibility' is now fidelity.aero.compressibility"
+  path: fidelity

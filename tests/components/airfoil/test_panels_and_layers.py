@@ -18,9 +18,8 @@ from components.airfoil.polar import inviscid_polar, panel_airfoil, zero_lift_an
 from components.geometry.airfoils import naca, read_coordinates
 from mdao.cli import main
 
-from .conftest import REFERENCE
+from tests.conftest import reference
 
-AIRFOILS = REFERENCE / "airfoils"
 
 
 def joukowski(mu: complex, n: int):
@@ -59,7 +58,7 @@ def test_zero_lift_angle_of_naca2412_near_thin_airfoil_theory():
 def test_lift_slope_of_symmetric_sections_above_two_pi():
     """Potential-flow lift slope rises with thickness: about 2 pi (1 + 0.77 t/c) (Abbott & von
     Doenhoff fig. 56 trend); NACA 0012 within 2 % of 2 pi * 1.092."""
-    panel = panel_airfoil(read_coordinates(AIRFOILS / "coords" / "naca0012.dat"))
+    panel = panel_airfoil(read_coordinates(reference("airfoils") / "coords" / "naca0012.dat"))
     rows = inviscid_polar(panel, [0.0, 2.0])
     slope = (rows[1]["cl"] - rows[0]["cl"]) / np.radians(2.0)
     assert slope == pytest.approx(2 * np.pi * (1 + 0.77 * 0.12), rel=0.02)
@@ -83,7 +82,7 @@ def test_karman_tsien_against_prandtl_glauert():
 def test_every_reference_file_gives_a_panel_solution(name):
     """Files as given (sharp, blunt and cusped edges): finite lift with a slope within 15 % of the
     thickness-corrected 2 pi, and the sharp/blunt classification of SOURCES.md."""
-    shape = read_coordinates(AIRFOILS / "coords" / f"{name}.dat")
+    shape = read_coordinates(reference("airfoils") / "coords" / f"{name}.dat")
     panel = panel_airfoil(shape)
     rows = inviscid_polar(panel, [0.0, 4.0])
     slope = (rows[1]["cl"] - rows[0]["cl"]) / np.radians(4.0)
@@ -100,7 +99,7 @@ def test_sources_blow_outwards_with_a_stagnant_interior():
     from components.airfoil.panels import source_velocity, vortex_velocity
     from components.airfoil.viscous import ViscousAirfoil
 
-    panel = panel_airfoil(read_coordinates(AIRFOILS / "coords" / "naca4415.dat"))
+    panel = panel_airfoil(read_coordinates(reference("airfoils") / "coords" / "naca4415.dat"))
     solver = ViscousAirfoil(panel, 1e6)
     s_mid = 0.5 * (panel.s[:-1] + panel.s[1:])
     sigma = 0.002 + 0.001 * np.sin(np.pi * s_mid / panel.s[-1])  # one strength per panel

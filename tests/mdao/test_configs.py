@@ -14,7 +14,7 @@ from components.geometry.surface import planform_properties
 from mdao.config import load_aircraft
 from mdao.config.loader import FT
 
-from .conftest import CONFIGS
+from tests.conftest import CONFIGS
 
 ALL = ["cantilever", "sbw", "tbw", "tbw2", "p92j", "asw24"]
 TOL = 0.005

@@ -1,15 +1,15 @@
 """Every file in tests/broken_configs is one mistake away from tests/data/minimal_valid.yaml and must
 be refused with its own message: file, YAML line, field path and reason, and exit status 2 from the CLI.
 The expected path and message fragment of each file are in broken_configs/expected.yaml."""
-from pathlib import Path
 
 import pytest
 import yaml
 
 from mdao.cli import main
+from tests.conftest import ROOT
 from mdao.config import ConfigError, load_aircraft
 
-HERE = Path(__file__).resolve().parent
+HERE = ROOT / "tests"
 BROKEN = HERE / "broken_configs"
 EXPECTED = yaml.safe_load((BROKEN / "expected.yaml").read_text())
 

@@ -15,13 +15,12 @@ import pytest
 from components.airfoil.component import SectionPolarComp, section_polar_from_tables
 from components.geometry.airfoils import PolarTable
 
-from .conftest import REFERENCE
+from tests.conftest import reference
 
-PEER = REFERENCE / "airfoils" / "peer_polars"
 
 
 def _xfoil(variant):
-    data = np.genfromtxt(PEER / f"naca2412_xfoil_{variant}.csv", delimiter=",", names=True)
+    data = np.genfromtxt(reference("airfoils", "peer_polars") / f"naca2412_xfoil_{variant}.csv", delimiter=",", names=True)
     columns = {"alpha": data["alpha_deg"], "cl": data["cl"], "cd": data["cd"], "cm": data["cm"]}
     return PolarTable(name=f"naca2412 {variant}", columns=columns)
 
@@ -91,7 +90,7 @@ def test_tables_computed_from_the_section_shape(tmp_path, monkeypatch):
     laminar separation at 0.97, then 0.97 and 0.90): the blend's error, 0.012, is that of a log-Re
     interpolation across those shifts."""
     monkeypatch.setenv("MDAO_AERO_CACHE", str(tmp_path))
-    coords = REFERENCE / "airfoils" / "coords" / "naca2412.dat"  # the file XFOIL ran on
+    coords = reference("airfoils") / "coords" / "naca2412.dat"  # the file XFOIL ran on
     prob = _problem(num_points=1, section=str(coords), reynolds=3e6, ncrit=9.0)
     prob.set_val("alpha", 4.0, units="deg")
     prob.set_val("re", 3e6)

@@ -9,7 +9,7 @@ from mdao.cli import main
 from mdao.config import load_study
 from mdao.studies.run import build_problem
 
-from .conftest import CONFIGS, ROOT, minimal_study
+from tests.conftest import CONFIGS, ROOT, minimal_study
 
 DATA = ROOT / "tests" / "data"
 
@@ -131,8 +131,22 @@ def test_shipped_example_studies_small_versions(tmp_path, capsys):
         assert np.isfinite(summary.get("best", {}).get("objective", np.nan)) or summary["feasible_cases"] == 0
 
 
+def _finished_cases(path) -> int:
+    """Driver cases already committed to a case database that is still being written (0 if none yet)."""
+    import sqlite3
+
+    if not path.exists():
+        return 0
+    try:
+        with sqlite3.connect(f"file:{path}?mode=ro", uri=True, timeout=1.0) as db:
+            return db.execute("SELECT COUNT(*) FROM driver_iterations").fetchone()[0]
+    except sqlite3.Error:  # tables not created yet, or locked for a moment
+        return 0
+
+
 def test_a_killed_run_leaves_its_finished_cases_readable(tmp_path):
-    """The case database is written case by case: kill a DOE midway and read what it finished."""
+    """The case database is written case by case: kill a DOE once it has finished five cases, and read
+    what it finished."""
     import signal
     import subprocess
     import sys
@@ -144,15 +158,15 @@ def test_a_killed_run_leaves_its_finished_cases_readable(tmp_path):
     out = tmp_path / "results"
     proc = subprocess.Popen([sys.executable, "-m", "mdao.cli", "run", str(study), "--out", str(out)], cwd=ROOT,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.time() + 60
-    while time.time() < deadline and not (out / "cases.sql").exists():
-        time.sleep(0.2)
-    time.sleep(3.0)
+    deadline = time.time() + 300  # a loaded machine may be slow; the condition, not the time, ends the wait
+    while time.time() < deadline and proc.poll() is None and _finished_cases(out / "cases.sql") < 5:
+        time.sleep(0.1)
+    assert proc.poll() is None, "the run ended before it could be killed"
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     reader = om.CaseReader(str(out / "cases.sql"))
     cases = reader.list_cases("driver", recurse=False, out_stream=None)
-    assert 0 < len(cases) < 2000
+    assert 5 <= len(cases) < 2000
     assert np.isfinite(list(reader.get_case(cases[-1]).get_objectives().values())[0]).all()
 
 

@@ -14,7 +14,7 @@ from mdao.cli import main
 from mdao.config import load_aircraft
 from mdao.studies.analyze import analyze
 
-from .conftest import CONFIGS
+from tests.conftest import CONFIGS
 
 POLARS = CONFIGS / "airfoils" / "polars"
 

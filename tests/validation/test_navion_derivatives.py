@@ -17,7 +17,7 @@ from components.vlm import Condition
 from mdao.config import load_aircraft
 from mdao.studies.analyze import vlm_system
 
-from .conftest import ROOT
+from tests.conftest import ROOT
 
 NELSON = {"CLa": 4.44, "Cma": -0.683, "CYb": -0.564, "Clb": -0.074, "Clp": -0.410, "Cnr": -0.125, "Clr": 0.107}
 TOLERANCE = {"CLa": 0.15, "Cma": 0.20, "CYb": 0.25, "Clb": 0.15, "Clp": 0.10, "Cnr": 0.15, "Clr": 0.25}

@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from .conftest import ROOT, minimal_study
+from tests.conftest import ROOT, minimal_study
 
 
 def _mpi_available() -> str | None:

@@ -24,22 +24,21 @@ from components.airfoil.viscous import ViscousAirfoil
 from components.geometry.airfoils import read_coordinates, read_polar_table
 from mdao.cli import main
 
-from .conftest import REFERENCE
+from tests.conftest import reference
 
-AIRFOILS = REFERENCE / "airfoils"
 
 
 def _panel(name):
-    return panel_airfoil(read_coordinates(AIRFOILS / "coords" / f"{name}.dat"))
+    return panel_airfoil(read_coordinates(reference("airfoils") / "coords" / f"{name}.dat"))
 
 
 def _xfoil(name, variant="n9_single"):
-    with open(AIRFOILS / "peer_polars" / f"{name}_xfoil_{variant}.csv") as fh:
+    with open(reference("airfoils") / "peer_polars" / f"{name}_xfoil_{variant}.csv") as fh:
         return {float(r["alpha_deg"]): {k: float(v) for k, v in r.items()} for r in csv.DictReader(fh)}
 
 
 def _experiment(name):
-    with open(AIRFOILS / "experiment" / name) as fh:
+    with open(reference("airfoils") / "experiment" / name) as fh:
         rows = list(csv.reader(line for line in fh if not line.startswith("#")))
     return rows[0], rows[1:]
 
@@ -206,7 +205,7 @@ def test_cli_viscous_polar_json_and_lifting_line_table(capsys, tmp_path, monkeyp
     """`mdao polar FILE --re` gives flagged points as JSON (cl within 0.01 of XFOIL for NACA 2412 at
     Re 3e6), and --csv a table the lifting line reads; a negative Re is one line and status 2."""
     monkeypatch.setenv("MDAO_AERO_CACHE", str(tmp_path))
-    coords = str(AIRFOILS / "coords" / "naca2412.dat")
+    coords = str(reference("airfoils") / "coords" / "naca2412.dat")
     xfoil = _xfoil("naca2412")
     assert main(["polar", coords, "--re", "3e6", "--alpha", "0", "4", "2", "--ncrit", "9", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
@@ -242,7 +241,7 @@ def test_cli_post_stall_flag(capsys, tmp_path, monkeypatch):
     1.01 at 16.2 deg), cl is lowered below the boundary layer's alone by more than 0.1, the JSON
     carries the vortex strength and the flag, and the two polars are cached apart."""
     monkeypatch.setenv("MDAO_AERO_CACHE", str(tmp_path))
-    coords = str(AIRFOILS / "coords" / "s809.dat")
+    coords = str(reference("airfoils") / "coords" / "s809.dat")
     args = ["polar", coords, "--re", "1e6", "--alpha", "14", "16", "2", "--ncrit", "9", "--json"]
     assert main(args) == 0
     alone = json.loads(capsys.readouterr().out)
@@ -283,7 +282,7 @@ def test_lifting_line_on_computed_polars_matches_it_on_xfoil_polars(tmp_path, mo
     from mdao.studies.analyze import analyze
 
     monkeypatch.setenv("MDAO_AERO_CACHE", str(tmp_path / "cache"))
-    coords = AIRFOILS / "coords" / "naca2412.dat"
+    coords = reference("airfoils") / "coords" / "naca2412.dat"
     table = tmp_path / "naca2412_xfoil.csv"
     xfoil = _xfoil("naca2412")
     table.write_text("alpha,cl,cd,cm\n" + "".join(f"{a},{xfoil[a]['cl']},{xfoil[a]['cd']},{xfoil[a]['cm']}\n"
@@ -293,9 +292,9 @@ def test_lifting_line_on_computed_polars_matches_it_on_xfoil_polars(tmp_path, mo
     (tmp_path / "xfoil.yaml").write_text(WING_YAML.format(name="xfoil", airfoil=coords, fidelity="table",
                                                           polars=f", polars: [{{file: {table}, re: 3.0e6}}]"))
     computed = analyze(load_aircraft(tmp_path / "computed.yaml"), alpha=4.0)
-    reference = analyze(load_aircraft(tmp_path / "xfoil.yaml"), alpha=4.0)
-    assert computed.result.converged and reference.result.converged
-    assert computed.result.coefficients["CL"] == pytest.approx(reference.result.coefficients["CL"], rel=0.02)
+    on_xfoil = analyze(load_aircraft(tmp_path / "xfoil.yaml"), alpha=4.0)
+    assert computed.result.converged and on_xfoil.result.converged
+    assert computed.result.coefficients["CL"] == pytest.approx(on_xfoil.result.coefficients["CL"], rel=0.02)
 
 
 def test_lifting_line_post_stall_switch_lowers_the_stalled_wing_lift(tmp_path, monkeypatch):
@@ -309,10 +308,11 @@ def test_lifting_line_post_stall_switch_lowers_the_stalled_wing_lift(tmp_path, m
     from mdao.studies.analyze import analyze
 
     monkeypatch.setenv("MDAO_AERO_CACHE", str(tmp_path / "cache"))
-    coords = AIRFOILS / "coords" / "naca2412.dat"
+    coords = reference("airfoils") / "coords" / "naca2412.dat"
     plain = WING_YAML.format(name="plain", airfoil=coords, polars="", fidelity="viscous_panel")
     (tmp_path / "plain.yaml").write_text(plain)
-    (tmp_path / "vortex.yaml").write_text(plain.replace("airfoil: {method: viscous_panel}", "airfoil: {method: viscous_panel, post_stall: true}"))
+    vortex = plain.replace("airfoil: {method: viscous_panel}", "airfoil: {method: viscous_panel, post_stall: true}")
+    (tmp_path / "vortex.yaml").write_text(vortex)
     lift = {}
     for name in ("plain", "vortex"):
         ac = load_aircraft(tmp_path / f"{name}.yaml")

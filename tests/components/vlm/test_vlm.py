@@ -13,7 +13,7 @@ from mdao.config import load_aircraft
 from mdao.dsm import build_group
 from mdao.studies.analyze import reference_of, vlm_system
 
-from .conftest import CONFIGS, ROOT
+from tests.conftest import CONFIGS, ROOT
 
 
 def wing(le, chord, nc, ns, spacing="cosine", twist=None):

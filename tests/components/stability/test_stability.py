@@ -12,7 +12,7 @@ from mdao.cli import main
 from mdao.config import load_aircraft
 from mdao.studies.analyze import vlm_system
 
-from .conftest import CONFIGS
+from tests.conftest import CONFIGS
 
 BASE = Condition(alpha=2.5, beta=1.0, p_hat=0.005, q_hat=0.002, r_hat=-0.003, deflections={"aileron": 1.0})
 

@@ -4,7 +4,7 @@ import json
 
 from mdao.cli import main
 
-from .conftest import CONFIGS
+from tests.conftest import CONFIGS
 
 SIX = ["cantilever", "sbw", "tbw", "tbw2", "p92j", "asw24"]
 

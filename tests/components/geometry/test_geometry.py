@@ -13,7 +13,7 @@ from components.geometry.surface import (
 from mdao.config import load_aircraft
 from mdao.config.loader import FT
 
-from .conftest import CONFIGS
+from tests.conftest import CONFIGS
 
 
 # ----------------------------------------------------------------------------- airfoils
