@@ -257,13 +257,16 @@ def _viscous_polar(args, shape, panel, alphas) -> int:
     import math
 
     from .report.plots import polar_plot
-    from components.airfoil.tables import cached_polar, write_table_csv
+    from components.airfoil.tables import cached_polar
+
+    from .io.polar_csv import write_table_csv
+    from .report.progress import polar_progress
 
     xtr = tuple(args.xtr) if args.xtr else (1.0, 1.0)
     try:
         rows, from_cache = cached_polar(panel, args.re, alphas, args.ncrit, xtr, args.mach,
                                         cache_dir=False if args.no_cache else None,
-                                        progress=sys.stderr.isatty(), post_stall=args.post_stall)
+                                        progress=polar_progress(), post_stall=args.post_stall)
     except ValueError as exc:
         raise CliError(f"mdao polar: {args.airfoil}: {exc}") from None
     meta = {"airfoil": shape.name,

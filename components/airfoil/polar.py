@@ -93,22 +93,20 @@ def inviscid_polar(panel: PanelAirfoil, alphas_deg, mach: float = 0.0) -> list[d
 
 def viscous_polar(panel: PanelAirfoil, reynolds: float, alphas_deg, ncrit: float = 11.0,
                   xtr: tuple[float, float] = (1.0, 1.0), mach: float = 0.0,
-                  progress: bool = False, post_stall: bool = False) -> list[ViscousPoint]:
+                  progress=None, post_stall: bool = False) -> list[ViscousPoint]:
     """Viscous polar by continuation: from the angle nearest zero upwards, then downwards, each
     point warm-started from its converged neighbour. A point that fails is retried through
     intermediate angles from the last converged one, then from a cold start, and at the end once
     more from its nearest converged angle; a point that still fails is returned with
     converged=False, its residual and a message, never dropped. Results come back in the order of
-    `alphas_deg`."""
+    `alphas_deg`. progress(done, total, reynolds), if given, is called after each angle (the caller
+    draws a bar; the kernel prints nothing)."""
     with single_threaded_blas():
         return _viscous_polar(ViscousAirfoil(panel, reynolds, ncrit, xtr[0], xtr[1], mach=mach,
                                              post_stall=post_stall), alphas_deg, progress)
 
 
-def _viscous_polar(solver: ViscousAirfoil, alphas_deg, progress: bool) -> list[ViscousPoint]:
-    from tqdm import tqdm
-
-    reynolds = solver.re
+def _viscous_polar(solver: ViscousAirfoil, alphas_deg, progress) -> list[ViscousPoint]:
     requested = [float(a) for a in np.atleast_1d(alphas_deg)]
     angles = sorted(set(requested))
     if not angles:
@@ -118,7 +116,6 @@ def _viscous_polar(solver: ViscousAirfoil, alphas_deg, progress: bool) -> list[V
     solved: dict[float, ViscousPoint] = {}
     states: dict[float, tuple] = {}  # converged solver states, for restarts
     started_from: dict[float, float | None] = {}  # the converged angle each point was continued from
-    bar = tqdm(total=len(angles), desc=f"polar Re {reynolds:.3g}", disable=not progress, leave=False)
     for b, branch in enumerate(branches):
         last_good = None
         solver.state = None
@@ -132,8 +129,8 @@ def _viscous_polar(solver: ViscousAirfoil, alphas_deg, progress: bool) -> list[V
                 last_good = alpha
                 states[alpha] = solver.state
             solved[alpha] = point
-            bar.update(1)
-    bar.close()
+            if progress is not None:
+                progress(len(solved), len(angles), solver.re)
     # a point that failed before any neighbour had converged (a cold start) gets another try,
     # continued from the nearest converged angle
     for alpha in sorted((a for a, p in solved.items() if not p.converged),

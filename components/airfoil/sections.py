@@ -20,7 +20,7 @@ METHODS = ("table", "viscous_panel")
 
 
 def viscous_panel_source(speed: float, kinematic_viscosity: float, mach: float, post_stall: bool = False,
-                         progress: bool = False):
+                         progress=None):
     """polar_source(surface, section index) -> ((PolarTable, Re), ...) from the viscous panel code."""
     memo = {}
 
@@ -44,7 +44,7 @@ def viscous_panel_source(speed: float, kinematic_viscosity: float, mach: float, 
 
 
 def airfoil_stage(surfaces: dict, method: str, speed: float, kinematic_viscosity: float, mach: float,
-                  post_stall: bool = False, progress: bool = False) -> dict[str, list]:
+                  post_stall: bool = False, progress=None) -> dict[str, list]:
     """{surface: [SectionPolar per section]} for the lifting-line surfaces (SI flight state)."""
     if method not in METHODS:
         raise LiftingLineError(f"airfoil method '{method}' is not one of {', '.join(METHODS)}")

@@ -3,13 +3,11 @@
 A table is computed once per (section geometry, Re, Mach, n_crit, forced transition, angles, panel
 count, solver version) and stored as JSON under the cache folder, so that studies that re-read the
 same sections (the lifting line at every design point, optimisers) pay for each polar once.
-`write_table_csv` writes the CSV the lifting line reads (`components.geometry.airfoils.PolarTable`:
-columns alpha [deg], cl, cd, cm, ...): converged points only, with the others listed in comments.
+`mdao.io.polar_csv.write_table_csv` writes them as the CSV the lifting line reads.
 """
 
 from __future__ import annotations
 
-import csv
 import hashlib
 import json
 import os
@@ -47,7 +45,7 @@ def table_key(panel: PanelAirfoil, reynolds: float, mach: float, ncrit: float, x
 
 def cached_polar(panel: PanelAirfoil, reynolds: float, alphas, ncrit: float = 11.0,
                  xtr=(1.0, 1.0), mach: float = 0.0, cache_dir: Path | None = None,
-                 progress: bool = False, post_stall: bool = False) -> tuple[list[dict], bool]:
+                 progress=None, post_stall: bool = False) -> tuple[list[dict], bool]:
     """Polar rows (see `viscous_rows`) and whether they came from the cache. cache_dir=None uses
     `default_cache_dir()`; pass False to neither read nor write the cache."""
     alphas = [float(a) for a in np.atleast_1d(alphas)]
@@ -72,22 +70,6 @@ def cached_polar(panel: PanelAirfoil, reynolds: float, alphas, ncrit: float = 11
     return rows, False
 
 
-def write_table_csv(rows: list[dict], handle, header: dict | None = None) -> None:
-    """The lifting-line table: converged points only; failures and settings as '#' comments."""
-    for key, value in (header or {}).items():
-        handle.write(f"# {key}: {value}\n")
-    for row in rows:
-        if not row["converged"]:
-            handle.write(f"# not converged, left out: alpha {row['alpha_deg']:g} re {row.get('re', '')} "
-                         f"mach {row.get('mach', '')}: {row['message']}\n")
-    writer = csv.writer(handle)
-    writer.writerow(TABLE_COLUMNS)
-    for row in rows:
-        if row["converged"]:
-            values = {**row, "alpha": row["alpha_deg"]}
-            writer.writerow([f"{float(values[c]):.6g}" for c in TABLE_COLUMNS])
-
-
 # section polars for the lifting line (fidelity.airfoil.method viscous_panel): the angles span stall, the Reynolds
 # numbers bracket the section's own (the lifting line interpolates in log Re between tables)
 LIFTING_LINE_ALPHAS = tuple(float(a) for a in np.arange(-8.0, 22.01, 1.0))
@@ -96,7 +78,7 @@ MIN_CONVERGED_POINTS = 12
 
 
 def section_tables(shape, reynolds: float, ncrit: float = 11.0, mach: float = 0.0,
-                   cache_dir: Path | None = None, progress: bool = False, post_stall: bool = False):
+                   cache_dir: Path | None = None, progress=None, post_stall: bool = False):
     """(PolarTable, Re) pairs computed for a section shape at Reynolds numbers bracketing `reynolds`,
     from converged points only. Raises ValueError when too few points converge for a table."""
     from components.geometry.airfoils import PolarTable

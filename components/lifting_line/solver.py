@@ -35,6 +35,7 @@ import numpy as np
 
 from components.vlm.biot_savart import CORE_FRACTION, horseshoe_velocity
 from components.vlm.solver import DEG, OUTPUTS, Reference, freestream, output_directions
+from components.vlm.symmetry import mirror_partners
 
 MAX_NEWTON = 50
 TOLERANCE = 1e-10
@@ -444,12 +445,8 @@ def stall_summary(results: list[LLResult], line: LiftingLine) -> dict:
 
 def _station_mirror(st: StationSet, tolerance: float = 1e-9):
     """(partner index per station, right-hand stations) when the stations mirror about y = 0, else None."""
-    scale = float(np.max(np.abs(st.cp))) or 1.0
-    key = np.round(st.cp / (tolerance * scale)).astype(np.int64)
-    mirrored = np.round(st.cp * np.array([1.0, -1.0, 1.0]) / (tolerance * scale)).astype(np.int64)
-    index = {tuple(k): i for i, k in enumerate(key)}
-    partner = np.array([index.get(tuple(m), -1) for m in mirrored])
-    if np.any(partner < 0) or not np.allclose(st.chord[partner], st.chord) or not np.allclose(st.twist[partner], st.twist):
+    partner = mirror_partners(st.cp, tolerance)
+    if partner is None or not np.allclose(st.chord[partner], st.chord) or not np.allclose(st.twist[partner], st.twist):
         return None
     return partner, np.flatnonzero(st.cp[:, 1] > 0)
 

@@ -36,19 +36,27 @@ class MirrorMap:
         return np.concatenate([self.right, self.plane])
 
 
-def mirror_map(lat, tolerance: float = 1e-9) -> MirrorMap | None:
-    scale = float(np.max(np.abs(lat.cp))) or 1.0
+def mirror_partners(points: np.ndarray, tolerance: float = 1e-9) -> np.ndarray | None:
+    """Index of each point's mirror image about y = 0 among `points` (n, 3), to `tolerance` of the
+    largest coordinate; None when some point has no image. Shared by the lattice and the lifting line."""
+    scale = float(np.max(np.abs(points))) or 1.0
     tol = tolerance * scale
-    keys = np.round(lat.cp / tol).astype(np.int64)
-    mirrored = np.round(lat.cp * MIRROR / tol).astype(np.int64)
+    keys = np.round(points / tol).astype(np.int64)
+    mirrored = np.round(points * MIRROR / tol).astype(np.int64)
     # Match mirrored keys to keys by sorting (rows as void scalars compare bytewise).
     view = lambda a: np.ascontiguousarray(a).view(np.dtype((np.void, a.dtype.itemsize * 3))).ravel()  # noqa: E731
     k, m = view(keys), view(mirrored)
     order = np.argsort(k)
     pos = np.clip(np.searchsorted(k[order], m), 0, len(k) - 1)
     partner = order[pos]
-    if not np.all(k[partner] == m):
+    return partner if np.all(k[partner] == m) else None
+
+
+def mirror_map(lat, tolerance: float = 1e-9) -> MirrorMap | None:
+    partner = mirror_partners(lat.cp, tolerance)
+    if partner is None:
         return None
+    tol = tolerance * (float(np.max(np.abs(lat.cp))) or 1.0)
     close = lambda u, v: np.all(np.abs(u - v) <= 10 * tol, axis=1)  # noqa: E731
     same_order = close(lat.a[partner], lat.b * MIRROR) & close(lat.b[partner], lat.a * MIRROR)
     reversed_order = close(lat.a[partner], lat.a * MIRROR) & close(lat.b[partner], lat.b * MIRROR)

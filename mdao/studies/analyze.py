@@ -1,7 +1,6 @@
 """One aerodynamic analysis of a configuration at one flight condition (the `mdao analyze` verb)."""
 from __future__ import annotations
 
-import sys
 from dataclasses import dataclass
 
 
@@ -37,13 +36,15 @@ def lifting_line_of(ac: LoadedAircraft, state):
     """The lifting line of a configuration's wing and tail surfaces at a flight state, with the section
     polars of its airfoil stage (fidelity.airfoil)."""
     from components.airfoil.sections import viscous_panel_source
+
+    from ..report.progress import polar_progress
     from components.lifting_line import LiftingLine, build_stations
 
     fidelity = ac.config.fidelity
     source = None
     if fidelity.airfoil.method == "viscous_panel":
         source = viscous_panel_source(state.speed, state.kinematic_viscosity, state.mach, fidelity.airfoil.post_stall,
-                                      progress=sys.stderr.isatty())
+                                      progress=polar_progress())
     stations, skipped = build_stations(ac.surfaces, polar_source=source)
     return LiftingLine(stations, reference_of(ac), state.kinematic_viscosity, state.speed,
                        fidelity.aero.control_point), skipped

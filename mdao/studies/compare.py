@@ -33,6 +33,7 @@ PUBLISHED_LIFT_SLOPE = (
     ("VORLAX, superposition (b)", 9.3707),
     ("OpenVSP (VSPAERO)", 9.7420),
 )
+FUN3D = dict(PUBLISHED_LIFT_SLOPE)["FUN3D"]
 TABLE_COEFFICIENTS = ("CL", "CD", "CS", "Cl", "Cm", "Cn")
 DERIVATIVE_ALPHA = 2.5
 
@@ -159,7 +160,7 @@ def markdown(cmp: Comparison) -> str:
                 f"{_tbw(cmp).config.reference.area:g} {_tbw(cmp).config.units.length}^2.", "",
                 "Breakdown of this project's value:", "",
                 _table(["model", "CL_alpha (1/rad)", "vs FUN3D (%)"],
-                       [[k, v, 100 * (v - 9.8225) / 9.8225] for k, v in cmp.lift_slope.items()]), ""]
+                       [[k, v, 100 * (v - FUN3D) / FUN3D] for k, v in cmp.lift_slope.items()]), ""]
         out += ["Differences from the thesis's OpenVSP value come from the geometry (derived here from the seed",
                 "figures and the Georgia Tech layout, not the thesis's own .vsp3), the body model (cruciform plates",
                 "of the estimated fuselage and gear-pod bodies) and the compressibility model (VSPAERO applies a",
