@@ -229,11 +229,22 @@ def _airfoil_problems(data: dict, base_dir: Path, locator: _Locator, file: str) 
     return problems
 
 
-_AIRFOIL_CACHE: dict[tuple[str, str], Any] = {}
+# Airfoil shapes and polar tables read during this process, keyed by the file's path and its
+# modification time and size, so an edited file is read again (NACA designations have no file).
+_AIRFOIL_CACHE: dict[tuple, Any] = {}
+
+
+def _file_stamp(path: Path) -> tuple:
+    try:
+        info = path.stat()
+    except OSError:
+        return (None, None)
+    return (info.st_mtime_ns, info.st_size)
 
 
 def _cached_airfoil(spec: str, base_dir: Path):
-    key = (spec, str(base_dir.resolve()))
+    path = Path(spec) if Path(spec).is_absolute() else base_dir / spec
+    key = (spec, str(base_dir.resolve())) + _file_stamp(path)
     if key not in _AIRFOIL_CACHE:
         _AIRFOIL_CACHE[key] = load_airfoil(spec, base_dir)
     return _AIRFOIL_CACHE[key]
@@ -241,7 +252,7 @@ def _cached_airfoil(spec: str, base_dir: Path):
 
 def _cached_polar(name: str, base_dir: Path):
     path = Path(name) if Path(name).is_absolute() else base_dir / name
-    key = ("polar:" + name, str(base_dir.resolve()))
+    key = ("polar:" + name, str(base_dir.resolve())) + _file_stamp(path)
     if key not in _AIRFOIL_CACHE:
         if not path.is_file():
             raise AirfoilError(f"polar table '{name}' not found (looked for {path})")

@@ -58,7 +58,7 @@ def run_compare(configs: list[LoadedAircraft], alphas: list[float], machs: list[
     for ac in configs:
         cache = cmp.systems.setdefault(ac.name, {})
         for mach in machs:
-            st = run_stability(ac, derivative_alpha, mach, systems=cache)
+            st = run_stability(ac, derivative_alpha, mach, systems=cache, fidelity="vlm")
             cmp.stability[(ac.name, mach)] = st
             system = cache[(ac.config.fidelity.aero.compressibility, round(mach, 12))]
             for alpha in alphas:

@@ -81,3 +81,18 @@ def test_si_conversion_of_feet_and_slugs():
     assert ac.si.mass.mass == pytest.approx(4662.15 * 14.593902937, rel=1e-9)
     # slug/ft^3 -> kg/m^3: 515.3788
     assert ac.si.flight.density == pytest.approx(0.0006 * 515.378818, rel=1e-6)
+
+
+def test_an_edited_polar_table_is_read_again(tmp_path):
+    """The loader's in-process cache of section files is keyed by their modification time and size:
+    a polar table edited between two loads in one process is read again, not served stale."""
+    from mdao.config import load_aircraft
+
+    table = tmp_path / "polar.csv"
+    table.write_text("alpha,cl,cd,cm\n-5,-0.4,0.01,0\n0,0.1,0.008,0\n5,0.6,0.01,0\n10,1.0,0.02,0\n")
+    source = (CONFIGS.parent / "tests" / "data" / "minimal_valid.yaml").read_text()
+    (tmp_path / "a.yaml").write_text(source.replace("airfoil: naca0012", f"airfoil: {table}"))
+    first = load_aircraft(tmp_path / "a.yaml").surfaces["wing"].airfoils[0]
+    table.write_text("alpha,cl,cd,cm\n-5,-0.3,0.01,0\n0,0.2,0.008,0\n5,0.7,0.01,0\n10,1.1,0.02,0\n12,1.2,0.03,0\n")
+    second = load_aircraft(tmp_path / "a.yaml").surfaces["wing"].airfoils[0]
+    assert first.columns["cl"][1] == 0.1 and second.columns["cl"][1] == 0.2

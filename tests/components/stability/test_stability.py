@@ -87,7 +87,7 @@ def test_textbook_signs(tbw):
 
 
 def test_stability_cli_json_and_files(tmp_path, capsys):
-    assert main(["stability", str(CONFIGS / "asw24"), "--alpha", "2", "--mach", "0.08", "--json",
+    assert main(["stability", str(CONFIGS / "asw24"), "--alpha", "2", "--mach", "0.08", "--json", "--fidelity", "vlm",
                  "--out", str(tmp_path)]) == 0
     out = json.loads(capsys.readouterr().out)
     avl_names = ["CLa", "CLb", "CLp", "CLq", "CLr", "CYb", "CYp", "CYr", "Clb", "Clp", "Clr", "Cma", "Cmq",
@@ -111,3 +111,37 @@ def test_compare_report(tmp_path, capsys):
     assert len(rows) == 1 + 2 * 2  # 2 configs x 2 alphas x 1 Mach
     assert "not part of" in report  # says the thesis tables are not available to compare against
     assert list(tmp_path.glob("*_spanwise.png"))
+
+
+def test_lifting_line_derivatives_through_the_same_interface():
+    """The stability stage takes any model: on the ASW-24 (lifting line, its default), the group's
+    stab:* equal `mdao stability`'s kernel to 1e-9, CL_alpha and Cm_alpha equal central differences
+    of the lifting line's own CL and Cm over +/-0.1 deg (1e-4 relative: the complex step is exact, the
+    differences are second order), and only alpha and beta derivatives are reported (the lifting line
+    models no rates or controls yet; none is returned as a zero)."""
+    import openmdao.api as om
+
+    from components.aero.interface import Condition
+    from components.lifting_line.model import LiftingLineModel
+    from mdao import build_group
+    from mdao.dsm import flight_state_of
+    from mdao.studies.analyze import lifting_line_of
+    from mdao.studies.stability import run_stability
+
+    ac = load_aircraft(CONFIGS / "asw24")
+    f = ac.si.flight
+    st = run_stability(ac, f.alpha, f.mach)
+    assert st.fidelity == "lifting_line" and st.result.computed == ("alpha", "beta")
+    assert not any(key[1] in ("p", "q", "r", "mach") for key in st.result.derivatives)
+    model = LiftingLineModel(lifting_line_of(ac, flight_state_of(ac, f.mach))[0])
+    up, down = (model.coefficients(Condition(alpha=f.alpha + d)) for d in (0.1, -0.1))
+    for coefficient in ("CL", "Cm"):
+        fd = (up[coefficient] - down[coefficient]) / np.radians(0.2)
+        assert st.result.derivatives[(coefficient, "alpha")] == pytest.approx(fd, rel=1e-4)
+    prob = om.Problem(build_group(ac, {"stability": "derivatives"}), reports=False)
+    prob.setup()
+    prob.run_model()
+    for name, key in (("CLa", ("CL", "alpha")), ("Cma", ("Cm", "alpha")), ("Cnb", ("Cn", "beta")),
+                      ("Clb", ("Cl", "beta"))):
+        assert prob.get_val(f"stab:{name}")[0] == pytest.approx(st.result.derivatives[key], rel=1e-9, abs=1e-12)
+    assert prob.get_val("stab:Xnp", units="m")[0] == pytest.approx(st.result.x_np, rel=1e-9)
