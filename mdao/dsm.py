@@ -23,6 +23,7 @@ from collections import defaultdict
 from dataclasses import dataclass, field
 from typing import Callable, Optional
 
+import numpy as np
 import openmdao.api as om
 
 from .config.loader import LoadedAircraft
@@ -126,7 +127,8 @@ def line_source(ctx: PointContext):
         from components.lifting_line.polars import LinearPolar
 
         ac = ctx.aircraft
-        # The stations' geometry; their polars come from the airfoil stage at run time.
+        # Only the stations' geometry is taken here: the component replaces these stand-in polars with
+        # the airfoil stage's (airfoil:section_polars) before every solve, so they never give a number.
         stations, _ = build_stations(ac.surfaces, polar_override=LinearPolar())
         f = flight_state_of(ac, ctx.mach)
         line = LiftingLine(stations, reference_of(ac), f.kinematic_viscosity, f.speed, ctx.fidelity.aero.control_point)
@@ -345,11 +347,10 @@ def set_flight_defaults(group: om.Group, ac: LoadedAircraft, mach: float):
 
 
 def reference_of(ac: LoadedAircraft):
+    """Reference area, chord, span and moment point of a configuration (SI, geometry axes)."""
     from components.vlm import Reference
 
     r = ac.si.reference
-    import numpy as np
-
     return Reference(r.area, r.chord, r.span, np.array(r.cg, dtype=float))
 
 
