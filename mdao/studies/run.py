@@ -53,13 +53,12 @@ def build_study_model(loaded: LoadedStudy) -> om.Group:
     for point in loaded.study.points:
         mach = ac.si.flight.mach if point.mach is None else point.mach
         group = point_group(ac, None, mach)
-        promoted = [n for n in shared if _point_reads(group, n, ctx)]
-        points.add_subsystem(point.name, group, promotes_inputs=promoted)
-    model.add_subsystem("points", points, promotes_inputs=[n for n in shared if _point_reads(None, n, ctx)])
+        points.add_subsystem(point.name, group, promotes_inputs=[n for n in shared if _point_reads(n, ctx)])
+    model.add_subsystem("points", points, promotes_inputs=[n for n in shared if _point_reads(n, ctx)])
     return model
 
 
-def _point_reads(group, name: str, ctx) -> bool:
+def _point_reads(name: str, ctx) -> bool:
     """Does a point's aero model read this geometry variable (VLM: meshes and incidences; lifting
     line: twists)?"""
     kind = name.rsplit(":", 1)[1]
