@@ -186,7 +186,8 @@ def length_factor_of(ac) -> float:
 
 
 def cmd_compare(args) -> int:
-    from .studies.compare import markdown, run_compare, write_report
+    from .report.compare import markdown, write_report
+    from .studies.compare import run_compare
 
     configs = [_load(c) for c in args.configs]
     names = [ac.name for ac in configs]

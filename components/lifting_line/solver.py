@@ -359,35 +359,32 @@ class LiftingLine:
         return self._result(alpha, beta, G, ok, its, res, used, continued_from)
 
     def _result(self, alpha, beta, G, ok, its, res, method, continued_from):
-        v = freestream(alpha, beta)
-        W, wa, wn, local_alpha, cross, norm = self._state(G, v, self.u_a, self.u_n)
-        cl, cd, cm, _, clipped = self.polar(local_alpha)
-        st, ref = self.st, self.reference
-        force = G[:, None] * cross  # rho = 1, |V| = 1
-        w_hat = W / np.linalg.norm(W, axis=1, keepdims=True)
-        force_total = force + (0.5 * cd * st.area)[:, None] * w_hat
-        r = st.cp - ref.point
-        moment = np.cross(r, force_total) + (0.5 * cm * st.area * st.chord)[:, None] * st.base_axes[2]
-        f_dir, m_dir = output_directions(ref, alpha)
-        y = f_dir @ force_total.sum(axis=0) + m_dir @ moment.sum(axis=0)
-        coefficients = dict(zip(OUTPUTS, y))
-        qS = 0.5 * ref.area
-        cdi = float(force.sum(axis=0) @ v / qS)  # the vortex system's force along the free stream
-        cdp = float((0.5 * cd * st.area) @ (w_hat @ v) / qS)  # section drag along the local flow
-        coefficients.update(CDi=cdi, CD=cdi + cdp, CDp=cdp)
+        coefficients, loads = self._loads(alpha, beta, G)
+        force_total, local_alpha, cl, cd, clipped = loads
+        st = self.st
         lift_dir = np.array([-np.sin(alpha * DEG), 0.0, np.cos(alpha * DEG)])
-        surface_CL = {name: float(force_total[st.surface == k].sum(axis=0) @ lift_dir / qS)
+        surface_CL = {name: float(force_total[st.surface == k].sum(axis=0) @ lift_dir / (0.5 * self.reference.area))
                       for k, name in enumerate(st.names)}
         stalled = local_alpha > self.alpha_stall
-        return LLResult(alpha, beta, bool(ok), int(its), float(res), method, {k: float(v_) for k, v_ in coefficients.items()},
+        return LLResult(alpha, beta, bool(ok), int(its), float(res), method,
+                        {k: float(v_) for k, v_ in coefficients.items()},
                         G, local_alpha, cl, cd, self.reynolds, stalled, clipped, continued_from, surface_CL)
 
     def coefficient_dict(self, alpha, beta, G) -> dict:
         """Every coefficient of a solved circulation (components.aero.interface names: stability and
         body axes, CD = CDi + CDp); complex-step safe."""
+        return self._loads(alpha, beta, G)[0]
+
+    def _loads(self, alpha, beta, G):
+        """(coefficients, (station forces incl. profile drag, local alpha, cl, cd, Re-clipped flag)).
+
+        Forces with rho = 1 and |V| = 1: Kutta-Joukowski on each bound vortex with its local velocity,
+        plus the section drag along the local flow; moments about the reference point with the
+        section pitching moments. CDi is the vortex system's force along the free stream, CDp the
+        section drag's."""
         v = freestream(alpha, beta)
         W, wa, wn, local_alpha, cross, norm = self._state(G, v, self.u_a, self.u_n)
-        cl, cd, cm, _, _ = self.polar(local_alpha)
+        cl, cd, cm, _, clipped = self.polar(local_alpha)
         st, ref = self.st, self.reference
         force = G[:, None] * cross
         w_hat = W / np.sqrt(np.sum(W * W, axis=1, keepdims=True))
@@ -400,7 +397,7 @@ class LiftingLine:
         y["CDi"] = force.sum(axis=0) @ v / qS
         y["CDp"] = profile.sum(axis=0) @ v / qS
         y["CD"] = y["CDi"] + y["CDp"]
-        return y
+        return y, (force + profile, local_alpha, cl, cd, clipped)
 
     def output_vector(self, alpha, beta, G) -> np.ndarray:
         """(CL, CD, CDi, CDp, CY, Cl, Cm, Cn) of a solved circulation; complex-step safe."""

@@ -1,0 +1,155 @@
+"""The comparison report of `mdao compare`: markdown tables (laid out as the seed thesis's), CSV files
+and spanwise plots, from a Comparison (mdao.studies.compare)."""
+from __future__ import annotations
+
+import csv
+import io
+from pathlib import Path
+
+from components.stability.derivatives import SUFFIX, UNITS
+
+from ..studies.compare import FUN3D, PUBLISHED_LIFT_SLOPE, TABLE_COEFFICIENTS, Comparison
+
+
+
+def _table(header: list[str], rows: list[list]) -> str:
+    def fmt(v):
+        return f"{v:.5f}" if isinstance(v, float) else str(v)
+
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(fmt(v) for v in row) + " |" for row in rows]
+    return "\n".join(lines)
+
+
+def markdown(cmp: Comparison) -> str:
+    names = [ac.name for ac in cmp.configs]
+    fid = {ac.name: f"vlm ({ac.config.fidelity.aero.compressibility}, bodies {ac.config.fidelity.aero.bodies})" for ac in cmp.configs}
+    out = [f"# Configuration comparison: {', '.join(names)}", "",
+           "Fidelity: " + "; ".join(f"{n}: {fid[n]}" for n in names) + ".",
+           "Reference areas and points: each configuration's own (`reference:` of its aircraft.yaml).",
+           f"Computed in {cmp.seconds:.1f} s.", "",
+           "The thesis's VSPAERO coefficient and derivative tables (4.1-4.8, B.1, B.2) are not part of the",
+           "reference data available to this project, so the tables below are this project's values only;",
+           "the one outside comparison is the TBW-I lift-curve slope (Table 4.9 equivalent). Some thesis",
+           "moment values are not physical (Cm of -78 at alpha 2 deg, CMy_alpha of -5090) and are not targets.", ""]
+    out.append("## Coefficients (thesis Tables 4.1-4.6)\n")
+    for mach in cmp.machs:
+        for n in names:
+            rows = [[a] + [cmp.coefficients[(n, mach, a)][c] for c in TABLE_COEFFICIENTS]
+                    for a in cmp.alphas]
+            out += [f"### {n}, Mach {mach:g}", "", _table(["alpha (deg)"] + list(TABLE_COEFFICIENTS), rows), ""]
+    any_st = next(iter(cmp.stability.values()))
+    alpha_d = any_st.result.condition.alpha
+    variables = ["alpha", "beta", "p", "q", "r", "mach", "u"]
+    for coefficient, title in (("CL", "CL derivatives (thesis Table 4.7)"), ("CD", "CD derivatives (thesis Table 4.8)")):
+        rows = []
+        for n in names:
+            for mach in cmp.machs:
+                r = cmp.stability[(n, mach)].result
+                rows.append([n, mach] + [r.derivatives[(coefficient, v)] for v in variables])
+        header = ["config", "Mach"] + [f"{coefficient}{SUFFIX[v]} ({UNITS[v]})" for v in variables]
+        out += [f"## {title}, alpha {alpha_d:g} deg", "", _table(header, rows), ""]
+    for group, title in ((("CFx", "CFy", "CFz"), "Force derivatives, body axes (thesis Table B.1)"),
+                         (("CMx", "CMy", "CMz"), "Moment derivatives, body axes (thesis Table B.2)")):
+        rows = []
+        for n in names:
+            for mach in cmp.machs:
+                r = cmp.stability[(n, mach)].result
+                for c in group:
+                    rows.append([n, mach, c] + [r.derivatives[(c, v)] for v in variables])
+        header = ["config", "Mach", "coef"] + [f"{SUFFIX[v]} ({UNITS[v]})" for v in variables]
+        out += [f"## {title}, alpha {alpha_d:g} deg", "", _table(header, rows), ""]
+    rows = []
+    for n in names:
+        for mach in cmp.machs:
+            st = cmp.stability[(n, mach)]
+            sm = st.result.static_margin
+            rows.append([n, mach, st.result.x_np / _length(st.aircraft), "n/a" if sm is None else sm])
+    out += ["## Neutral point and static margin", "", _table(["config", "Mach", "x_np (config length unit)", "static margin"], rows), ""]
+    if cmp.lift_slope:
+        out += ["## TBW-I lift-curve slope, alpha 2.5 deg, Mach 0.7 (thesis Table 4.9)", ""]
+        ours = cmp.lift_slope["+ bodies (" + _tbw(cmp).config.fidelity.aero.compressibility + ")"]
+        rows = [[label, value, 100 * (ours - value) / value] for label, value in PUBLISHED_LIFT_SLOPE]
+        rows.append([f"this project, {fid['tbw']}", ours, 0.0])
+        out += [_table(["method", "CL_alpha (1/rad)", "this project vs it (%)"], rows), "",
+                "Published values: Ting et al., AIAA 2014-2597, as quoted by the seed thesis. Reference area "
+                f"{_tbw(cmp).config.reference.area:g} {_tbw(cmp).config.units.length}^2.", "",
+                "Breakdown of this project's value:", "",
+                _table(["model", "CL_alpha (1/rad)", "vs FUN3D (%)"],
+                       [[k, v, 100 * (v - FUN3D) / FUN3D] for k, v in cmp.lift_slope.items()]), ""]
+        out += ["Differences from the thesis's OpenVSP value come from the geometry (derived here from the seed",
+                "figures and the Georgia Tech layout, not the thesis's own .vsp3), the body model (cruciform plates",
+                "of the estimated fuselage and gear-pod bodies) and the compressibility model (VSPAERO applies a",
+                "loading-dependent effective Mach per panel, which this project does not).", ""]
+    if cmp.plots:
+        out += ["## Spanwise loading plots", ""] + [f"![{p.stem}]({p.name})" for p in cmp.plots] + [""]
+    return "\n".join(out)
+
+
+def _length(ac) -> float:
+    from ..config.loader import length_factor
+
+    return length_factor(ac.config)
+
+
+def _tbw(cmp):
+    return next(ac for ac in cmp.configs if ac.name == "tbw")
+
+
+def coefficients_csv(cmp: Comparison) -> str:
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    w.writerow(["config", "mach", "alpha_deg"] + list(TABLE_COEFFICIENTS) + ["CDi", "CY"])
+    for (n, mach, a), c in cmp.coefficients.items():
+        w.writerow([n, mach, a] + [f"{c[k]:.8g}" for k in TABLE_COEFFICIENTS] + [f"{c['CDi']:.8g}", f"{c['CY']:.8g}"])
+    return buf.getvalue()
+
+
+def derivatives_csv(cmp: Comparison) -> str:
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    w.writerow(["config", "mach", "alpha_deg", "name", "coefficient", "variable", "units", "value"])
+    for (n, mach), st in cmp.stability.items():
+        r = st.result
+        for (c, v), val in r.derivatives.items():
+            unit = "per deg" if v.startswith("d:") else UNITS[v]
+            w.writerow([n, mach, r.condition.alpha, r.name(c, v), c, v, unit, f"{val:.10g}"])
+    return buf.getvalue()
+
+
+def lift_slope_csv(cmp: Comparison) -> str:
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    w.writerow(["source", "CL_alpha_per_rad"])
+    for label, value in PUBLISHED_LIFT_SLOPE:
+        w.writerow([label, value])
+    for label, value in cmp.lift_slope.items():
+        w.writerow([f"this project: {label}", f"{value:.6f}"])
+    return buf.getvalue()
+
+
+def write_report(cmp: Comparison, folder: Path) -> list[Path]:
+    from ..report.plots import spanwise_plot_cases
+
+    folder.mkdir(parents=True, exist_ok=True)
+    cmp.plots.clear()
+    for ac in cmp.configs:
+        cases = []
+        for mach in cmp.machs:
+            alpha = cmp.stability[(ac.name, mach)].result.condition.alpha
+            entry = cmp.coefficients[(ac.name, mach, alpha)]
+            cases.append((entry["strips"], entry["lattice"], f"M {mach:g}"))
+        path = folder / f"{ac.name}_a{alpha:g}_spanwise.png"
+        spanwise_plot_cases(cases, path, f"{ac.name}: alpha {alpha:g} deg, Mach " + ", ".join(f"{m:g}" for m in cmp.machs),
+                            ac.config.units.length, _length(ac), show_cdi=True)
+        cmp.plots.append(path)
+    files = {"compare.md": markdown(cmp), "coefficients.csv": coefficients_csv(cmp),
+             "derivatives.csv": derivatives_csv(cmp)}
+    if cmp.lift_slope:
+        files["lift_slope.csv"] = lift_slope_csv(cmp)
+    paths = []
+    for name, text in files.items():
+        (folder / name).write_text(text)
+        paths.append(folder / name)
+    return paths + cmp.plots
+
