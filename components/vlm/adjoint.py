@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .biot_savart import _block, _row_blocks
+from .biot_savart import _block, _row_blocks, trefftz_pair_wash
 from .lattice import panel_geometry
 from .solver import OUTPUTS, Condition, VLMError, VLMSystem
 
@@ -86,13 +86,7 @@ def _trefftz_gradients(lat, gamma):
     strip_gamma = np.bincount(lat.strip, gamma, len(rep))
 
     def wn_matrix(E_y, E_z, d_y, d_z, ay, az, by, bz):
-        total = 0.0
-        for y0, z0, sign in ((by, bz, 1.0), (ay, az, -1.0)):
-            dy = E_y[:, None] - y0[None, :]
-            dz = E_z[:, None] - z0[None, :]
-            r2 = dy * dy + dz * dz + core2
-            total = total + sign * (dz * d_z[:, None] + dy * d_y[:, None]) / (2 * np.pi * r2)
-        return total
+        return trefftz_pair_wash(E_y, E_z, d_y, d_z, ay, az, by, bz, core2)
 
     ar, br = a[rep], b[rep]
     args = [ar[:, 1] + f * (br[:, 1] - ar[:, 1]), ar[:, 2] + f * (br[:, 2] - ar[:, 2]),

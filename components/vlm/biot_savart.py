@@ -212,17 +212,24 @@ def trefftz_normal_wash(a, b, core, weights: np.ndarray, span_fraction: np.ndarr
     out = np.empty((len(ym), weights.shape[1]))
 
     def work(rows):
-        wn = np.zeros((rows.stop - rows.start, len(a)))
-        for y0, z0, sign in ((yb, zb, 1.0), (ya, za, -1.0)):
-            dy = ym[rows, None] - y0[None, :]
-            dz = zm[rows, None] - z0[None, :]
-            r2 = dy * dy + dz * dz + core2
-            # point vortex: (vy, vz) = gamma/(2 pi r^2) (-dz, dy); dotted with (-dzn, dyn)
-            wn += sign * (dz * dzn[rows, None] + dy * dyn[rows, None]) / (2 * np.pi * r2)
-        out[rows] = wn @ weights
+        out[rows] = trefftz_pair_wash(ym[rows], zm[rows], dyn[rows], dzn[rows], ya, za, yb, zb, core2) @ weights
 
     _for_row_blocks(len(ym), len(a), work)
     return out
+
+
+def trefftz_pair_wash(ym, zm, dyn, dzn, ya, za, yb, zb, core2):
+    """(strips, wakes) Trefftz normal wash x width at sampling points (ym, zm) with width vectors
+    (dyn, dzn), from each wake's two 2D point vortices (+1 at b, -1 at a, vorticity along +x) with a
+    core; complex-step safe (the adjoint differentiates it)."""
+    total = 0.0
+    for y0, z0, sign in ((yb, zb, 1.0), (ya, za, -1.0)):
+        dy = ym[:, None] - y0[None, :]
+        dz = zm[:, None] - z0[None, :]
+        r2 = dy * dy + dz * dz + core2
+        # point vortex: (vy, vz) = gamma/(2 pi r^2) (-dz, dy); dotted with (-dzn, dyn)
+        total = total + sign * (dz * dzn[:, None] + dy * dyn[:, None]) / (2 * np.pi * r2)
+    return total
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
