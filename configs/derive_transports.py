@@ -158,7 +158,7 @@ def derive(case: str) -> tuple[str, dict]:
           f"  # [S1] gear-pod tip; chord = {src} area / span")
         w(f"      - {{le: {vec(tip)}, chord: {f(strut_chord)}, twist: 0.0, airfoil: ../airfoils/gt_tbw/strut_section_0.dat}}"
           f"  # derived: on the wing, y-z length = {src} span / 2 = {f(length, 3)} ft")
-        w("    panels: {chordwise: 4, spanwise: 16, spacing: uniform}  # uniform: both ends are junctions (VLM junction rule)")
+        w("    panels: {chordwise: 4, spanwise: 16, spacing: cosine}  # cosine: strips clustered at both junctions (VLM junction rule)")
         w("    attach:")
         w(f"      - {{end: tip, surface: wing, eta: {f(eta_s, 5)}, xc: {STRUT_XC_ON_WING}}}  # derived (see docstring), x/c [S1]")
     if c["jury"]:
@@ -177,7 +177,7 @@ def derive(case: str) -> tuple[str, dict]:
           f"  # derived: strut mid-length [S1 station]; chord = {src} area / span")
         w(f"      - {{le: {vec(upper)}, chord: {f(jury_chord)}, twist: 0.0, airfoil: ../airfoils/gt_tbw/jury_section_0.dat}}"
           f"  # derived: on the wing, length = {src} span / 2 = {f(length, 3)} ft")
-        w("    panels: {chordwise: 4, spanwise: 6, spacing: uniform}  # uniform: both ends are junctions (VLM junction rule)")
+        w("    panels: {chordwise: 4, spanwise: 6, spacing: cosine}  # cosine: strips clustered at both junctions (VLM junction rule)")
         w("    attach:")
         w(f"      - {{end: root, surface: strut, eta: {JURY_ETA_ON_STRUT}, xc: {JURY_XC_ON_STRUT}}}  # [S1] jury station on the strut")
         w(f"      - {{end: tip, surface: wing, eta: {f(eta_j, 5)}, xc: {JURY_XC_ON_WING}}}  # derived: seed length; x/c [S1]")

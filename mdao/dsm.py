@@ -115,7 +115,7 @@ def lattice_cache(ctx: PointContext):
         ac, aero = ctx.aircraft, ctx.fidelity.aero
         meshes = aircraft_meshes(ac.surfaces, distributions=aircraft_distributions(ac.surfaces))
         plates = aircraft_meshes({}, ac.si.bodies, aero.bodies)
-        ctx.shared["lattice"] = LatticeCache(meshes, plates, reference_of(ac), aero.compressibility)
+        ctx.shared["lattice"] = LatticeCache(meshes, plates, reference_of(ac), aero.compressibility, aero.trailing_legs)
     return ctx.shared["lattice"]
 
 

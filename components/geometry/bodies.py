@@ -14,9 +14,10 @@ import numpy as np
 from .surface import SurfaceGeometry
 
 MIN_TIP_CHORD_FRACTION = 0.02  # plates end in a short chord where nose and tail tapers meet
+PLATE_CHORDWISE, PLATE_SPANWISE = 8, 3  # panels of each plate (spanwise: per side of the axis)
 
 
-def body_plates(body, chordwise: int = 8, spanwise: int = 3) -> list[SurfaceGeometry]:
+def body_plates(body, chordwise: int = PLATE_CHORDWISE, spanwise: int = PLATE_SPANWISE) -> list[SurfaceGeometry]:
     """Horizontal and vertical plates of a body (SI body from the config)."""
     x0, y0, z0 = body.position
     R, L = body.max_diameter / 2, body.length

@@ -236,12 +236,22 @@ def span_distribution(le: np.ndarray, n_strips: int, spacing: str, extra_breaks=
     Cosine: nodes at t = (1 - cos(theta))/2 with theta uniform over the half-span, the nearest node
     snapped to each break; the control point of each strip sits at its cosine-angle midpoint, as AVL
     does, which makes the lift converge with few strips. Uniform: equal strips, mid-strip points.
+
+    Cosine on a surface that other surfaces meet (extra_breaks): the span is cut at every section
+    break and junction, strips are shared out by length, and within each piece they are cosine-
+    clustered towards the root, the tip and each junction (uniform towards a plain section break).
+    A member meeting this surface at a shallow angle lies within a strip width of it over a length
+    that shrinks only with the strips there; clustering them is what makes its load converge with
+    the mesh (the TBW-I mesh study in tests/components/vlm).
     """
     s = np.real(spanwise_coordinate(le))
     breaks = s / s[-1]
     n_seg = len(s) - 1
     interior = sorted(set(np.round(np.concatenate([breaks[1:-1], np.asarray(extra_breaks, float)]), 12)) - {0.0, 1.0})
     n_strips = max(n_strips, len(interior) + 1)
+    junctions = set(np.round(np.asarray(extra_breaks, float), 12)) - {0.0, 1.0}
+    if spacing == "cosine" and junctions:
+        return _junction_distribution(breaks, interior, junctions, n_strips)
     theta = np.linspace(0.0, np.pi, n_strips + 1)
     t = 0.5 * (1 - np.cos(theta)) if spacing == "cosine" else np.linspace(0.0, 1.0, n_strips + 1)
     # Snap: every interior break takes the nearest free interior node.
@@ -271,6 +281,36 @@ def span_distribution(le: np.ndarray, n_strips: int, spacing: str, extra_breaks=
 
     node_segment, node_u = locate(t)
     cp_segment, cp_u = locate(t_cp)
+    return SpanDistribution(node_segment, node_u, cp_segment, cp_u, t, t_cp)
+
+
+def _locate(breaks: np.ndarray, tt: np.ndarray):
+    n_seg = len(breaks) - 1
+    seg = np.clip(np.searchsorted(breaks, tt, side="right") - 1, 0, n_seg - 1)
+    return seg, (tt - breaks[seg]) / (breaks[seg + 1] - breaks[seg])
+
+
+def _junction_distribution(breaks: np.ndarray, interior: list, junctions: set, n_strips: int) -> SpanDistribution:
+    """Per-piece cosine spacing clustered at the root, the tip and the junctions (span_distribution)."""
+    edges = np.concatenate([[0.0], interior, [1.0]])
+    alloc = np.maximum(2, np.round(np.diff(edges) * n_strips).astype(int))
+    nodes, cps = [], []
+    for i, n in enumerate(alloc):
+        lo, hi = edges[i], edges[i + 1]
+        left = i == 0 or round(lo, 12) in junctions
+        right = i == len(alloc) - 1 or round(hi, 12) in junctions
+        u = np.linspace(0.0, 1.0, n + 1)
+        if left and right:
+            u = 0.5 * (1 - np.cos(np.pi * u))
+        elif left:
+            u = 1 - np.cos(0.5 * np.pi * u)
+        elif right:
+            u = np.sin(0.5 * np.pi * u)
+        nodes.append(lo + (hi - lo) * u[:-1])
+        cps.append(lo + (hi - lo) * 0.5 * (u[1:] + u[:-1]))
+    t, t_cp = np.concatenate(nodes + [[1.0]]), np.concatenate(cps)
+    node_segment, node_u = _locate(breaks, t)
+    cp_segment, cp_u = _locate(breaks, t_cp)
     return SpanDistribution(node_segment, node_u, cp_segment, cp_u, t, t_cp)
 
 

@@ -12,7 +12,8 @@ everything else is differentiated by hand. The panel geometry's dependence on it
 and its strip incidence is taken by complex step per panel (each panel depends on its own corners
 only, so one perturbation covers all panels) and scattered to the mesh nodes.
 
-Frozen in the derivatives (and in the component): the vortex-core radii (baseline geometry) and the
+Frozen in the derivatives (and in the component): the vortex-core radii, own and junction (baseline
+geometry), and the
 Mach number (its partial is taken by central differences of the whole analysis). Not available for
 compressibility 'kt', whose per-panel rule is not differentiated here.
 """
@@ -20,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .biot_savart import _block, _row_blocks, trefftz_pair_wash
+from .biot_savart import _block, _row_blocks, receiving_cores, trefftz_pair_wash
 from .lattice import panel_geometry
 from .solver import OUTPUTS, Condition, VLMError, VLMSystem
 
@@ -82,11 +83,16 @@ def _trefftz_gradients(lat, gamma):
     """
     rep = lat.strip_rep
     f = lat.span_fraction[rep]
-    a, b, core2 = lat.a, lat.b, (lat.core**2)[None, :]
+    a, b = lat.a, lat.b
     strip_gamma = np.bincount(lat.strip, gamma, len(rep))
+    groups = list(receiving_cores(lat.surface, lat.core, lat.junction_core, lat.strip_surface))
 
-    def wn_matrix(E_y, E_z, d_y, d_z, ay, az, by, bz):
-        return trefftz_pair_wash(E_y, E_z, d_y, d_z, ay, az, by, bz, core2)
+    def wn_matrix(E_y, E_z, d_y, d_z, ay, az, by, bz):  # strips' samples, each wake; cores by the junction rule
+        dtype = np.result_type(E_y, E_z, d_y, d_z, ay, az, by, bz)
+        T = np.empty((len(E_y), len(ay)), dtype=dtype)
+        for _, sel, core in groups:
+            T[sel] = trefftz_pair_wash(E_y[sel], E_z[sel], d_y[sel], d_z[sel], ay, az, by, bz, (core**2)[None, :])
+        return T
 
     ar, br = a[rep], b[rep]
     args = [ar[:, 1] + f * (br[:, 1] - ar[:, 1]), ar[:, 2] + f * (br[:, 2] - ar[:, 2]),
@@ -113,9 +119,11 @@ def _trefftz_gradients(lat, gamma):
 
 
 def geometry_sensitivities(system: VLMSystem, cond: Condition):
-    """d(OUTPUTS)/d(panel a, b, cp, mid, normal, tilt): dict of (n, 3, m) arrays."""
-    if system.compressibility == "kt" and system.mach > 0:
-        raise VLMError("geometry derivatives are not available for compressibility 'kt'; use 'pg'")
+    """d(OUTPUTS)/d(panel a, b, cp, mid, normal, tilt): dict of (n, 3, m) arrays, and te_x (n, 2, m),
+    the trailing-edge x behind each panel's legs."""
+    if system.compressibility in ("kt", "vspaero") and system.mach > 0:
+        raise VLMError(f"geometry derivatives are not available for compressibility '{system.compressibility}'; "
+                       "use 'pg'")
     lat, ref = system.lattice, system.reference
     beta = system.beta
     S = np.array([1.0 / beta, 1.0, 1.0])
@@ -137,9 +145,19 @@ def geometry_sensitivities(system: VLMSystem, cond: Condition):
     # --- dy/dgamma: direct, through the induced velocity at the bound midpoints, Trefftz drag
     dy_dgamma = np.einsum("ic,ioc->io", v_local, np.cross(l[:, None, :], c))
     stretch_a, stretch_b = lat.a * S, lat.b * S
-    core = lat.core / beta
+    everywhere = np.arange(n)
     u_stretched = u.transpose(0, 2, 1) * S[None, :, None]  # (n, 3, m): physical u . W = (S u) . W_s
-    dy_dgamma += _induced_transpose(lat.mid * S, stretch_a, stretch_b, core, u_stretched)
+    for _, sel, core in system.receiving(everywhere):
+        dy_dgamma += _induced_transpose(lat.mid[sel] * S, stretch_a, stretch_b, core, u_stretched[sel])
+    # --- trailing-leg forces (solver.leg_loads): linear in each panel's own circulation and geometry
+    dy_dgamma += _leg_contributions(system, f_panel, m_dir, np.ones(n), v, omega)
+    g["te_x"] = np.zeros((n, 2, m))
+    for key, base in (("a", lat.a), ("b", lat.b), ("te_x", lat.trailing_edge_x)):
+        for k in range(base.shape[1]):
+            shifted = base.astype(complex)
+            shifted[:, k] += 1j * H
+            geometry = {key: shifted}
+            g[key][:, k, :] += _leg_contributions(system, f_panel, m_dir, gamma, v, omega, **geometry).imag / H
     ga_t, gb_t, dD_dgamma = _trefftz_gradients(lat, gamma)
     i_cdi = OUTPUTS.index("CDi")
     scale_cdi = 1.0 / (0.5 * ref.area)
@@ -147,7 +165,7 @@ def geometry_sensitivities(system: VLMSystem, cond: Condition):
     g["a"][:, :, i_cdi] += ga_t * scale_cdi
     g["b"][:, :, i_cdi] += gb_t * scale_cdi
     # --- induced velocity at the midpoints depends on mid, a, b
-    gm, ga, gb, _ = _pair_gradients(lat.mid * S, stretch_a, stretch_b, core, u_stretched, gamma)
+    gm, ga, gb, _ = _receiving_pair_gradients(system, lat.mid * S, stretch_a, stretch_b, u_stretched, gamma)
     g["mid"] += gm * S[None, :, None]
     g["a"] += ga * S[None, :, None]
     g["b"] += gb * S[None, :, None]
@@ -155,7 +173,7 @@ def geometry_sensitivities(system: VLMSystem, cond: Condition):
     psi = system.solve_linear(dy_dgamma, trans=1)  # (n, m)
     n_scaled = lat.normal * S
     fw = -(psi[:, None, :] * n_scaled[:, :, None])  # field weights of -psi^T (A gamma)
-    gc, ga, gb, induced_cp = _pair_gradients(lat.cp * S, stretch_a, stretch_b, core, fw, gamma)
+    gc, ga, gb, induced_cp = _receiving_pair_gradients(system, lat.cp * S, stretch_a, stretch_b, fw, gamma)
     g["cp"] += gc * S[None, :, None]
     g["a"] += ga * S[None, :, None]
     g["b"] += gb * S[None, :, None]
@@ -169,6 +187,28 @@ def geometry_sensitivities(system: VLMSystem, cond: Condition):
         deflection += lat.control_gain[k] * np.radians(cond.deflections.get(ctl, 0.0))
     g["tilt"] += -(deflection[:, None] * v[None, :])[:, :, None] * psi[:, None, :]
     return g
+
+
+def _leg_contributions(system: VLMSystem, f_panel, m_dir, gamma, v, omega, **geometry) -> np.ndarray:
+    """(n, m): each panel's trailing legs' share of every output (solver.leg_loads with this geometry)."""
+    force, moment = system.leg_loads(gamma, v, omega, **geometry)
+    return np.einsum("ioc,ic->io", f_panel, force) + moment @ m_dir.T
+
+
+def _receiving_pair_gradients(system: VLMSystem, fields, a, b, field_weights, source_weights):
+    """_pair_gradients with every panel's field point seeing the cores of its own surface (the
+    junction rule): the field gradients and induced velocities by rows, the source gradients summed."""
+    n = len(fields)
+    g_field = np.zeros((n, 3, field_weights.shape[2]))
+    induced = np.zeros((n, 3))
+    g_a = np.zeros((len(a), 3, field_weights.shape[2]))
+    g_b = np.zeros_like(g_a)
+    for _, sel, core in system.receiving(np.arange(n)):
+        gf, ga, gb, ind = _pair_gradients(fields[sel], a, b, core, field_weights[sel], source_weights)
+        g_field[sel], induced[sel] = gf, ind
+        g_a += ga
+        g_b += gb
+    return g_field, g_a, g_b, induced
 
 
 def _induced_transpose(fields, a, b, core, field_weights):
@@ -203,6 +243,9 @@ def chain_to_mesh(lat, g: dict, node_points: np.ndarray, incidence: np.ndarray):
             geo = panel_geometry(*shifted, lat.span_fraction, inc, lat.camber)
             d_panel = contract({k: geo[k].imag / H for k in keys})  # (n, m)
             np.add.at(d_nodes[:, comp, :], lat.corners[:, corner], d_panel)
+    if "te_x" in g:  # the trailing-edge x behind each leg is a mesh node's x
+        for side in range(2):
+            np.add.at(d_nodes[:, 0, :], lat.trailing_edge_nodes[:, side], g["te_x"][:, side, :])
     geo = panel_geometry(*corners, lat.span_fraction, inc + 1j * H, lat.camber)
     d_panel = contract({k: geo[k].imag / H for k in keys})
     d_incidence = np.zeros((len(incidence), m))

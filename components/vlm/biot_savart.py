@@ -4,11 +4,24 @@ A horseshoe of unit circulation is a bound segment a -> b plus two semi-infinite
 parallel to the +x geometry axis (body x axis, as AVL does): one arriving from +inf at a, one leaving
 b to +inf. Positive circulation along a -> b with a on the left (smaller y for a wing) makes lift.
 
-Vortex core (the junction rule, part 1): every segment's induced velocity is multiplied by
-h^2 / (h^2 + delta^2), h the distance from the segment's line, delta the core radius of the segment's
-horseshoe (CORE_FRACTION x its panel's chordwise length). The forms below are written so that points
-on a vortex line give zero instead of 0/0. Part 2 lives in the geometry: a host surface gets a strip
-edge wherever a strut or jury meets it, so a member's trailing leg coincides with one of the host's.
+Vortex core: every segment's induced velocity is multiplied by h^2 / (h^2 + delta^2), h the distance
+from the segment's line, delta the core radius of the segment's horseshoe. The forms below are written
+so that points on a vortex line give zero instead of 0/0. The junction rule:
+- Seen from its own surface, a horseshoe has a small core: CORE_FRACTION x its panel's chordwise length.
+- Seen from any other surface, its core is JUNCTION_CORE_WIDTHS x the y-z width of its bound segment
+  (at least the small core). This is AVL's rule (aic.f and atpforc.f take a larger core whenever field
+  point and vortex lie on different components, avl.f's default VRCOREW = 2 strip widths, with a
+  core form h^2 / sqrt(h^4 + delta^4) that smooths over a narrower band than this one's). A strut
+  that meets the wing at a shallow angle (12 deg on the TBW-I) puts its outer control points closer
+  to the wing's lattice than that lattice's own spacing; with a small core those points see the
+  individual bound vortices and legs, and the strut's load swings with the mesh (TBW-I CL_alpha 8.81,
+  8.35, 8.68 for meshes x1, x2, x3). The wide core smooths what a surface sees of another surface's
+  lattice over a width that shrinks with the mesh, so the converged limit is unchanged.
+- The width, 0.5, is the TBW-I mesh study's (tests/components/vlm: with junction-clustered strips,
+  CL_alpha 8.528, 8.529, 8.507 for meshes x1, x2, x3; widths 0.25, 0.35 and 0.75 give 8.54, 8.50 and
+  8.61 at x2, each tending to about 8.5 as the mesh refines). No reference value entered the choice.
+- In the geometry, a host surface gets a strip edge wherever a strut or jury meets it, so a member's
+  trailing leg coincides with one of the host's.
 Reference: Katz & Plotkin, Low-Speed Aerodynamics, 2nd ed., sec. 10.4.5 (segment formula).
 """
 from __future__ import annotations
@@ -20,6 +33,7 @@ import numpy as np
 from numba import njit, prange
 
 CORE_FRACTION = 0.01
+JUNCTION_CORE_WIDTHS = 0.5  # core seen from another surface, in bound-segment y-z widths (see above)
 FOUR_PI = 4.0 * np.pi
 THREADS = max(1, int(os.environ.get("MDAO_THREADS", os.cpu_count() or 1)))
 CHUNK_PAIRS = 24576  # point-horseshoe pairs per block: small enough to stay in cache (measured best)
@@ -42,20 +56,21 @@ def horseshoe_velocity(points: np.ndarray, a: np.ndarray, b: np.ndarray, core: n
     return out
 
 
-def normal_wash(points: np.ndarray, normals: np.ndarray, a, b, core) -> np.ndarray:
-    """(N, M) velocity along `normals` at `points`: the aerodynamic influence matrix.
+def normal_wash(points: np.ndarray, normals: np.ndarray, a, b, core, bound: bool = True) -> np.ndarray:
+    """(N, M) velocity along `normals` at `points`: the aerodynamic influence matrix (bound=False:
+    the trailing legs only, from a and b).
 
     Real input goes through a compiled kernel (one pass per pair instead of one numpy pass per
     operation); complex input (complex-step partials) through the vectorised numpy form."""
     arrays = [np.asarray(x) for x in (points, normals, a, b, core)]
-    if all(x.dtype.kind == "f" for x in arrays):
+    if bound and all(x.dtype.kind == "f" for x in arrays):
         pts, nrm, a_, b_, core_ = (np.ascontiguousarray(x, dtype=float) for x in arrays)
         return _normal_wash_compiled(pts, nrm, a_, b_, core_ * core_)
     out = np.empty((len(points), len(a)))
     src = _sources(a, b, core, np.result_type(points, a, b, core))
 
     def work(rows):
-        vx, vy, vz = _block(points[rows], a, b, core, True, src)
+        vx, vy, vz = _block(points[rows], a, b, core, bound, src)
         nx, ny, nz = (normals[rows, k][:, None] for k in range(3))
         out[rows] = vx * nx + vy * ny + vz * nz
 
@@ -63,18 +78,26 @@ def normal_wash(points: np.ndarray, normals: np.ndarray, a, b, core) -> np.ndarr
     return out
 
 
-def induced_contracted(points: np.ndarray, a, b, core, weights: np.ndarray) -> np.ndarray:
+def induced_contracted(points: np.ndarray, a, b, core, weights: np.ndarray, bound: bool = True) -> np.ndarray:
     """(N, 3, R) = sum over horseshoes of velocity x weights (M, R): induced velocity of R solutions,
-    without storing the (N, M, 3) influence tensor."""
+    without storing the (N, M, 3) influence tensor (bound=False: the trailing legs only)."""
     out = np.empty((len(points), 3, weights.shape[1]))
     src = _sources(a, b, core, np.result_type(points, a, b, core))
 
     def work(rows):
-        for k, v in enumerate(_block(points[rows], a, b, core, True, src)):
+        for k, v in enumerate(_block(points[rows], a, b, core, bound, src)):
             out[rows, k, :] = v @ weights
 
     _for_row_blocks(len(points), len(a), work)
     return out
+
+
+def receiving_cores(surface: np.ndarray, own: np.ndarray, other: np.ndarray, field_surface: np.ndarray):
+    """(surface index, field rows, core of every horseshoe as seen from that surface): the junction
+    rule, one group of field points per receiving surface. surface, own, other: per horseshoe;
+    field_surface: the surface of each field point."""
+    for k in np.unique(field_surface):
+        yield int(k), np.flatnonzero(field_surface == k), np.where(surface == k, own, other)
 
 
 def _row_blocks(n: int, m: int):

@@ -38,14 +38,15 @@ class LatticeCache:
     compressibility: 'none' or 'pg' (the adjoint partials cover Prandtl-Glauert-Goethert; 'kt' is
     refused here, not silently replaced)."""
 
-    def __init__(self, meshes: list, fixed_meshes: list, reference: Reference, compressibility: str = "pg"):
+    def __init__(self, meshes: list, fixed_meshes: list, reference: Reference, compressibility: str = "pg",
+                 trailing_legs: bool = True):
         if compressibility not in ("none", "pg"):
             raise ValueError(f"compressibility '{compressibility}' has no partials in the OpenMDAO model "
                              "(none or pg; kt runs from mdao analyze, sweep and stability)")
         self.meshes, self.fixed_meshes = meshes, fixed_meshes
-        self.reference, self.compressibility = reference, compressibility
+        self.reference, self.compressibility, self.trailing_legs = reference, compressibility, trailing_legs
         baseline = build_lattice(meshes + fixed_meshes)
-        self.core = baseline.core  # vortex cores frozen at the baseline geometry
+        self.core, self.junction_core = baseline.core, baseline.junction_core  # frozen at the baseline geometry
         self.controls = tuple(baseline.control_names)
         self.surfaces = tuple(baseline.surfaces)
         self.names = [m.name for m in meshes]
@@ -73,8 +74,10 @@ class LatticeCache:
         if key != self._key:
             meshes = [dataclasses.replace(m, points=inputs[f"{m.name}:mesh"].copy(),
                                           incidence=inputs[f"{m.name}:incidence"].copy()) for m in self.meshes]
-            lattice = dataclasses.replace(build_lattice(meshes + self.fixed_meshes), core=self.core)
-            self._system = VLMSystem(lattice, self.reference, float(inputs["flight:mach"][0]), self.compressibility)
+            lattice = dataclasses.replace(build_lattice(meshes + self.fixed_meshes), core=self.core,
+                                          junction_core=self.junction_core)
+            self._system = VLMSystem(lattice, self.reference, float(inputs["flight:mach"][0]), self.compressibility,
+                                     trailing_legs=self.trailing_legs)
             self._key = key
         return self._system
 

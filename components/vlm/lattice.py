@@ -13,7 +13,7 @@ import numpy as np
 
 from components.geometry.surface import SurfaceMesh
 
-from .biot_savart import CORE_FRACTION
+from .biot_savart import CORE_FRACTION, JUNCTION_CORE_WIDTHS
 
 
 class LatticeError(ValueError):
@@ -26,7 +26,9 @@ class Lattice:
 
     Panel arrays (n,): a, b bound-vortex ends; cp control point; mid bound midpoint; normal unit normal
     with incidence and camber; tilt = d(normal)/d(deflection) per radian (span_dir x normal);
-    area; core (m); strip (global strip index); surface (index into `surfaces`); span_fraction: the
+    area; core (m): the vortex core seen from the horseshoe's own surface; junction_core (m): the core seen
+    from any other surface (see biot_savart, the junction rule); strip (global strip index); surface
+    (index into `surfaces`); span_fraction: the
     control point's spanwise position between a and b; camber: camber slope at the control point;
     corners (n, 4): indices of the panel's p00, p01, p10, p11 among all surfaces' mesh nodes (each
     mesh flattened row-major, surfaces in order); incidence_index: the panel's strip among all strips.
@@ -45,6 +47,9 @@ class Lattice:
     tilt: np.ndarray
     area: np.ndarray
     core: np.ndarray
+    junction_core: np.ndarray
+    trailing_edge_x: np.ndarray  # (n, 2) x of the trailing edge behind each panel's left (a) and right (b) leg
+    trailing_edge_nodes: np.ndarray  # (n, 2) those trailing-edge mesh nodes, in the corners' numbering
     strip: np.ndarray
     surface: np.ndarray
     span_fraction: np.ndarray
@@ -101,8 +106,8 @@ def build_lattice(meshes: list[SurfaceMesh]) -> Lattice:
         for name in m.control_names:
             if name not in control_names:
                 control_names.append(name)
-    keys = ("a", "b", "cp", "mid", "normal", "tilt", "area", "core", "strip", "surface", "gain", "fraction",
-            "camber", "corners", "incidence_index")
+    keys = ("a", "b", "cp", "mid", "normal", "tilt", "area", "core", "junction_core", "te_x", "te_nodes", "strip",
+            "surface", "gain", "fraction", "camber", "corners", "incidence_index")
     parts = {k: [] for k in keys}
     strips = {k: [] for k in ("surface", "chord", "width", "centre", "span", "rep")}
     strip_offset = node_offset = 0
@@ -135,6 +140,13 @@ def build_lattice(meshes: list[SurfaceMesh]) -> Lattice:
         parts["incidence_index"].append((strip_offset + np.broadcast_to(np.arange(ns), (nc, ns))).ravel())
         parts["area"].append(area.ravel())
         parts["core"].append(CORE_FRACTION * chord_len.ravel())
+        bound_yz = np.linalg.norm((geo["b"] - geo["a"])[..., 1:], axis=-1)
+        te_x = np.stack([np.broadcast_to(P[-1][L][:, 0], (nc, ns)), np.broadcast_to(P[-1][R][:, 0], (nc, ns))], axis=-1)
+        parts["te_x"].append(te_x.reshape(-1, 2))
+        last = node_offset + (P.shape[0] - 1) * n_nodes
+        te_nodes = np.stack([np.broadcast_to(last + L, (nc, ns)), np.broadcast_to(last + R, (nc, ns))], axis=-1)
+        parts["te_nodes"].append(te_nodes.reshape(-1, 2))
+        parts["junction_core"].append(np.maximum(CORE_FRACTION * chord_len, JUNCTION_CORE_WIDTHS * bound_yz).ravel())
         parts["strip"].append((strip_offset + np.broadcast_to(np.arange(ns), (nc, ns))).ravel())
         parts["surface"].append(np.full(nc * ns, s_index))
         parts["fraction"].append(fraction.ravel())
@@ -155,7 +167,9 @@ def build_lattice(meshes: list[SurfaceMesh]) -> Lattice:
     lattice = Lattice(
         surfaces=tuple(m.name for m in meshes), roles=tuple(m.role for m in meshes),
         a=cat["a"], b=cat["b"], cp=cat["cp"], mid=cat["mid"], normal=cat["normal"], tilt=cat["tilt"],
-        area=cat["area"], core=cat["core"], strip=cat["strip"], surface=cat["surface"], span_fraction=cat["fraction"],
+        area=cat["area"], core=cat["core"], junction_core=cat["junction_core"], trailing_edge_x=cat["te_x"],
+        trailing_edge_nodes=cat["te_nodes"], strip=cat["strip"],
+        surface=cat["surface"], span_fraction=cat["fraction"],
         camber=cat["camber"], corners=cat["corners"], incidence_index=cat["incidence_index"],
         control_names=tuple(control_names), control_gain=cat["gain"],
         strip_surface=np.concatenate(strips["surface"]), strip_chord=np.concatenate(strips["chord"]),

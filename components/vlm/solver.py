@@ -20,6 +20,10 @@ Compressibility (Mach < 1):
   (von Karman, J. Aeronaut. Sci. 8, 1941) applied to each face's share of the loading: the
   incompressible-equivalent face pressures are -/+ beta dCp_pg / 2, and the panel force scales by
   dCp_kt / dCp_pg. The loading-dependent part makes this nonlinear in alpha.
+- 'vspaero': VSPAERO 6's VLM-mode "Karman-Tsien correction" (OpenVSP 3.19-3.40), reproduced to compare
+  with results run that way: every vortex segment on a surface (bound segments, legs up to the
+  trailing edge) at the effective Mach KTFact M, KTFact = max(1, min(1.125, 0.90 / M)), and the
+  wake legs at M (see _vortex_parts for the source lines). Linear in alpha, as VSPAERO's is.
 - 'none': incompressible.
 """
 from __future__ import annotations
@@ -31,11 +35,12 @@ from scipy.linalg import lu_factor, lu_solve
 
 from components.aero.interface import DEG, Condition, side_force_CS
 
-from .biot_savart import induced_contracted, normal_wash, trefftz_normal_wash
+from .biot_savart import induced_contracted, normal_wash, receiving_cores, trefftz_normal_wash
 from .lattice import Lattice, LatticeError
 from .symmetry import MIRROR, MirrorSolver, mirror_map
 
 MACH_LIMIT = 1.0
+COMPRESSIBILITY = ("none", "pg", "kt", "vspaero")
 MACH_WARN = 0.85
 
 
@@ -92,23 +97,22 @@ class VLMSystem:
     """
 
     def __init__(self, lattice: Lattice, reference: Reference, mach: float = 0.0, compressibility: str = "pg",
-                 use_symmetry: bool = True):
+                 use_symmetry: bool = True, trailing_legs: bool = True):
         if not np.isfinite(mach) or mach < 0:
             raise VLMError(f"Mach {mach} is not a valid Mach number")
         if mach >= MACH_LIMIT:
             raise VLMError(f"Mach {mach:g} >= 1: the vortex lattice with linearised compressibility is subsonic only")
-        if compressibility not in ("none", "pg", "kt"):
-            raise VLMError(f"compressibility '{compressibility}' is not one of none, pg, kt")
+        if compressibility not in COMPRESSIBILITY:
+            raise VLMError(f"compressibility '{compressibility}' is not one of {', '.join(COMPRESSIBILITY)}")
         self.lattice, self.reference, self.mach, self.compressibility = lattice, reference, mach, compressibility
+        self.trailing_legs = trailing_legs
         self.beta = np.sqrt(1.0 - mach**2) if compressibility != "none" else 1.0
-        stretch = np.array([1.0 / self.beta, 1.0, 1.0])
         lat = lattice
-        a, b, cp, mid = lat.a * stretch, lat.b * stretch, lat.cp * stretch, lat.mid * stretch
-        core = lat.core / self.beta
-        n_scaled = lat.normal * stretch  # (u'/beta, v', w') . n == u' . (n_x/beta, n_y, n_z)
+        self._parts = self._vortex_parts()
+        self.cores = (lat.core / self.beta, np.maximum(lat.junction_core, lat.core / self.beta))  # own, other
         self.mirror = mirror_map(lat) if use_symmetry else None
         rows = self.mirror.rows if self.mirror is not None else np.arange(lat.n_panels)
-        aic = normal_wash(cp[rows], n_scaled[rows], a, b, core)
+        aic = self._normal_wash(rows)
         if not np.all(np.isfinite(aic)):
             raise LatticeError("non-finite influence coefficients: overlapping or degenerate panels")
         if self.mirror is not None:
@@ -127,20 +131,77 @@ class VLMSystem:
             # ones: evaluate on the kept half and reflect.
             sym, anti = self._mirror_solver.split(self.gamma_unit)
             k = rhs.shape[1]
-            half = induced_contracted(mid[rows], a, b, core, np.concatenate([sym, anti], axis=1))
+            half = self._induced(rows, np.concatenate([sym, anti], axis=1))
             self.induced_unit = np.empty((lat.n_panels, 3, k))
             self.induced_unit[rows] = half[:, :, :k] + half[:, :, k:]
             left = self.mirror.partner[self.mirror.right]
             nr = len(self.mirror.right)
             self.induced_unit[left] = MIRROR[None, :, None] * (half[:nr, :, :k] - half[:nr, :, k:])
         else:
-            self.induced_unit = induced_contracted(mid, a, b, core, self.gamma_unit)  # (n, 3, n_rhs), stretched
-        self.induced_unit[:, 0, :] /= self.beta
+            self.induced_unit = self._induced(rows, self.gamma_unit)  # (n, 3, n_rhs)
         self.segment = lat.b - lat.a  # physical bound segments
         # Trefftz plane: the normal wash of every strip, sampled once per strip (at its last chordwise
         # panel's legs), from all wake legs; each panel of the strip shares it.
-        wash = trefftz_normal_wash(lat.a, lat.b, lat.core, self.gamma_unit, lat.span_fraction, lat.strip_rep)
+        wash = np.empty((len(lat.strip_rep), self.gamma_unit.shape[1]))
+        for _, sel, core in receiving_cores(lat.surface, lat.core, lat.junction_core, lat.strip_surface):
+            wash[sel] = trefftz_normal_wash(lat.a, lat.b, core, self.gamma_unit, lat.span_fraction,
+                                            lat.strip_rep[sel])
         self.trefftz_unit = wash[lat.strip]
+
+    def _vortex_parts(self) -> list:
+        """(beta, a, b, bound, sign) of each family of vortex segments, physical coordinates.
+
+        pg, kt, none: the horseshoes at the free-stream beta (1 for none). vspaero: VSPAERO 6's VLM-mode
+        Karman-Tsien option (VSP_Solver.C sets KTFact = max(1, min(1.125, 0.90 / M)) on every surface
+        edge; VSP_Edge.C evaluates an edge with Beta2 = 1 - (KTFact M)^2; wake edges keep M): the bound
+        segments and the legs' stretch from the bound vortex to the trailing edge at the effective
+        Mach KTFact M, the legs behind the trailing edge at M. A leg from the bound vortex to the
+        edge is the semi-infinite leg minus the one from the edge."""
+        lat = self.lattice
+        if self.compressibility != "vspaero":
+            return [(self.beta, lat.a, lat.b, True, 1.0)]
+        m = self.mach
+        kt = max(1.0, min(1.125, 0.90 / m)) if m > 0 else 1.0
+        beta_surface = np.sqrt(1.0 - (kt * m) ** 2)
+        te_a, te_b = lat.a.copy(), lat.b.copy()
+        te_a[:, 0], te_b[:, 0] = lat.trailing_edge_x[:, 0], lat.trailing_edge_x[:, 1]
+        return [(beta_surface, lat.a, lat.b, True, 1.0), (beta_surface, te_a, te_b, False, -1.0),
+                (self.beta, te_a, te_b, False, 1.0)]
+
+    def _by_part(self, rows):
+        """(sign, bound, beta, stretch, a, b, positions in rows, cores) per vortex family and receiving surface:
+        Goethert's stretched coordinates of each family (x / beta), with the junction rule's cores."""
+        lat = self.lattice
+        for beta, a, b, bound, sign in self._parts:
+            stretch = np.array([1.0 / beta, 1.0, 1.0])
+            own = lat.core / beta
+            for _, sel, core in receiving_cores(lat.surface, own, np.maximum(lat.junction_core, own), lat.surface[rows]):
+                yield sign, bound, beta, stretch, a * stretch, b * stretch, sel, core
+
+    def _normal_wash(self, rows) -> np.ndarray:
+        """The influence matrix rows: normal wash at the control points rows, physical normals with the
+        induced velocity (u'/beta, v', w') of each family."""
+        lat = self.lattice
+        aic = np.zeros((len(rows), lat.n_panels))
+        for sign, bound, _, stretch, a, b, sel, core in self._by_part(rows):
+            r = rows[sel]
+            aic[sel] += sign * normal_wash(lat.cp[r] * stretch, lat.normal[r] * stretch, a, b, core, bound)
+        return aic
+
+    def receiving(self, rows: np.ndarray):
+        """(surface, positions in rows, cores seen from that surface, stretched) per receiving surface:
+        the junction rule (biot_savart), for the single-family modes that the adjoint covers."""
+        return receiving_cores(self.lattice.surface, *self.cores, self.lattice.surface[rows])
+
+    def _induced(self, rows, weights):
+        """Physical induced velocity (N, 3, R) at the bound midpoints rows, for R circulation solutions."""
+        lat = self.lattice
+        out = np.zeros((len(rows), 3, weights.shape[1]))
+        for sign, bound, beta, stretch, a, b, sel, core in self._by_part(rows):
+            v = induced_contracted(lat.mid[rows[sel]] * stretch, a, b, core, weights, bound)
+            v[:, 0, :] /= beta
+            out[sel] += sign * v
+        return out
 
     def solve_linear(self, rhs: np.ndarray, trans: int = 0) -> np.ndarray:
         """A x = rhs (trans 0) or A^T x = rhs (trans 1) with the stored factors; rhs (n, k)."""
@@ -211,13 +272,40 @@ class VLMSystem:
         moments = np.concatenate([m, np.zeros((len(lat.surfaces), 3), dtype=m.dtype)])
         return weights, moments
 
+    def leg_loads(self, gamma, v, omega, a=None, b=None, te_x=None):
+        """Force and moment about the reference point (each (n, 3)) on the trailing legs' stretch over
+        the surface, bound vortex to trailing edge, as AVL computes by default (aero.f, LTRFORCE): the
+        Kutta-Joukowski force with the free stream and rotation only (AVL leaves out the induced
+        velocity, which varies along the leg), at the stretch's midpoint. Zero with trailing_legs
+        off. a, b, te_x: other geometry (the adjoint's complex steps); complex-step safe."""
+        lat, ref = self.lattice, self.reference
+        a = lat.a if a is None else a
+        b = lat.b if b is None else b
+        te_x = lat.trailing_edge_x if te_x is None else te_x
+        dtype = np.result_type(gamma, v, omega, a, b, te_x)
+        force, moment = np.zeros((lat.n_panels, 3), dtype=dtype), np.zeros((lat.n_panels, 3), dtype=dtype)
+        if not self.trailing_legs:
+            return force, moment
+        # the leg at a arrives from the trailing edge (along -x), the one at b leaves towards it (+x)
+        for end, edge, direction in ((a, te_x[:, 0], -1.0), (b, te_x[:, 1], 1.0)):
+            middle = end.astype(dtype)
+            middle[:, 0] = 0.5 * (end[:, 0] + edge)
+            v_eff = v - np.cross(omega, middle - ref.point)
+            leg = np.zeros((lat.n_panels, 3), dtype=dtype)
+            leg[:, 0] = direction * (edge - end[:, 0])
+            f = gamma[:, None] * np.cross(v_eff, leg)
+            force += f
+            moment += np.cross(middle - ref.point, f)
+        return force, moment
+
     def output_vector(self, cond: Condition) -> np.ndarray:
         """The outputs (output_names) of a condition as one vector (complex-step safe in the condition)."""
         weights, v, omega, gamma, force = self.panel_forces(cond)
         w, m = self.panel_output_weights(cond.alpha)
         r = self.lattice.mid - self.reference.point
-        moment = np.cross(r, force).sum(axis=0)
-        y = np.einsum("ioc,ic->o", w, force) + m @ moment
+        leg_force, leg_moment = self.leg_loads(gamma, v, omega)
+        moment = np.cross(r, force).sum(axis=0) + leg_moment.sum(axis=0)
+        y = np.einsum("ioc,ic->o", w, force + leg_force) + m @ moment
         y[OUTPUTS.index("CDi")] = self.trefftz_drag(gamma, weights)[0] / (0.5 * self.reference.area)
         return y
 
@@ -225,7 +313,7 @@ class VLMSystem:
         weights, v, omega, gamma, force = self.panel_forces(cond)
         if not np.all(np.isfinite(force)):
             raise VLMError("the solution is not finite: check the geometry for degenerate panels")
-        return VLMResult.from_forces(self, cond, v, gamma, force, weights)
+        return VLMResult.from_forces(self, cond, v, gamma, force, weights, self.leg_loads(gamma, v, omega))
 
     def _karman_tsien_factor(self, force: np.ndarray) -> np.ndarray:
         """Per-panel force scale dCp_kt / dCp_pg (complex-step safe: branches on real parts)."""
@@ -260,14 +348,18 @@ class VLMResult:
     gamma: np.ndarray  # per panel, m^2/s at unit speed
 
     @classmethod
-    def from_forces(cls, system: VLMSystem, cond: Condition, v, gamma, force, weights):
+    def from_forces(cls, system: VLMSystem, cond: Condition, v, gamma, bound_force, weights, legs=None):
+        """legs: (force, moment) of the trailing legs (VLMSystem.leg_loads), added to every force and
+        moment; delta_cp is the bound vortices' loading alone."""
         lat, ref = system.lattice, system.reference
         S, c = ref.area, ref.chord
         q = 0.5
         al = cond.alpha * DEG
+        leg_force, leg_moment = legs if legs is not None else (0.0 * bound_force, 0.0 * bound_force)
+        force = bound_force + leg_force
         # The same weights as output_vector, so the two can never disagree.
         w, m = system.panel_output_weights(cond.alpha)
-        moment = np.cross(lat.mid - ref.point, force).sum(axis=0)
+        moment = np.cross(lat.mid - ref.point, bound_force).sum(axis=0) + leg_moment.sum(axis=0)
         y = dict(zip(system.output_names, np.einsum("ioc,ic->o", w, force) + m @ moment))
         di, di_share = system.trefftz_drag(gamma, weights)
         CX, CZ = y["CX"], y["CZ"]
@@ -289,6 +381,6 @@ class VLMResult:
             cdi = d_strip / (q * lat.strip_chord * ds)
         strips = dict(surface=lat.strip_surface, y=lat.strip_centre[:, 1], z=lat.strip_centre[:, 2],
                       chord=lat.strip_chord, cl=cl, ccl_cref=cl * lat.strip_chord / c, cdi=cdi)
-        delta_cp = np.einsum("ij,ij->i", force, lat.normal) / (q * lat.area)
+        delta_cp = np.einsum("ij,ij->i", bound_force, lat.normal) / (q * lat.area)
         return cls(cond, system.mach, system.compressibility, {k: float(v_) for k, v_ in coefficients.items()},
                    surface_CL, surface_CY, strips, delta_cp, gamma)

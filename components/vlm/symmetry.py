@@ -65,7 +65,8 @@ def mirror_map(lat, tolerance: float = 1e-9) -> MirrorMap | None:
     sign = np.where(same_order, 1.0, -1.0)
     if not np.allclose(lat.normal[partner], sign[:, None] * lat.normal * MIRROR, atol=1e-9):
         return None
-    if not np.allclose(lat.core[partner], lat.core, rtol=1e-9):
+    if not (np.allclose(lat.core[partner], lat.core, rtol=1e-9)
+            and np.allclose(lat.junction_core[partner], lat.junction_core, rtol=1e-9)):
         return None
     plane = partner == np.arange(lat.n_panels)
     if np.any(sign[plane] > 0):

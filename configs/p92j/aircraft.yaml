@@ -26,7 +26,7 @@ surfaces:
     sections:   # estimate: one streamlined strut per side, lower fuselage side to 55 % semispan
       - {le: [1.95, 0.50, -0.20], chord: 0.16, twist: 0.0, airfoil: naca0018}
       - {le: [2.02, 2.6393, 0.6691], chord: 0.16, twist: 0.0, airfoil: naca0018}  # on the wing at eta 0.55, x/c 0.30
-    panels: {chordwise: 2, spanwise: 8, spacing: uniform}   # uniform: both ends are junctions (VLM junction rule)
+    panels: {chordwise: 2, spanwise: 8, spacing: cosine}   # cosine: strips clustered at both junctions (VLM junction rule)
     attach:
       - {end: tip, surface: wing, eta: 0.55, xc: 0.30}
   - name: stabilator

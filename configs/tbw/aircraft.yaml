@@ -29,7 +29,7 @@ surfaces:
     sections:
       - {le: [55.573, 12.641, -4.2], chord: 4.2736, twist: 0.0, airfoil: ../airfoils/gt_tbw/strut_section_0.dat}  # [S1] gear-pod tip; chord = [S0] strut area / span
       - {le: [63.6514, 64.206, 5.2567], chord: 4.2736, twist: 0.0, airfoil: ../airfoils/gt_tbw/strut_section_0.dat}  # derived: on the wing, y-z length = [S0] strut span / 2 = 52.425 ft
-    panels: {chordwise: 4, spanwise: 16, spacing: uniform}  # uniform: both ends are junctions (VLM junction rule)
+    panels: {chordwise: 4, spanwise: 16, spacing: cosine}  # cosine: strips clustered at both junctions (VLM junction rule)
     attach:
       - {end: tip, surface: wing, eta: 0.75732, xc: 0.23}  # derived (see docstring), x/c [S1]
   - name: jury
@@ -38,7 +38,7 @@ surfaces:
     sections:
       - {le: [61.8345, 38.4235, 0.5284], chord: 2.6752, twist: 0.0, airfoil: ../airfoils/gt_tbw/jury_section_0.dat}  # derived: strut mid-length [S1 station]; chord = [S0] jury area / span
       - {le: [62.326, 50.9329, 5.6043], chord: 2.6752, twist: 0.0, airfoil: ../airfoils/gt_tbw/jury_section_0.dat}  # derived: on the wing, length = [S0] jury span / 2 = 13.5 ft
-    panels: {chordwise: 4, spanwise: 6, spacing: uniform}  # uniform: both ends are junctions (VLM junction rule)
+    panels: {chordwise: 4, spanwise: 6, spacing: cosine}  # cosine: strips clustered at both junctions (VLM junction rule)
     attach:
       - {end: root, surface: strut, eta: 0.5, xc: 0.52}  # [S1] jury station on the strut
       - {end: tip, surface: wing, eta: 0.60076, xc: 0.44}  # derived: seed length; x/c [S1]

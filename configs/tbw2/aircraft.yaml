@@ -29,7 +29,7 @@ surfaces:
     sections:
       - {le: [55.573, 12.641, -4.2], chord: 4.273, twist: 0.0, airfoil: ../airfoils/gt_tbw/strut_section_0.dat}  # [S1] gear-pod tip; chord = [S0] TBW-II strut area / span
       - {le: [64.9176, 70.3623, 5.0955], chord: 4.273, twist: 0.0, airfoil: ../airfoils/gt_tbw/strut_section_0.dat}  # derived: on the wing, y-z length = [S0] TBW-II strut span / 2 = 58.465 ft
-    panels: {chordwise: 4, spanwise: 16, spacing: uniform}  # uniform: both ends are junctions (VLM junction rule)
+    panels: {chordwise: 4, spanwise: 16, spacing: cosine}  # cosine: strips clustered at both junctions (VLM junction rule)
     attach:
       - {end: tip, surface: wing, eta: 0.74239, xc: 0.23}  # derived (see docstring), x/c [S1]
   - name: jury
@@ -38,7 +38,7 @@ surfaces:
     sections:
       - {le: [62.4672, 41.5017, 0.4477], chord: 2.6134, twist: 0.0, airfoil: ../airfoils/gt_tbw/jury_section_0.dat}  # derived: strut mid-length [S1 station]; chord = [S0] TBW-II jury area / span
       - {le: [63.4503, 56.4487, 5.4598], chord: 2.6134, twist: 0.0, airfoil: ../airfoils/gt_tbw/jury_section_0.dat}  # derived: on the wing, length = [S0] TBW-II jury span / 2 = 15.765 ft
-    panels: {chordwise: 4, spanwise: 6, spacing: uniform}  # uniform: both ends are junctions (VLM junction rule)
+    panels: {chordwise: 4, spanwise: 6, spacing: cosine}  # cosine: strips clustered at both junctions (VLM junction rule)
     attach:
       - {end: root, surface: strut, eta: 0.5, xc: 0.52}  # [S1] jury station on the strut
       - {end: tip, surface: wing, eta: 0.59559, xc: 0.44}  # derived: seed length; x/c [S1]

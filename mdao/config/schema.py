@@ -176,12 +176,16 @@ class AeroFidelity(StrictModel):
 
     method: Literal["vlm", "lifting_line"] = Field(
         "vlm", description="vlm (vortex lattice) | lifting_line (nonlinear lifting line on section polars).")
-    compressibility: Literal["none", "pg", "kt"] = Field(
-        "pg", description="VLM: none | pg (Prandtl-Glauert-Goethert) | kt (Karman-Tsien on each face's loading).")
+    compressibility: Literal["none", "pg", "kt", "vspaero"] = Field(
+        "pg", description="VLM: none | pg (Prandtl-Glauert-Goethert) | kt (Karman-Tsien on each face's loading) | "
+        "vspaero (VSPAERO 6's VLM-mode rule: surface vortices at KTFact M, the wake at M).")
     bodies: Literal["none", "plates"] = Field(
         "plates", description="VLM: bodies as none, or cruciform flat lifting plates (as VSPAERO / the GT AVL model).")
     control_point: Literal["quarter", "three_quarter"] = Field(
         "quarter", description="Lifting line: classical (quarter) or Weissinger-type 3/4-chord control points.")
+    trailing_legs: bool = Field(
+        True, description="VLM: Kutta-Joukowski forces on the trailing legs between the bound vortex and the "
+        "trailing edge, as AVL computes by default (they give the dihedral effect of sideslip on flat wings).")
 
 
 class AirfoilFidelity(StrictModel):

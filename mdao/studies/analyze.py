@@ -24,12 +24,14 @@ class Analysis:
 
 
 def vlm_system(ac: LoadedAircraft, mach: float, compressibility: str, bodies: str | None = None,
-               surfaces: list[str] | None = None) -> VLMSystem:
-    """The factorised lattice of a configuration (optionally a subset of its surfaces)."""
+               surfaces: list[str] | None = None, refinement: int = 1, trailing_legs: bool | None = None) -> VLMSystem:
+    """The factorised lattice of a configuration (optionally a subset of its surfaces, a refined mesh,
+    trailing-leg forces other than fidelity.aero.trailing_legs)."""
     chosen = {k: v for k, v in ac.surfaces.items() if surfaces is None or k in surfaces}
-    body_model = bodies or ac.config.fidelity.aero.bodies
-    meshes = aircraft_meshes(chosen, ac.si.bodies, body_model)
-    return VLMSystem(build_lattice(meshes), reference_of(ac), mach, compressibility)
+    aero = ac.config.fidelity.aero
+    meshes = aircraft_meshes(chosen, ac.si.bodies, bodies or aero.bodies, refinement=refinement)
+    legs = aero.trailing_legs if trailing_legs is None else trailing_legs
+    return VLMSystem(build_lattice(meshes), reference_of(ac), mach, compressibility, trailing_legs=legs)
 
 
 def lifting_line_of(ac: LoadedAircraft, state):

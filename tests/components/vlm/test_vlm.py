@@ -115,26 +115,51 @@ def test_mirrored_input_gives_mirrored_loads(tbw_system):
     assert right["Cl"] < 0  # right trailing edge down lifts the right wing: roll to the left
 
 
-def test_struts_and_jury_carry_lift(tbw_system):
+def _lift_slopes(system, alpha=2.5):
+    """dCL/dalpha per rad of the whole aircraft and of each surface (exact: complex step)."""
+    from components.stability.derivatives import H
+
+    y = system.output_vector(Condition(alpha=alpha + 1j * H)).imag / H * 180 / np.pi
+    shares = {name[3:]: y[k] for k, name in enumerate(system.output_names) if name.startswith("CL_")}
+    return y[0], shares
+
+
+def test_struts_and_jury_are_lifting_surfaces(tbw_system):
+    """The strut carries a real share of the lift slope (about a tenth of it on the TBW-I), and the
+    surfaces' shares add up to the total."""
+    total, shares = _lift_slopes(tbw_system)
+    assert 0.05 * total < shares["strut"] < 0.2 * total
+    assert sum(shares.values()) == pytest.approx(total, rel=1e-12)
     result = tbw_system.solve(Condition(alpha=2.5))
-    for member in ("strut", "jury"):
-        assert abs(result.surface_CL[member]) > 1e-3 * result.coefficients["CL"]
     assert sum(result.surface_CL.values()) == pytest.approx(result.coefficients["CL"], rel=1e-12)
 
 
+def test_tbw_junction_mesh_convergence():
+    """Issue 15's mesh study: the TBW-I at alpha 2.5 deg, Mach 0.7 (Prandtl-Glauert), on its own mesh
+    and with every surface's and plate's panels doubled spanwise and chordwise (1324 -> 5232 panels).
+    CL_alpha moves by at most 0.5 % and every surface's share of it by at most 2 % of the total.
+    Measured: 8.5282 -> 8.5286 /rad; strut 0.987 -> 0.909, wing 6.560 -> 6.594; x3 8.507, x4 8.538. Before
+    the junction rule (biot_savart: the wider core seen from another surface, strips clustered at
+    junctions) the same study gave 8.807 -> 8.350 -> 8.680, the strut's share 1.03 -> 0.49 -> 0.90."""
+    ac = load_aircraft(CONFIGS / "tbw")
+    base_total, base = _lift_slopes(vlm_system(ac, 0.7, "pg"))
+    fine_total, fine = _lift_slopes(vlm_system(ac, 0.7, "pg", refinement=2))
+    assert fine_total == pytest.approx(base_total, rel=0.005)
+    for name in base:
+        assert abs(fine[name] - base[name]) <= 0.02 * base_total, name
+
+
 def test_tbw_lift_curve_slope_breakdown():
-    """TBW-I, alpha 2.5 deg, Mach 0.7, per radian on 1588.79 ft^2. Issue 3 quotes an AVL-class solver
-    (OptVL, Prandtl-Glauert) on a TBW-I derived from the seed and the Georgia Tech layout: about 8.2-8.5
-    without body lift, 8.9-9.1 with fuselage and pods as lifting plates; tails add about 0.7 (same GT
-    tails here), the jury is negligible. The strut adds about 0.3 there on the GT strut (276 ft^2); the
-    seed's strut here is 448 ft^2, so only its sign and a band are checked. FUN3D gives 9.8225."""
+    """TBW-I, alpha 2.5 deg, Mach 0.7, per radian on 1588.79 ft^2, mesh-converged (see the mesh study).
+    Issue 3 quotes an AVL-class solver (OptVL, Prandtl-Glauert) on a TBW-I derived from the seed and the
+    Georgia Tech layout: about 8.2-8.5 without body lift; tails add about 0.7 (same GT tails here). Here:
+    wing 7.13, + strut 0.56 (the seed's 448 ft^2 strut; OptVL's 0.3 is on the GT strut of 276 ft^2),
+    + jury -0.16 (it converges to about -0.1 with the mesh: -0.16, -0.10, -0.11 at x1, x2, x3; it
+    unloads the strut), + tails 0.71, + fuselage and pod plates 0.28: 8.53. FUN3D gives 9.8225."""
     ac = load_aircraft(CONFIGS / "tbw")
 
     def cla(surfaces, bodies):
-        system = vlm_system(ac, 0.7, "pg", bodies=bodies, surfaces=surfaces)
-        up = system.solve(Condition(alpha=2.55)).coefficients["CL"]
-        down = system.solve(Condition(alpha=2.45)).coefficients["CL"]
-        return (up - down) / np.radians(0.1)
+        return _lift_slopes(vlm_system(ac, 0.7, "pg", bodies=bodies, surfaces=surfaces))[0]
 
     wing_only = cla(["wing"], "none")
     with_strut = cla(["wing", "strut"], "none")
@@ -142,10 +167,27 @@ def test_tbw_lift_curve_slope_breakdown():
     with_tails = cla(["wing", "strut", "jury", "htail", "vtail"], "none")
     with_bodies = cla(None, "plates")
     assert 0.2 < with_strut - wing_only < 0.8
-    assert abs(with_jury - with_strut) < 0.05
+    assert -0.25 < with_jury - with_strut < 0.0
     assert with_tails - with_jury == pytest.approx(0.7, abs=0.15)
     assert 8.2 <= with_tails <= 8.5
     assert 0.2 < with_bodies - with_tails < 0.8
+
+
+def test_trailing_leg_forces_give_avl_dihedral_effect():
+    """AVL's default trailing-leg forces (LTRFORCE): on a flat rectangular AR 6 wing at 5 deg (chord 1,
+    8 x 20 panels per half, moments about c/4), AVL gives Cl_beta -0.046 with them and 0 without
+    (issue 15). Here -0.0464 and exactly 0; the lift slope is unchanged."""
+    from components.stability import stability_derivatives
+
+    wing = SurfaceGeometry("wing", "wing", True, np.array([[0.0, 0.0, 0.0], [0.0, 3.0, 0.0]]), np.ones(2),
+                           np.zeros(2), (), 8, 20, "cosine")
+    lat = build_lattice([surface_mesh(wing)])
+    ref = Reference(6.0, 1.0, 6.0, np.array([0.25, 0.0, 0.0]))
+    results = {legs: stability_derivatives(lambda m, legs=legs: VLMSystem(lat, ref, 0.0, "none", trailing_legs=legs),
+                                           Condition(alpha=5.0), 0.0).derivatives for legs in (True, False)}
+    assert results[True][("Cl", "beta")] == pytest.approx(-0.046, rel=0.02)
+    assert results[False][("Cl", "beta")] == 0.0
+    assert results[True][("CL", "alpha")] == pytest.approx(results[False][("CL", "alpha")], rel=1e-12)
 
 
 def test_bad_inputs_are_refused(tbw_system):
