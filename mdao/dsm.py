@@ -114,6 +114,8 @@ def lattice_cache(ctx: PointContext):
 
         ac, aero = ctx.aircraft, ctx.fidelity.aero
         meshes = aircraft_meshes(ac.surfaces, distributions=aircraft_distributions(ac.surfaces))
+        # section lift slopes at the point's Mach, frozen in the partials (they follow no design variable)
+        meshes = with_section_lift_slopes(ac, meshes, ctx.mach, aero.section_lift_slope)
         plates = aircraft_meshes({}, ac.si.bodies, aero.bodies)
         ctx.shared["lattice"] = LatticeCache(meshes, plates, reference_of(ac), aero.compressibility, aero.trailing_legs)
     return ctx.shared["lattice"]
@@ -135,6 +137,31 @@ def line_source(ctx: PointContext):
         twists = {name: ac.surfaces[name].twist for name in line.st.names}
         ctx.shared["line"] = LineSource(line, twists, airfoil_stage=True)
     return ctx.shared["line"]
+
+
+def with_section_lift_slopes(ac: LoadedAircraft, meshes: list, mach: float, variant: str, refinement: int = 1) -> list:
+    """The lifting surfaces' meshes with their section lift-slope factors (fidelity.aero.section_lift_slope,
+    components.airfoil.lift_slope); plates and the thin variant unchanged."""
+    if variant == "thin":
+        return meshes
+    from components.airfoil.lift_slope import surface_lift_slope_factors
+    from components.geometry.aircraft import aircraft_distributions, refined
+    from components.geometry.surface import with_lift_slope
+
+    surfaces = refined({m.name: ac.surfaces[m.name] for m in meshes if m.name in ac.surfaces}, refinement)
+    dist = aircraft_distributions(surfaces)
+    state = flight_state_of(ac, mach)
+    memo, out = {}, []
+    for m in meshes:
+        if m.name in surfaces:
+            try:
+                factors = surface_lift_slope_factors(surfaces[m.name], mach, variant, state.speed,
+                                                     state.kinematic_viscosity, memo)
+            except ValueError as exc:
+                raise ValueError(f"surface '{m.name}': {exc}") from None
+            m = with_lift_slope(m, surfaces[m.name], dist[m.name], factors)
+        out.append(m)
+    return out
 
 
 def _build_vlm(ctx: PointContext) -> om.System:

@@ -10,6 +10,8 @@ it): for a wing with small dihedral it is the semispan, for a strut the true len
 """
 from __future__ import annotations
 
+import dataclasses
+
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -332,6 +334,8 @@ class SurfaceMesh:
     camber_slope: (nc, ns) dz/dx of the mean camber line at each panel's 3/4-chord point.
     control_gain: (n_controls, nc, ns) deflection gain of each panel (0 off the control), deg/deg.
     mirrored: (ns,) True for strips on the mirrored (left) half.
+    lift_slope_factor: (ns,) AVL's CLAF, each strip's section lift slope / the thin-airfoil 2 pi
+      (1: thin lattice; see with_lift_slope).
     """
 
     name: str
@@ -345,6 +349,7 @@ class SurfaceMesh:
     mirrored: np.ndarray
     hinge: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (n_controls,) x/c
     strip_left: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))  # (ns,) left node of each strip
+    lift_slope_factor: np.ndarray | None = None  # (ns,), None = 1 everywhere
 
     @property
     def strip_right(self) -> np.ndarray:
@@ -390,6 +395,18 @@ def follow_stations(surf: SurfaceGeometry, dist: SpanDistribution, base_stations
     cp_segment, cp_u = dist.cp_segment, (cp_t - breaks_now[dist.cp_segment]) / (
         breaks_now[dist.cp_segment + 1] - breaks_now[dist.cp_segment])
     return SpanDistribution(node_segment, node_u, cp_segment, cp_u, node_t, cp_t)
+
+
+def with_lift_slope(mesh: SurfaceMesh, surf: SurfaceGeometry, dist: SpanDistribution,
+                    factors: np.ndarray) -> SurfaceMesh:
+    """The mesh with strip lift-slope factors from factors (n_segments, 2): each segment's factor at its
+    inner and outer section (a section's factor can differ between its two segments, whose sweep sets
+    the normal Mach number), interpolated to each strip's control station."""
+    seg, u = dist.cp_segment, dist.cp_u
+    strip = (1 - u) * factors[seg, 0] + u * factors[seg, 1]
+    if surf.symmetric:
+        strip = np.concatenate([strip[::-1], strip])
+    return dataclasses.replace(mesh, lift_slope_factor=strip)
 
 
 def surface_mesh(surf: SurfaceGeometry, dist: SpanDistribution | None = None) -> SurfaceMesh:

@@ -240,13 +240,13 @@ def chain_to_mesh(lat, g: dict, node_points: np.ndarray, incidence: np.ndarray):
             shifted = [c.astype(complex) if i == corner else c for i, c in enumerate(corners)]
             shifted[corner] = shifted[corner].copy()
             shifted[corner][:, comp] += 1j * H
-            geo = panel_geometry(*shifted, lat.span_fraction, inc, lat.camber)
+            geo = panel_geometry(*shifted, lat.span_fraction, inc, lat.camber, lat.lift_slope_factor)
             d_panel = contract({k: geo[k].imag / H for k in keys})  # (n, m)
             np.add.at(d_nodes[:, comp, :], lat.corners[:, corner], d_panel)
     if "te_x" in g:  # the trailing-edge x behind each leg is a mesh node's x
         for side in range(2):
             np.add.at(d_nodes[:, 0, :], lat.trailing_edge_nodes[:, side], g["te_x"][:, side, :])
-    geo = panel_geometry(*corners, lat.span_fraction, inc + 1j * H, lat.camber)
+    geo = panel_geometry(*corners, lat.span_fraction, inc + 1j * H, lat.camber, lat.lift_slope_factor)
     d_panel = contract({k: geo[k].imag / H for k in keys})
     d_incidence = np.zeros((len(incidence), m))
     np.add.at(d_incidence, lat.incidence_index, d_panel)

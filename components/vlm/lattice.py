@@ -50,6 +50,7 @@ class Lattice:
     junction_core: np.ndarray
     trailing_edge_x: np.ndarray  # (n, 2) x of the trailing edge behind each panel's left (a) and right (b) leg
     trailing_edge_nodes: np.ndarray  # (n, 2) those trailing-edge mesh nodes, in the corners' numbering
+    lift_slope_factor: np.ndarray  # (n,) AVL's CLAF of each panel's strip (panel_geometry)
     strip: np.ndarray
     surface: np.ndarray
     span_fraction: np.ndarray
@@ -75,17 +76,20 @@ def _norm(v):
     return np.sqrt(np.sum(v * v, axis=-1))
 
 
-def panel_geometry(p00, p01, p10, p11, fraction, incidence_deg, camber_slope):
+def panel_geometry(p00, p01, p10, p11, fraction, incidence_deg, camber_slope, lift_slope_factor=1.0):
     """Horseshoe geometry of panels from their corners (each (..., 3)); complex-step safe.
 
     p00/p01: leading corners (left/right), p10/p11: trailing corners. fraction: spanwise position of
     the control point between the left and right edges; incidence_deg, camber_slope: per panel.
+    lift_slope_factor (AVL's CLAF): the control point sits at 1/4 + CLAF/2 of the panel chord, so a
+    panel's 2D lift slope is 2 pi CLAF (AVL, sec. "CLAF"; 3/4 chord for the thin airfoil's 2 pi).
     Returns a, b (bound-vortex ends), cp, mid, normal (tilted by incidence and camber), tilt
     (d normal / d rotation about the span direction), area.
     """
     a = p00 + 0.25 * (p10 - p00)
     b = p01 + 0.25 * (p11 - p01)
-    left3, right3 = p00 + 0.75 * (p10 - p00), p01 + 0.75 * (p11 - p01)
+    x_cp = (0.25 + 0.5 * np.asarray(lift_slope_factor))[..., None] if np.ndim(lift_slope_factor) else 0.75
+    left3, right3 = p00 + x_cp * (p10 - p00), p01 + x_cp * (p11 - p01)
     f = fraction[..., None]
     cp = left3 + f * (right3 - left3)
     diag = np.cross(p11 - p00, p01 - p10)
@@ -106,7 +110,7 @@ def build_lattice(meshes: list[SurfaceMesh]) -> Lattice:
         for name in m.control_names:
             if name not in control_names:
                 control_names.append(name)
-    keys = ("a", "b", "cp", "mid", "normal", "tilt", "area", "core", "junction_core", "te_x", "te_nodes", "strip",
+    keys = ("a", "b", "cp", "mid", "normal", "tilt", "area", "core", "junction_core", "te_x", "te_nodes", "claf", "strip",
             "surface", "gain", "fraction", "camber", "corners", "incidence_index")
     parts = {k: [] for k in keys}
     strips = {k: [] for k in ("surface", "chord", "width", "centre", "span", "rep")}
@@ -122,7 +126,8 @@ def build_lattice(meshes: list[SurfaceMesh]) -> Lattice:
         nc, ns = p00.shape[:2]
         fraction = np.broadcast_to(m.cp_fraction, (nc, ns))
         incidence = np.broadcast_to(m.incidence, (nc, ns))
-        geo = panel_geometry(p00, p01, p10, p11, fraction, incidence, m.camber_slope)
+        claf = np.broadcast_to(1.0 if m.lift_slope_factor is None else m.lift_slope_factor, (nc, ns))
+        geo = panel_geometry(p00, p01, p10, p11, fraction, incidence, m.camber_slope, claf)
         area = geo["area"]
         if np.any(area <= 1e-12 * max(1.0, float(np.max(area)))):
             i, k = np.argwhere(area <= 1e-12 * max(1.0, float(np.max(area))))[0]
@@ -146,6 +151,7 @@ def build_lattice(meshes: list[SurfaceMesh]) -> Lattice:
         last = node_offset + (P.shape[0] - 1) * n_nodes
         te_nodes = np.stack([np.broadcast_to(last + L, (nc, ns)), np.broadcast_to(last + R, (nc, ns))], axis=-1)
         parts["te_nodes"].append(te_nodes.reshape(-1, 2))
+        parts["claf"].append(claf.ravel())
         parts["junction_core"].append(np.maximum(CORE_FRACTION * chord_len, JUNCTION_CORE_WIDTHS * bound_yz).ravel())
         parts["strip"].append((strip_offset + np.broadcast_to(np.arange(ns), (nc, ns))).ravel())
         parts["surface"].append(np.full(nc * ns, s_index))
@@ -168,7 +174,7 @@ def build_lattice(meshes: list[SurfaceMesh]) -> Lattice:
         surfaces=tuple(m.name for m in meshes), roles=tuple(m.role for m in meshes),
         a=cat["a"], b=cat["b"], cp=cat["cp"], mid=cat["mid"], normal=cat["normal"], tilt=cat["tilt"],
         area=cat["area"], core=cat["core"], junction_core=cat["junction_core"], trailing_edge_x=cat["te_x"],
-        trailing_edge_nodes=cat["te_nodes"], strip=cat["strip"],
+        trailing_edge_nodes=cat["te_nodes"], lift_slope_factor=cat["claf"], strip=cat["strip"],
         surface=cat["surface"], span_fraction=cat["fraction"],
         camber=cat["camber"], corners=cat["corners"], incidence_index=cat["incidence_index"],
         control_names=tuple(control_names), control_gain=cat["gain"],

@@ -183,6 +183,10 @@ class AeroFidelity(StrictModel):
         "plates", description="VLM: bodies as none, or cruciform flat lifting plates (as VSPAERO / the GT AVL model).")
     control_point: Literal["quarter", "three_quarter"] = Field(
         "quarter", description="Lifting line: classical (quarter) or Weissinger-type 3/4-chord control points.")
+    section_lift_slope: Literal["thin", "thickness", "viscous"] = Field(
+        "thin", description="VLM: each section's lift slope as a factor on the thin lattice's (AVL's CLAF): thin "
+        "(2 pi), thickness (the panel code's inviscid slope with Karman-Tsien at M cos sweep), viscous (with the "
+        "boundary layer at the section's Reynolds number).")
     trailing_legs: bool = Field(
         True, description="VLM: Kutta-Joukowski forces on the trailing legs between the bound vortex and the "
         "trailing edge, as AVL computes by default (they give the dihedral effect of sideslip on flat wings).")

@@ -10,7 +10,7 @@ from components.vlm import Condition, VLMResult, VLMSystem, build_lattice
 from components.vlm.solver import MACH_WARN
 
 from ..config.loader import LoadedAircraft
-from ..dsm import reference_of
+from ..dsm import reference_of, with_section_lift_slopes
 
 
 @dataclass
@@ -24,12 +24,14 @@ class Analysis:
 
 
 def vlm_system(ac: LoadedAircraft, mach: float, compressibility: str, bodies: str | None = None,
-               surfaces: list[str] | None = None, refinement: int = 1, trailing_legs: bool | None = None) -> VLMSystem:
+               surfaces: list[str] | None = None, refinement: int = 1, trailing_legs: bool | None = None,
+               section_lift_slope: str | None = None) -> VLMSystem:
     """The factorised lattice of a configuration (optionally a subset of its surfaces, a refined mesh,
-    trailing-leg forces other than fidelity.aero.trailing_legs)."""
+    trailing-leg forces or section lift slopes other than fidelity.aero's)."""
     chosen = {k: v for k, v in ac.surfaces.items() if surfaces is None or k in surfaces}
     aero = ac.config.fidelity.aero
     meshes = aircraft_meshes(chosen, ac.si.bodies, bodies or aero.bodies, refinement=refinement)
+    meshes = with_section_lift_slopes(ac, meshes, mach, section_lift_slope or aero.section_lift_slope, refinement)
     legs = aero.trailing_legs if trailing_legs is None else trailing_legs
     return VLMSystem(build_lattice(meshes), reference_of(ac), mach, compressibility, trailing_legs=legs)
 

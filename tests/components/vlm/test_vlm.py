@@ -173,6 +173,64 @@ def test_tbw_lift_curve_slope_breakdown():
     assert 0.2 < with_bodies - with_tails < 0.8
 
 
+def test_tbw_section_lift_slope_and_compressibility_rules():
+    """TBW-I CL_alpha at 2.5 deg, Mach 0.7, on the converged lattice (issue 15's comparison):
+    - thickness factor (components.airfoil.lift_slope: wing sections 1.19, strut and jury 1.29, tails
+      1.16-1.18 at M cos sweep): 9.484 /rad, 1.112 x the thin lattice's 8.528; FUN3D 9.8225 (-3.4 %;
+      issue 15 hoped for 2.5 % with the old, mesh-dependent junction, which added about 0.3);
+    - vspaero (VSPAERO 6's VLM-mode rule): 9.280, against the thesis's VSPAERO 9.742 (-4.7 %), and at
+      Mach 0.8 11.14 against the thesis's 12.16 (Table 4.4, slope of CL at 2-3 deg). Linear in alpha
+      as the thesis's is: the two half-degree CL steps over 2-3 deg differ by 0.14 %.
+    The bands hold the measured values to 1 % and the references to 5 % / 6 % / 10 %."""
+    ac = load_aircraft(CONFIGS / "tbw")
+    thin = _lift_slopes(vlm_system(ac, 0.7, "pg"))[0]
+    thick = _lift_slopes(vlm_system(ac, 0.7, "pg", section_lift_slope="thickness"))[0]
+    vsp7 = _lift_slopes(vlm_system(ac, 0.7, "vspaero"))[0]
+    vsp8 = _lift_slopes(vlm_system(ac, 0.8, "vspaero"))[0]
+    assert thick == pytest.approx(9.484, rel=0.01) and thick / thin == pytest.approx(1.112, rel=0.01)
+    assert thick == pytest.approx(9.8225, rel=0.05)
+    assert vsp7 == pytest.approx(9.280, rel=0.01) and vsp7 == pytest.approx(9.742, rel=0.06)
+    assert vsp8 == pytest.approx(11.14, rel=0.01) and vsp8 == pytest.approx(12.16, rel=0.10)
+    system = vlm_system(ac, 0.7, "vspaero")
+    lift = [system.solve(Condition(alpha=a)).coefficients["CL"] for a in (2.0, 2.5, 3.0)]
+    assert (lift[2] - lift[1]) == pytest.approx(lift[1] - lift[0], rel=5e-3)
+
+
+def test_straight_wing_compressibility_agrees_between_lattice_and_lifting_line(tmp_path, monkeypatch):
+    """Issue 15: a straight AR 22.5 NACA 0012 wing at Mach 0.7 (sea level, Re 1.6e7). The lifting line on
+    the viscous panel code's section polars (Karman-Tsien in 2D; its induction is incompressible, which
+    for a straight wing is Goethert's rule to lifting-line order, so nothing is counted twice) and the
+    VLM with the same section slopes (fidelity.aero.section_lift_slope viscous) agree within 3 % with
+    Weissinger control points: measured 8.152 against 8.044 (1.3 %); classical quarter-chord points
+    give 8.371 (4.0 %). The thin lattice gives 7.380: the thickness effect is what it lacks."""
+    from mdao.studies.analyze import analyze
+
+    monkeypatch.setenv("MDAO_AERO_CACHE", str(tmp_path / "cache"))
+    text = """name: ar22
+units: {length: m, mass: kg}
+reference: {area: 22.5, chord: 1.0, span: 22.5, cg: [0.25, 0.0, 0.0]}
+surfaces:
+  - name: wing
+    role: wing
+    symmetric: true
+    sections:
+      - {le: [0.0, 0.0, 0.0], chord: 1.0, twist: 0.0, airfoil: naca0012}
+      - {le: [0.0, 11.25, 0.0], chord: 1.0, twist: 0.0, airfoil: naca0012}
+    panels: {chordwise: 6, spanwise: 40, spacing: cosine}
+flight: {mach: 0.7, altitude: 0.0, alpha: 2.0}
+fidelity:
+  aero: {method: lifting_line, control_point: three_quarter}
+  airfoil: {method: viscous_panel}
+"""
+    (tmp_path / "ar22.yaml").write_text(text)
+    ac = load_aircraft(tmp_path / "ar22.yaml")
+    up, down = (analyze(ac, alpha=a).result.coefficients["CL"] for a in (2.5, 1.5))
+    line = (up - down) / np.radians(1.0)
+    lattice = _lift_slopes(vlm_system(ac, 0.7, "pg", section_lift_slope="viscous"), alpha=2.0)[0]
+    assert line == pytest.approx(lattice, rel=0.03)
+    assert _lift_slopes(vlm_system(ac, 0.7, "pg"), alpha=2.0)[0] < 0.95 * lattice
+
+
 def test_trailing_leg_forces_give_avl_dihedral_effect():
     """AVL's default trailing-leg forces (LTRFORCE): on a flat rectangular AR 6 wing at 5 deg (chord 1,
     8 x 20 panels per half, moments about c/4), AVL gives Cl_beta -0.046 with them and 0 without
