@@ -13,10 +13,12 @@ chord (components.vlm.lattice.panel_geometry), as AVL does with CLAF.
 - viscous: the same with the integral boundary layer at the section's Reynolds number (free
   transition, n_crit 9), over -2..+2 deg; the boundary layer lowers the inviscid slope (about 6.2 for
   6.8 /rad on a 12 % section at Re 1.5e7), so this variant sits between thin and thickness.
-Both are computed once per (section shape, M_n, Re) within a call and the viscous polars are
+The inviscid slope is memoised per (section coordinates, M_n) in the process; the viscous polars are
 disk-cached (components.airfoil.tables).
 """
 from __future__ import annotations
+
+import functools
 
 import numpy as np
 
@@ -39,10 +41,9 @@ def section_lift_slope(shape, mach_normal: float, variant: str = "thickness", re
         raise ValueError(f"section lift slope variant '{variant}' is not thickness or viscous")
     if not 0.0 <= mach_normal < 1.0:
         raise ValueError(f"normal Mach number {mach_normal:g} outside [0, 1)")
-    panel = panel_airfoil(shape)
     if variant == "thickness":
-        rows = inviscid_polar(panel, [-INVISCID_STEP, INVISCID_STEP], mach_normal)
-        return (rows[1]["cl"] - rows[0]["cl"]) / np.radians(2 * INVISCID_STEP)
+        return _inviscid_slope(shape.x.tobytes(), shape.y.tobytes(), shape.name, float(mach_normal))
+    panel = panel_airfoil(shape)
     if reynolds is None or not reynolds > 0:
         raise ValueError("the viscous section lift slope needs the section's Reynolds number")
     from .tables import cached_polar
@@ -53,6 +54,17 @@ def section_lift_slope(shape, mach_normal: float, variant: str = "thickness", re
         raise ValueError(f"section '{shape.name}': the viscous polar did not converge at alpha {failed} deg "
                          f"(Re {reynolds:.3g}, M {mach_normal:.3f}); use the thickness variant")
     return (rows[1]["cl"] - rows[0]["cl"]) / np.radians(VISCOUS_ANGLES[1] - VISCOUS_ANGLES[0])
+
+
+@functools.lru_cache(maxsize=256)
+def _inviscid_slope(x_bytes: bytes, y_bytes: bytes, name: str, mach_normal: float) -> float:
+    """The inviscid slope of a section given by its coordinates (a pure function, so memoised: every
+    lattice built for the same sections and Mach reuses it)."""
+    from components.geometry.airfoils import Airfoil
+
+    shape = Airfoil(name=name, x=np.frombuffer(x_bytes), y=np.frombuffer(y_bytes))
+    rows = inviscid_polar(panel_airfoil(shape), [-INVISCID_STEP, INVISCID_STEP], mach_normal)
+    return (rows[1]["cl"] - rows[0]["cl"]) / np.radians(2 * INVISCID_STEP)
 
 
 def lift_slope_factor(shape, mach_normal: float, variant: str = "thickness", reynolds: float | None = None) -> float:

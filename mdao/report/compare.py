@@ -28,10 +28,10 @@ def markdown(cmp: Comparison) -> str:
            "Fidelity: " + "; ".join(f"{n}: {fid[n]}" for n in names) + ".",
            "Reference areas and points: each configuration's own (`reference:` of its aircraft.yaml).",
            f"Computed in {cmp.seconds:.1f} s.", "",
-           "The thesis's VSPAERO coefficient and derivative tables (4.1-4.8, B.1, B.2) are not part of the",
-           "reference data available to this project, so the tables below are this project's values only;",
-           "the one outside comparison is the TBW-I lift-curve slope (Table 4.9 equivalent). Some thesis",
-           "moment values are not physical (Cm of -78 at alpha 2 deg, CMy_alpha of -5090) and are not targets.", ""]
+           "The tables below are this project's values at each configuration's own fidelity; the section",
+           "'Against the thesis' sets them beside the thesis's VSPAERO Tables 4.1-4.8, B.1 and B.2, like for",
+           "like (VSPAERO's compressibility rule, thin sections, the thesis's moment reference), and the TBW-I",
+           "lift-curve slope beside Table 4.9's CFD.", ""]
     out.append("## Coefficients (thesis Tables 4.1-4.6)\n")
     for mach in cmp.machs:
         for n in names:
@@ -68,7 +68,8 @@ def markdown(cmp: Comparison) -> str:
     out += ["## Neutral point and static margin", "", _table(["config", "Mach", "x_np (config length unit)", "static margin"], rows), ""]
     if cmp.lift_slope:
         out += ["## TBW-I lift-curve slope, alpha 2.5 deg, Mach 0.7 (thesis Table 4.9)", ""]
-        ours = cmp.lift_slope["+ bodies (" + _tbw(cmp).config.fidelity.aero.compressibility + ")"]
+        aero = _tbw(cmp).config.fidelity.aero
+        ours = cmp.lift_slope[f"+ bodies ({aero.compressibility}, {aero.section_lift_slope})"]
         rows = [[label, value, 100 * (ours - value) / value] for label, value in PUBLISHED_LIFT_SLOPE]
         rows.append([f"this project, {fid['tbw']}", ours, 0.0])
         out += [_table(["method", "CL_alpha (1/rad)", "this project vs it (%)"], rows), "",
@@ -77,13 +78,46 @@ def markdown(cmp: Comparison) -> str:
                 "Breakdown of this project's value:", "",
                 _table(["model", "CL_alpha (1/rad)", "vs FUN3D (%)"],
                        [[k, v, 100 * (v - FUN3D) / FUN3D] for k, v in cmp.lift_slope.items()]), ""]
-        out += ["Differences from the thesis's OpenVSP value come from the geometry (derived here from the seed",
-                "figures and the Georgia Tech layout, not the thesis's own .vsp3), the body model (cruciform plates",
-                "of the estimated fuselage and gear-pod bodies) and the compressibility model (VSPAERO applies a",
-                "loading-dependent effective Mach per panel, which this project does not).", ""]
+        out += ["The CFD reference area is not printed in the thesis: the CFD and VORLAX values are quoted from",
+                "Ting et al. (AIAA 2014-2597), whose geometry is Boeing's SUGAR TBW; this project's value uses the",
+                "thesis's 1588.79 ft^2. Differences from the thesis's OpenVSP value come from the geometry (derived",
+                "here from the seed figures and the Georgia Tech layout, not the thesis's own .vsp3) and the body",
+                "model (cruciform plates of the estimated fuselage and gear-pod bodies); `vspaero` reproduces",
+                "VSPAERO 6's VLM-mode compressibility rule. 'thickness' and 'viscous' apply each section's own lift",
+                "slope (the panel code, inviscid or with its boundary layer; components/airfoil/lift_slope.py).", ""]
+    if cmp.thesis:
+        out += thesis_section(cmp.thesis)
     if cmp.plots:
         out += ["## Spanwise loading plots", ""] + [f"![{p.stem}]({p.name})" for p in cmp.plots] + [""]
     return "\n".join(out)
+
+
+def thesis_section(rows: list[dict]) -> list[str]:
+    """Markdown lines: every comparable thesis value beside this project's, with the difference."""
+    out = ["## Against the thesis (VSPAERO, Tables 4.1-4.8, B.1, B.2)", "",
+           "Like for like: this project's vortex lattice with VSPAERO 6's VLM-mode compressibility rule",
+           "(`vspaero`), thin sections, and moments about the thesis's reference point (TBW-I X 5.107 ft,",
+           "Z -4.284 ft; TBW-II X 5.093, Z -4.270; the SBW's is not printed, so its moments are about its own",
+           "reference). The thesis model lifts nothing at zero incidence, so coefficients are compared as",
+           "slopes over alpha 2-3 deg. VSPAERO's body axes are OpenVSP's (x aft, z up): its CFx, CFz, CMx, CMz",
+           "are set beside minus this project's body-axis values. 'zero by symmetry': a longitudinal",
+           "coefficient against a lateral variable or the reverse, which a symmetric aircraft at zero sideslip",
+           "does not have; 'not physical': values the reference's own notes call so. Drag derivatives scale",
+           "with CL, which differs between the two models at the same alpha (the zero-lift offset), and the",
+           "rate derivatives depend on the rotation point (here the thesis's moment reference, near the nose)",
+           "and on a normalisation VSPAERO's tables do not print, so their differences are large.", ""]
+    table = [[r["config"], r["mach"], r["quantity"], r["thesis"], r["ours"],
+              "" if r["difference_percent"] is None else f"{r['difference_percent']:+.1f}", r["note"]] for r in rows]
+    out += [_table(["config", "Mach", "quantity", "thesis", "this project", "difference (%)", "note"], table), ""]
+    return out
+
+
+def thesis_csv(rows: list[dict]) -> str:
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=["config", "mach", "quantity", "thesis", "ours", "difference_percent", "note"])
+    w.writeheader()
+    w.writerows(rows)
+    return buf.getvalue()
 
 
 def _length(ac) -> float:
@@ -145,6 +179,8 @@ def write_report(cmp: Comparison, folder: Path) -> list[Path]:
         cmp.plots.append(path)
     files = {"compare.md": markdown(cmp), "coefficients.csv": coefficients_csv(cmp),
              "derivatives.csv": derivatives_csv(cmp)}
+    if cmp.thesis:
+        files["thesis_comparison.csv"] = thesis_csv(cmp.thesis)
     if cmp.lift_slope:
         files["lift_slope.csv"] = lift_slope_csv(cmp)
     paths = []

@@ -109,8 +109,18 @@ def test_compare_report(tmp_path, capsys):
         assert title in report
     rows = (tmp_path / "coefficients.csv").read_text().splitlines()
     assert len(rows) == 1 + 2 * 2  # 2 configs x 2 alphas x 1 Mach
-    assert "not part of" in report  # says the thesis tables are not available to compare against
     assert list(tmp_path.glob("*_spanwise.png"))
+    # the thesis's own tables (mdao/data/sarode_thesis) beside this project's values
+    assert "## Against the thesis" in report and "not printed in the thesis" in report
+    import csv
+
+    thesis = list(csv.DictReader((tmp_path / "thesis_comparison.csv").open()))
+    by_key = {(r["config"], r["quantity"]): r for r in thesis}
+    cla = by_key[("tbw", "CLa (Table 4.7)")]
+    assert float(cla["thesis"]) == 9.742 and abs(float(cla["difference_percent"])) < 10
+    assert by_key[("sbw", "CMya (Table B.2)")]["note"].startswith("not physical")
+    assert by_key[("tbw", "CLb (Table 4.7)")]["note"] == "zero by symmetry"
+    assert abs(float(by_key[("tbw", "CLb (Table 4.7)")]["ours"])) < 1e-9
 
 
 def test_lifting_line_derivatives_through_the_same_interface():
