@@ -249,7 +249,7 @@ def span_distribution(le: np.ndarray, n_strips: int, spacing: str, extra_breaks=
     s = np.real(spanwise_coordinate(le))
     breaks = s / s[-1]
     n_seg = len(s) - 1
-    interior = sorted(set(np.round(np.concatenate([breaks[1:-1], np.asarray(extra_breaks, float)]), 12)) - {0.0, 1.0})
+    interior = _interior_stations(breaks, extra_breaks)
     n_strips = max(n_strips, len(interior) + 1)
     junctions = set(np.round(np.asarray(extra_breaks, float), 12)) - {0.0, 1.0}
     if spacing == "cosine" and junctions:
@@ -284,6 +284,19 @@ def span_distribution(le: np.ndarray, n_strips: int, spacing: str, extra_breaks=
     node_segment, node_u = locate(t)
     cp_segment, cp_u = locate(t_cp)
     return SpanDistribution(node_segment, node_u, cp_segment, cp_u, t, t_cp)
+
+
+def _interior_stations(breaks: np.ndarray, extra_breaks) -> list[float]:
+    """The interior section breaks and junction stations, each once, at their exact values: a node
+    placed on a rounded value could fall just short of its break and land in the wrong segment, which
+    misplaced the geometry component's strip layout (the meshes then differed from the baseline's)."""
+    out: dict[float, float] = {}
+    for value in np.concatenate([breaks[1:-1], np.asarray(extra_breaks, float)]):
+        key = round(float(value), 12)
+        if key not in (0.0, 1.0):
+            out.setdefault(key, float(value) if key not in np.round(breaks, 12) else float(breaks[np.argmin(
+                np.abs(breaks - value))]))
+    return sorted(out.values())
 
 
 def _locate(breaks: np.ndarray, tt: np.ndarray):

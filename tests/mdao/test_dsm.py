@@ -7,7 +7,7 @@ import pytest
 
 from components.vocabulary import lookup
 from mdao.config import load_aircraft
-from mdao.dsm import context_of, declared_couplings, matrix_of, matrix_text
+from mdao.dsm import build_group, context_of, declared_couplings, matrix_of, matrix_text
 
 from tests.conftest import CONFIGS
 
@@ -52,3 +52,30 @@ def test_kt_is_refused_in_the_group_not_replaced():
     ac = load_aircraft(CONFIGS / "tbw")
     with pytest.raises(ValueError, match="compressibility 'kt' has no partials"):
         matrix_of(ac, {"aero": {"compressibility": "kt"}})
+
+
+GROUP_CASES = [(name, None) for name in ("cantilever", "sbw", "tbw", "tbw2", "p92j", "asw24")]
+GROUP_CASES += [("p92j", "vlm"), ("asw24", "vlm")]
+
+
+@pytest.mark.parametrize("name, method", GROUP_CASES, ids=[f"{n}-{m}" if m else n for n, m in GROUP_CASES])
+def test_the_group_gives_the_cli_numbers(name, method):
+    """Issue 19: the OpenMDAO group and `mdao analyze` are one model. At the configuration's flight state
+    (from its YAML) and alpha 2.5 deg, every coefficient agrees to 1e-10. (The meshes once differed by up
+    to 0.95 m on the TBW wing: a section break rounded to 12 digits fell short of its node, and the
+    geometry component laid the strips out from the wrong knot.)"""
+    import openmdao.api as om
+
+    from mdao.studies.analyze import analyze
+
+    ac = load_aircraft(CONFIGS / name)
+    prob = om.Problem(build_group(ac, {"aero": method} if method else None), reports=False)
+    prob.setup()
+    prob.set_val("flight:alpha", 2.5, units="deg")
+    prob.run_model()
+    cli = analyze(ac, alpha=2.5, fidelity=method).result.coefficients
+    for k in ("CL", "CD", "CDi", "CY", "Cl", "Cm", "Cn"):
+        assert prob.get_val(f"aero:{k}")[0] == pytest.approx(cli[k], rel=1e-10, abs=1e-12), k
+    f = ac.si.flight
+    if f.altitude is None:
+        assert prob.get_val("flight:dynamic_pressure", units="Pa")[0] == pytest.approx(0.5 * f.density * f.speed**2)
