@@ -67,6 +67,23 @@ def _point_reads(name: str, ctx) -> bool:
     return kind == "twist" and name.split(":")[0] in ctx.lifting_line_surfaces()
 
 
+PLANFORM = ("span", "chord", "delta_sweep", "delta_dihedral", "attach_eta")
+
+
+def _refuse_ignored_design_variables(loaded: LoadedStudy):
+    """The lifting line reads only the section twists from the geometry (its stations are laid out once,
+    from the baseline planform), so a planform design variable would leave every output unchanged:
+    refused with the reason, rather than an optimiser stalling on zero gradients."""
+    ctx = context_of(_aircraft_for(loaded))
+    if ctx.aero != "lifting_line":
+        return
+    for dv in loaded.study.design_variables:
+        surface, _, kind = dv.name.partition(":")
+        if surface in ctx.surfaces and kind in PLANFORM:
+            raise StudyError(f"design variable '{dv.name}' does not reach the lifting line, which takes only "
+                             "<surface>:twist from the geometry; use fidelity aero vlm for planform variables")
+
+
 def _path(name: str, point: str | None, study) -> str:
     if name.startswith(PER_POINT_PREFIXES):
         names = [p.name for p in study.points]
@@ -91,6 +108,7 @@ def build_problem(loaded: LoadedStudy, recorder_path: Path | None = None) -> om.
         comm = MPI.COMM_SELF
     prob = om.Problem(build_study_model(loaded), reports=False, comm=comm)
     model = prob.model
+    _refuse_ignored_design_variables(loaded)
     for dv in study.design_variables:
         model.add_design_var(_path(dv.name, dv.point, study), lower=dv.lower, upper=dv.upper, units=dv.units,
                              ref=dv.ref, indices=dv.indices)

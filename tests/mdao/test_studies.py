@@ -58,6 +58,19 @@ def test_unknown_design_variable_is_a_clear_error(tmp_path, capsys):
     assert len(err) == 1 and "wing:twirl" in err[0]
 
 
+def test_a_planform_variable_the_lifting_line_ignores_is_refused(tmp_path, capsys):
+    """Issue 19: d(CL, CD, Cm)/d(wing:span) was 0 on the ASW-24's lifting line, which reads only the
+    twists from the geometry; a study naming wing:span at that fidelity is now refused with the reason."""
+    text = (CONFIGS / "asw24" / "optimize.yaml").read_text().replace("aircraft: aircraft.yaml",
+                                                                     f"aircraft: {CONFIGS / 'asw24' / 'aircraft.yaml'}")
+    text = text.replace("design_variables:\n", "design_variables:\n  - {name: wing:span, lower: 14.0, upper: 16.0, units: m}\n", 1)
+    study = tmp_path / "span.yaml"
+    study.write_text(text)
+    assert main(["run", str(study), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert "wing:span" in err and "does not reach the lifting line" in err
+
+
 def test_tbw_study_total_derivatives():
     """check_totals on the shipped TBW optimisation: adjoint + complex-step totals against central
     differences, within 1e-5 of each Jacobian's largest entry."""
