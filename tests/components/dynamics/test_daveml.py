@@ -1,0 +1,58 @@
+"""DAVE-ML 2.0 reader (components.dynamics.daveml) on the NASA check-case models
+(../shared/reference/sim/models_daveml, SOURCES.md there: NASA TM-2015-218675's F-16, brick, cannonball)."""
+import pytest
+
+from components.dynamics.daveml import DaveMLError, read_daveml
+
+from tests.conftest import reference
+
+
+def _model(name):
+    return read_daveml(reference("sim", "models_daveml", f"{name}.dml"))
+
+
+def test_f16_aerodynamic_static_shots():
+    """All 16 staticShot checks of F16_aero.dml, each with its six coefficients (cx, cy, cz, cl, cm, cn)
+    and the reference lengths, within 1e-6 (issue 16): measured largest error 8e-12."""
+    model = _model("F16_aero")
+    results = model.check_cases()
+    assert len(model.checks) == 16
+    coefficients = [r for r in results if r.signal.startswith("aeroBody")]
+    assert len(coefficients) == 16 * 6
+    assert max(abs(r.computed - r.expected) for r in coefficients) < 1e-6
+    assert all(r.ok for r in results)
+
+
+def test_f16_propulsion_static_shots():
+    """All 9 staticShot checks of F16_prop.dml within the file's own tolerances."""
+    model = _model("F16_prop")
+    results = model.check_cases()
+    assert len(model.checks) == 9
+    failed = [(r.case, r.signal, r.expected, r.computed) for r in results if not r.ok]
+    assert not failed
+
+
+def test_model_graph_and_limits():
+    """The brick's airspeed input is held to its declared minimum (0.5 ft/s), so its rate normalisation
+    stays finite at rest, and the clamp is reported; constants come from initialValue."""
+    model = _model("brick_aero")
+    warnings = []
+    values = model.evaluate({"trueAirspeed": 0.0, "bodyAngularRate_Roll": 0.1, "bodyAngularRate_Pitch": 0.0,
+                             "bodyAngularRate_Yaw": 0.0}, warnings)
+    assert values["VRW"] == 0.5 and any("minimum" in w for w in warnings)
+    assert values["PBO2V"] == pytest.approx(0.1 * 0.33333 / (2 * 0.5))
+
+
+def test_bad_files_are_refused(tmp_path):
+    """A file that does not parse, and a calculation naming an undefined variable: errors naming the
+    file and the variable."""
+    broken = tmp_path / "broken.dml"
+    broken.write_text("<DAVEfunc><variableDef")
+    with pytest.raises(DaveMLError, match="broken.dml"):
+        read_daveml(broken)
+    undefined = tmp_path / "undefined.dml"
+    undefined.write_text('<DAVEfunc xmlns="http://daveml.org/2010/DAVEML"><variableDef name="y" varID="y" units="nd">'
+                         '<calculation><math xmlns="http://www.w3.org/1998/Math/MathML"><apply><plus/><ci>x</ci>'
+                         '<cn>1</cn></apply></math></calculation></variableDef></DAVEfunc>')
+    with pytest.raises(DaveMLError, match="'y' uses undefined variable"):
+        read_daveml(undefined)
