@@ -1,0 +1,99 @@
+"""Force models for the simulator: DAVE-ML aerodynamic (and inertia) files behind the one interface
+`forces(air, controls) -> (F_b, M_b)` (components.dynamics.simulate).
+
+DaveAero reads the AIAA S-119 standard names a DAVE-ML model declares:
+- inputs trueAirspeed, angleOfAttack, angleOfSideslip, bodyAngularRate_Roll/Pitch/Yaw (any that the
+  model has, converted to its declared units), and controls by their own names (in the model's units);
+- outputs referenceWingArea/Span/Chord; body force coefficients aeroBodyForceCoefficient_X/Y/Z or,
+  where the model gives wind-axis ones, totalCoefficientOfLift/Drag with aeroBodyForceCoefficient_Y;
+  moment coefficients aeroBodyMomentCoefficient_Roll/Pitch/Yaw.
+F = q S C_F; L = q S b C_l, M = q S c C_m, N = q S b C_n, about the model's moment reference; a
+`moment_reference` offset (body axes, m, from the centre of mass to the reference) transfers them.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .daveml import DaveModel, read_daveml
+from .rigid_body import MassProperties
+from .units import from_si, to_si
+
+AIR_INPUTS = ("trueAirspeed", "angleOfAttack", "angleOfSideslip", "bodyAngularRate_Roll", "bodyAngularRate_Pitch",
+              "bodyAngularRate_Yaw")
+
+
+def mass_properties(model: DaveModel | str) -> MassProperties:
+    """Mass and inertia (about the centre of mass, body axes) from an S-119 inertia file."""
+    model = read_daveml(model) if not isinstance(model, DaveModel) else model
+    values = model.evaluate()
+
+    def si(name, default=None):
+        try:
+            key = model.var_id(name)
+        except ValueError:
+            if default is None:
+                raise
+            return default
+        return to_si(values[key], model.variables[key].units)
+
+    return MassProperties.from_moments(
+        si("totalMass"), si("bodyMomentOfInertia_Roll"), si("bodyMomentOfInertia_Pitch"), si("bodyMomentOfInertia_Yaw"),
+        si("bodyProductOfInertia_ZX", 0.0), si("bodyProductOfInertia_XY", 0.0), si("bodyProductOfInertia_YZ", 0.0))
+
+
+class DaveAero:
+    """Aerodynamic loads from a DAVE-ML model (see the module docstring). forces / moments switch either
+    part off (a check case that keeps a model's damping but not its drag)."""
+
+    def __init__(self, model: DaveModel | str, forces: bool = True, moments: bool = True,
+                 moment_reference=(0.0, 0.0, 0.0)):
+        self.model = read_daveml(model) if not isinstance(model, DaveModel) else model
+        self.use_forces, self.use_moments = forces, moments
+        self.moment_reference = np.asarray(moment_reference, float)
+        self.inputs = {}
+        for name in AIR_INPUTS:
+            try:
+                self.inputs[name] = self.model.var_id(name)
+            except ValueError:
+                continue
+        self.warnings: list[str] = []
+
+    def _value(self, values: dict, name: str, default: float | None = None) -> float:
+        try:
+            key = self.model.var_id(name)
+        except ValueError:
+            if default is None:
+                raise
+            return default
+        return to_si(values[key], self.model.variables[key].units)
+
+    def __call__(self, air, controls: dict):
+        m = self.model
+        si_values = {"trueAirspeed": air.speed, "angleOfAttack": air.alpha, "angleOfSideslip": air.beta,
+                     "bodyAngularRate_Roll": air.rates_b[0], "bodyAngularRate_Pitch": air.rates_b[1],
+                     "bodyAngularRate_Yaw": air.rates_b[2]}
+        inputs = {key: from_si(si_values[name], m.variables[key].units) for name, key in self.inputs.items()}
+        inputs.update(controls)
+        values = m.evaluate(inputs, self.warnings)
+        qbar = air.dynamic_pressure
+        area = self._value(values, "referenceWingArea")
+        span = self._value(values, "referenceWingSpan", 0.0)
+        chord = self._value(values, "referenceWingChord", 0.0)
+        force = np.zeros(3)
+        if self.use_forces:
+            if "aeroBodyForceCoefficient_X" in m.by_name:
+                c = [self._value(values, f"aeroBodyForceCoefficient_{a}", 0.0) for a in "XYZ"]
+                force = qbar * area * np.array(c)
+            else:
+                cl = self._value(values, "totalCoefficientOfLift", 0.0)
+                cd = self._value(values, "totalCoefficientOfDrag", 0.0)
+                cy = self._value(values, "aeroBodyForceCoefficient_Y", 0.0)
+                v_hat = air.velocity_b / air.speed if air.speed > 0 else np.array([1.0, 0.0, 0.0])
+                lift_dir = np.array([np.sin(air.alpha), 0.0, -np.cos(air.alpha)])
+                force = qbar * area * (-cd * v_hat + cl * lift_dir + np.array([0.0, cy, 0.0]))
+        moment = np.zeros(3)
+        if self.use_moments:
+            c = [self._value(values, f"aeroBodyMomentCoefficient_{a}", 0.0) for a in ("Roll", "Pitch", "Yaw")]
+            moment = qbar * area * np.array([span * c[0], chord * c[1], span * c[2]])
+            moment = moment + np.cross(self.moment_reference, force)
+        return force, moment

@@ -1,0 +1,217 @@
+"""Time simulation of a rigid vehicle over an Earth model, with S-119 named outputs.
+
+A vehicle is its mass properties and a force model: `forces(air, controls) -> (F_b, M_b)` in body
+axes (N, N m about the centre of mass), from the air data of the moment (AirData below). Aerodynamic,
+propulsive and gravity-free models all fit (components.dynamics.models: DAVE-ML files, linear
+derivative sets; the project's own aircraft in the next stage).
+
+Integrators: scipy's solve_ivp (DOP853 by default, tolerances given) with a ground-contact event, or
+a fixed-step classical Runge-Kutta (RK4) for deterministic runs and replay. Outputs are sampled at
+fixed times and named as AIAA S-119 and NASA TM-2015-218675's check-case files name them, in their
+units (ft, deg, ...), so a comparison selects columns by name.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from components.atmosphere.isa import AtmosphereError, isa
+
+from .earth import FlatEarth, Place, RotatingEarth, geopotential_altitude
+from .rigid_body import MassProperties, dcm_from_euler, dcm_from_quaternion, derivatives, euler_from_dcm, quaternion_from_dcm
+from .units import DEG, FT, LBF, SLUG
+
+
+class SimulationError(ValueError):
+    """A run that cannot start or continue; the message says why and when."""
+
+
+@dataclass(frozen=True)
+class AirData:
+    """The air relative to the vehicle at one moment (no wind): SI, rad."""
+
+    time: float
+    place: Place
+    velocity_b: np.ndarray  # Earth-relative (= air-relative) velocity, body axes, m/s
+    speed: float
+    alpha: float
+    beta: float
+    rates_b: np.ndarray  # body rates relative to the Earth (the air mass), rad/s
+    density: float
+    speed_of_sound: float
+    temperature: float
+    pressure: float
+
+    @property
+    def dynamic_pressure(self) -> float:
+        return 0.5 * self.density * self.speed**2
+
+    @property
+    def mach(self) -> float:
+        return self.speed / self.speed_of_sound
+
+
+@dataclass
+class Vehicle:
+    mass: MassProperties
+    forces: Callable[[AirData, dict], tuple[np.ndarray, np.ndarray]] | None = None  # None: no loads
+    name: str = "vehicle"
+
+
+@dataclass(frozen=True)
+class InitialState:
+    """Geodetic latitude, longitude (rad), altitude (m); Earth-relative velocity in local NED (m/s);
+    3-2-1 Euler angles of the body w.r.t. local NED (rad); body rates w.r.t. the inertial frame (rad/s)."""
+
+    latitude: float = 0.0
+    longitude: float = 0.0
+    altitude: float = 0.0
+    velocity_ned: tuple = (0.0, 0.0, 0.0)
+    euler: tuple = (0.0, 0.0, 0.0)  # yaw, pitch, roll
+    rates: tuple = (0.0, 0.0, 0.0)
+
+
+@dataclass
+class Result:
+    times: np.ndarray
+    states: np.ndarray  # (n, 13)
+    outputs: dict = field(default_factory=dict)  # S-119 name -> (n,) array
+    message: str = ""
+
+
+def initial_vector(earth, init: InitialState) -> np.ndarray:
+    r_i = earth.initial_position(init.latitude, init.longitude, init.altitude)
+    place = earth.place(0.0, r_i)
+    c_bn = dcm_from_euler(*init.euler)
+    c_bi = c_bn @ place.C_in.T
+    v_i = place.C_in @ np.asarray(init.velocity_ned, float) + np.cross(earth.omega, r_i)
+    x = np.empty(13)
+    x[0:3] = r_i
+    x[3:6] = c_bi @ v_i
+    x[6:10] = quaternion_from_dcm(c_bi)
+    x[10:13] = init.rates
+    return x
+
+
+def air_data(earth, t: float, x: np.ndarray) -> AirData:
+    r_i, v_b, q, w = x[0:3], x[3:6], x[6:10], x[10:13]
+    c_bi = dcm_from_quaternion(q)
+    place = earth.place(t, r_i)
+    v_rel = v_b - c_bi @ np.cross(earth.omega, r_i)
+    speed = float(np.sqrt(v_rel @ v_rel))
+    alpha = float(np.arctan2(v_rel[2], v_rel[0])) if speed > 0 else 0.0
+    beta = float(np.arcsin(np.clip(v_rel[1] / speed, -1.0, 1.0))) if speed > 0 else 0.0
+    try:
+        atm = isa(geopotential_altitude(place.altitude))
+    except AtmosphereError as exc:
+        raise SimulationError(f"t = {t:.3f} s: {exc}") from None
+    return AirData(t, place, v_rel, speed, alpha, beta, w - c_bi @ earth.omega, atm.density, atm.speed_of_sound,
+                   atm.temperature, atm.pressure)
+
+
+def _loads(vehicle: Vehicle, air: AirData, controls: dict):
+    if vehicle.forces is None:
+        return np.zeros(3), np.zeros(3)
+    return vehicle.forces(air, controls)
+
+
+def simulate(vehicle: Vehicle, earth, init: InitialState, t_end: float, dt_out: float, method: str = "DOP853",
+             rtol: float = 1e-10, atol: float = 1e-10, step: float | None = None, controls=None,
+             stop_at_ground: bool = True) -> Result:
+    """Fly from `init` to t_end, sampling every dt_out. method: a solve_ivp method, or 'rk4' with a fixed
+    `step` (default dt_out). controls(t) -> dict of control values (default none)."""
+    if t_end <= 0 or dt_out <= 0:
+        raise SimulationError(f"t_end {t_end} and dt_out {dt_out} must be positive")
+    schedule = controls or (lambda t: {})
+    inverse = vehicle.mass.inverse
+    x0 = initial_vector(earth, init)
+
+    def rhs(t, x):
+        air = air_data(earth, t, x)
+        force, moment = _loads(vehicle, air, schedule(t))
+        return derivatives(x, force, moment, earth.gravitation(t, x[0:3]), vehicle.mass, inverse)
+
+    times = np.round(np.arange(0.0, t_end + 0.5 * dt_out, dt_out), 12)
+    if method == "rk4":
+        h = step or dt_out
+        states, message = _rk4(rhs, x0, times, h)
+    else:
+        def ground(t, x):
+            return earth.place(t, x[0:3]).altitude
+
+        ground.terminal, ground.direction = True, -1
+        events = [ground] if stop_at_ground and init.altitude > 0 else None
+        sol = solve_ivp(rhs, (0.0, times[-1]), x0, method=method, t_eval=times, rtol=rtol, atol=atol, events=events)
+        if sol.status < 0:
+            raise SimulationError(f"integration failed at t = {sol.t[-1]:.3f} s: {sol.message}")
+        states, message = sol.y.T, ("ground contact" if sol.status == 1 else "")
+        times = sol.t
+    result = Result(times[: len(states)], states, message=message)
+    result.outputs = outputs(vehicle, earth, result.times, result.states, schedule)
+    return result
+
+
+def _rk4(rhs, x0, times, h):
+    """Classical fixed-step Runge-Kutta, landing exactly on every output time."""
+    states = [x0]
+    x, t = x0.copy(), 0.0
+    for t_next in times[1:]:
+        while t < t_next - 1e-12:
+            dt = min(h, t_next - t)
+            k1 = rhs(t, x)
+            k2 = rhs(t + 0.5 * dt, x + 0.5 * dt * k1)
+            k3 = rhs(t + 0.5 * dt, x + 0.5 * dt * k2)
+            k4 = rhs(t + dt, x + dt * k3)
+            x = x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+            t += dt
+        if not np.all(np.isfinite(x)):
+            raise SimulationError(f"the state became non-finite at t = {t:.3f} s")
+        states.append(x.copy())
+    return np.array(states), ""
+
+
+def outputs(vehicle: Vehicle, earth, times: np.ndarray, states: np.ndarray, schedule) -> dict:
+    """The S-119 named time histories (check-case units: ft, ft/s, deg, deg/s, slug/ft^3, lbf, ...)."""
+    rows = []
+    for t, x in zip(times, states):
+        air = air_data(earth, t, x)
+        c_bi = dcm_from_quaternion(x[6:10])
+        place = air.place
+        c_bn = c_bi @ place.C_in
+        yaw, pitch, roll = euler_from_dcm(c_bn)
+        v_i = c_bi.T @ x[3:6]
+        v_ned = place.C_in.T @ earth.earth_fixed_velocity(t, x[0:3], v_i)
+        force, moment = _loads(vehicle, air, schedule(t))
+        g = earth.gravitation(t, x[0:3])
+        row = {"time": t}
+        for k, axis in enumerate("XYZ"):
+            row[f"eiPosition_ft_{axis}"] = x[k] / FT
+            row[f"gePosition_ft_{axis}"] = place.r_fixed[k] / FT
+            row[f"eiVelocity_ft_s_{axis}"] = v_i[k] / FT
+            row[f"feVelocity_ft_s_{axis}"] = v_ned[k] / FT
+        row.update({
+            "altitudeMsl_ft": place.altitude / FT, "longitude_deg": place.longitude / DEG,
+            "latitude_deg": place.latitude / DEG, "localGravity_ft_s2": float(np.sqrt(g @ g)) / FT,
+            "eulerAngle_deg_Yaw": yaw / DEG, "eulerAngle_deg_Pitch": pitch / DEG, "eulerAngle_deg_Roll": roll / DEG,
+            "altitudeRateWrtMsl_ft_min": -v_ned[2] / FT * 60.0, "speedOfSound_ft_s": air.speed_of_sound / FT,
+            "airDensity_slug_ft3": air.density / (SLUG / FT**3), "ambientPressure_lbf_ft2": air.pressure / (LBF / FT**2),
+            "ambientTemperature_dgR": air.temperature * 1.8, "mach": air.mach,
+            "dynamicPressure_lbf_ft2": air.dynamic_pressure / (LBF / FT**2),
+            "trueAirspeed_nmi_h": air.speed / (1852.0 / 3600.0),
+            "angleOfAttack_deg": air.alpha / DEG, "angleOfSideslip_deg": air.beta / DEG,
+        })
+        for k, axis in enumerate(("Roll", "Pitch", "Yaw")):
+            row[f"bodyAngularRateWrtEi_deg_s_{axis}"] = x[10 + k] / DEG
+        for k, axis in enumerate("XYZ"):
+            row[f"aero_bodyForce_lbf_{axis}"] = force[k] / LBF
+        for k, axis in enumerate("LMN"):
+            row[f"aero_bodyMoment_ftlbf_{axis}"] = moment[k] / (FT * LBF)
+        rows.append(row)
+    return {k: np.array([r[k] for r in rows]) for k in rows[0]}
+
+
+__all__ = ["AirData", "FlatEarth", "InitialState", "Result", "RotatingEarth", "SimulationError", "Vehicle",
+           "air_data", "initial_vector", "outputs", "simulate"]
