@@ -69,6 +69,7 @@ class DaveAero:
 
     def __call__(self, air, controls: dict):
         m = self.model
+        controls = {k: v for k, v in controls.items() if k in m.by_name or k in m.variables}
         si_values = {"trueAirspeed": air.speed, "angleOfAttack": air.alpha, "angleOfSideslip": air.beta,
                      "bodyAngularRate_Roll": air.rates_b[0], "bodyAngularRate_Pitch": air.rates_b[1],
                      "bodyAngularRate_Yaw": air.rates_b[2]}
@@ -97,3 +98,60 @@ class DaveAero:
             moment = qbar * area * np.array([span * c[0], chord * c[1], span * c[2]])
             moment = moment + np.cross(self.moment_reference, force)
         return force, moment
+
+
+class DavePropulsion:
+    """Engine loads from an S-119 propulsion model: inputs altitudeMSL, mach and the model's own control
+    inputs (e.g. powerLeverAngle, from the controls); outputs thrustBodyForce_X/Y/Z and
+    thrustBodyMoment_Roll/Pitch/Yaw about the model's reference, transferred by `moment_reference`."""
+
+    def __init__(self, model: DaveModel | str, moment_reference=(0.0, 0.0, 0.0)):
+        self.model = read_daveml(model) if not isinstance(model, DaveModel) else model
+        self.moment_reference = np.asarray(moment_reference, float)
+        self.warnings: list[str] = []
+
+    def __call__(self, air, controls: dict):
+        m = self.model
+        inputs = {k: v for k, v in controls.items() if k in m.by_name or k in m.variables}
+        for name, value in (("altitudeMSL", air.place.altitude), ("mach", air.mach)):
+            if name in m.by_name:
+                key = m.var_id(name)
+                inputs[key] = from_si(value, m.variables[key].units)
+        values = m.evaluate(inputs, self.warnings)
+
+        def si(name):
+            key = m.var_id(name)
+            return to_si(values[key], m.variables[key].units) if name in m.by_name else 0.0
+
+        force = np.array([si(f"thrustBodyForce_{a}") for a in "XYZ"])
+        moment = np.array([si(f"thrustBodyMoment_{a}") for a in ("Roll", "Pitch", "Yaw")])
+        return force, moment + np.cross(self.moment_reference, force)
+
+
+class Combined:
+    """The sum of several force models (aerodynamics and propulsion)."""
+
+    def __init__(self, *parts):
+        self.parts = parts
+
+    def __call__(self, air, controls: dict):
+        force, moment = np.zeros(3), np.zeros(3)
+        for part in self.parts:
+            f, m = part(air, controls)
+            force, moment = force + f, moment + m
+        return force, moment
+
+
+def f16(aero_path, prop_path, inertia_path, cg_percent_mac: float = 25.0):
+    """The NASA check cases' F-16 (TM-2015-218675): mass properties from its inertia file with the CG
+    at `cg_percent_mac`, aerodynamics and thrust about the 35 % MAC moment reference transferred to the CG
+    (the F-16 data's instruction: bodyPositionOfCmWrtMrc from the inertia file)."""
+    from .simulate import Vehicle
+
+    inertia = read_daveml(inertia_path)
+    values = inertia.evaluate({"vrsPositionOfCM": cg_percent_mac})
+    offset = np.array([to_si(values[inertia.var_id(f"bodyPositionOfCmWrtMrc_{a}")], "ft") for a in "XYZ"])
+    # bodyPositionOfCmWrtMrc: the CM relative to the MRC (x forward); the MRC relative to the CM is its negative
+    mass = mass_properties(inertia)
+    forces = Combined(DaveAero(aero_path, moment_reference=-offset), DavePropulsion(prop_path, moment_reference=-offset))
+    return Vehicle(mass, forces, "F-16 (NASA TM-2015-218675)")

@@ -93,3 +93,49 @@ def test_sphere_with_drag_and_eastward_cannonball(folder, sim, tolerance, measur
     run = simulate(vehicle, RotatingEarth(), _initial(ref), float(ref["time"][-1]), 0.1)
     assert len(run.times) == len(ref["time"])
     assert _largest(run.outputs, ref, ["altitudeMsl_ft"]) < tolerance
+
+
+
+
+def _f16():
+    from components.dynamics.models import f16
+
+    return f16(_model("F16_aero"), _model("F16_prop"), _model("F16_inertia"), cg_percent_mac=25.0)
+
+
+def test_case_11_f16_trim_matches_the_published_trim():
+    """The F-16 data's trim (its README, quoted in SOURCES.md): 10,013 ft, 565.685 ft/s, wings level,
+    CG at 25 % MAC with the forces and moments transferred from the 35 % MAC reference: pitch 2.6538 deg,
+    horizontal tail -3.2410 deg, throttle 13.9019 %. Flat-Earth trim (standard gravity) here: 2.6542,
+    -3.2412, 13.9013 (issue 16: within 0.02 deg, 0.02 deg, 0.05 points)."""
+    from components.dynamics.trim import Control, trim
+
+    result = trim(_f16(), [Control("elevatorDeflection", -25.0, 25.0, -3.0), Control("powerLeverAngle", 0.0, 100.0, 15.0)],
+                  565.6854 * FT, 10013.0 * FT, heading=45.0 * DEG,
+                  fixed={"aileronDeflection": 0.0, "rudderDeflection": 0.0})
+    assert np.degrees(result.euler[1]) == pytest.approx(2.6538, abs=0.02)
+    assert result.controls["elevatorDeflection"] == pytest.approx(-3.2410, abs=0.02)
+    assert result.controls["powerLeverAngle"] == pytest.approx(13.9019, abs=0.05)
+    assert max(abs(v) for v in result.residuals.values()) < 1e-8
+
+
+def test_case_11_f16_holds_its_trim_over_the_rotating_earth_for_180_s():
+    """Trimmed for level flight over the rotating WGS-84 Earth (pitch 2.63894 deg against sim 04's
+    2.63873), then flown open loop for 180 s: within 45 ft of altitude, 0.08 deg of pitch and 1.2 deg of
+    heading of sim 04 (issue 16; measured 0.15 ft, 0.0004 deg, 0.003 deg). A flat-Earth trim flown there
+    climbs 53 ft in the same time, as sim 02 does (45 ft)."""
+    from components.dynamics.trim import Control, trim_level_rotating
+
+    ref = _case("Atmos_11_TrimCheckSubsonicF16", "04")
+    earth = RotatingEarth()
+    vehicle = _f16()
+    result = trim_level_rotating(vehicle, earth, [Control("elevatorDeflection", -25.0, 25.0, -3.0),
+                                                  Control("powerLeverAngle", 0.0, 100.0, 15.0)],
+                                 565.6854 * FT, 10013.0 * FT, 45.0 * DEG, ref["latitude_deg"][0] * DEG,
+                                 ref["longitude_deg"][0] * DEG, fixed={"aileronDeflection": 0.0, "rudderDeflection": 0.0})
+    assert np.degrees(result.euler[1]) == pytest.approx(ref["eulerAngle_deg_Pitch"][0], abs=0.005)
+    run = simulate(vehicle, earth, result.initial, 180.0, 0.5, rtol=1e-8, atol=1e-8, controls=lambda t: result.controls)
+    assert len(run.times) == 361
+    assert _largest(run.outputs, ref, ["altitudeMsl_ft"]) < 45.0
+    assert _largest(run.outputs, ref, ["eulerAngle_deg_Pitch"], angles=True) < 0.08
+    assert _largest(run.outputs, ref, ["eulerAngle_deg_Yaw"], angles=True) < 1.2
