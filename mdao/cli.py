@@ -1,6 +1,6 @@
 """The `mdao` command.
 
-Verbs: check, schema, dsm, run, analyze, sweep, stability, compare, polar. Every error prints one line on
+Verbs: check, schema, dsm, run, analyze, sweep, stability, compare, polar, trim, simulate, replay. Every error prints one line on
 stderr (a configuration file prints one line per problem found) and exits with status 2.
 """
 from __future__ import annotations
@@ -313,6 +313,65 @@ def cmd_sweep(args) -> int:
     return 0
 
 
+def cmd_trim(args) -> int:
+    from .config import load_simulation
+    from .studies.simulate import run_trim, trim_summary
+
+    loaded = load_simulation(args.simulation)
+    if loaded.simulation.trim is None:
+        raise CliError(f"mdao trim: {loaded.path}: the file has no trim block")
+    out = {"simulation": loaded.simulation.name, **trim_summary(run_trim(loaded))}
+    if args.json:
+        print(json.dumps(out))
+    else:
+        print(f"{out['simulation']}: trimmed, alpha {out['alpha_deg']:.4f} deg, pitch {out['euler_deg'][1]:.4f} deg")
+        for name, value in out["controls"].items():
+            print(f"  {name:<24}{value:12.5f}")
+        print("  residuals: " + ", ".join(f"{k} {v:.2e}" for k, v in out["residuals"].items()))
+    return 0
+
+
+def cmd_simulate(args) -> int:
+    from .config import load_simulation
+    from .report.plots import time_history_plot
+    from .studies.simulate import run_simulation, write_run
+
+    loaded = load_simulation(args.simulation)
+    run = run_simulation(loaded)
+    folder = Path(args.out) if args.out else Path("results") / loaded.simulation.name
+    if folder.exists() and (folder / "record.json").exists() and not args.overwrite:
+        raise CliError(f"mdao simulate: {folder} already holds a run (record.json); use --overwrite or --out")
+    paths = write_run(run, folder)
+    result = run["result"]
+    if args.plot:
+        paths.append(time_history_plot(result.outputs, folder / "time_history.png", loaded.simulation.name))
+    last = {k: float(v[-1]) for k, v in result.outputs.items()}
+    summary = {"simulation": loaded.simulation.name, "steps": len(result.times), "end_time": last["time"],
+               "message": result.message, "seconds": run["record"]["seconds"], "final": last,
+               "trim": run["record"]["trim"], "written": [str(p) for p in paths]}
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        print(f"{summary['simulation']}: {summary['steps']} samples to t = {last['time']:g} s in "
+              f"{summary['seconds']:.2f} s{' (' + result.message + ')' if result.message else ''}")
+        print(f"  final: altitude {last['altitudeMsl_ft']:.2f} ft, TAS {last['trueAirspeed_nmi_h']:.2f} kt, pitch "
+              f"{last['eulerAngle_deg_Pitch']:.3f} deg, heading {last['eulerAngle_deg_Yaw']:.3f} deg")
+        print("  written: " + ", ".join(summary["written"]))
+    return 0
+
+
+def cmd_replay(args) -> int:
+    from .studies.simulate import replay
+
+    try:
+        run, worst = replay(Path(args.record))
+    except (OSError, KeyError, json.JSONDecodeError) as exc:
+        raise CliError(f"mdao replay: {args.record}: not a simulation record ({exc})") from None
+    print(json.dumps({"record": args.record, "samples": len(run["result"].times), "largest_relative_difference": worst,
+                      "reproduced": worst <= 1e-12}))
+    return 0 if worst <= 1e-12 else EXIT_ERROR
+
+
 def cmd_run(args) -> int:
     from .config import load_study
     from .studies.run import StudyError, run_study
@@ -372,6 +431,23 @@ def build_parser() -> argparse.ArgumentParser:
     again.add_argument("--resume", action="store_true", help="continue a DOE: run only the cases not in the database")
     again.add_argument("--overwrite", action="store_true", help="delete the folder's case databases and start again")
     p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("trim", help="trim a simulation file's vehicle (DAVE-ML models)")
+    p.add_argument("simulation")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_trim)
+
+    p = sub.add_parser("simulate", help="fly a simulation file: 6-DOF over the flat or WGS-84 Earth")
+    p.add_argument("simulation")
+    p.add_argument("--out", help="results folder (default results/<name>)")
+    p.add_argument("--overwrite", action="store_true", help="replace a run already in the folder")
+    p.add_argument("--json", action="store_true")
+    p.add_argument("--plot", action="store_true", help="also time_history.png")
+    p.set_defaults(func=cmd_simulate)
+
+    p = sub.add_parser("replay", help="re-run a recorded simulation and check it reproduces its results")
+    p.add_argument("record", help="record.json of a run")
+    p.set_defaults(func=cmd_replay)
 
     p = sub.add_parser("results", help="summarise a study's case database and plot its history")
     p.add_argument("folder")

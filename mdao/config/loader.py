@@ -15,7 +15,7 @@ from pydantic import BaseModel, ValidationError
 from components.geometry.airfoils import AirfoilError, load_airfoil, read_polar_table
 from components.geometry.surface import AttachSpec, ControlSpec, SurfaceGeometry, follow_hosts, resolve_order
 
-from .schema import Aircraft, Study
+from .schema import Aircraft, Simulation, Study
 
 FT = 0.3048
 SLUG = 14.593902937206364
@@ -362,3 +362,43 @@ def load_study(path: str | Path) -> LoadedStudy:
         raise ConfigError([Problem(file, "points", locator.line(("points",)), "analysis point names must be unique")])
     return LoadedStudy(path=path, study=study, aircraft=load_aircraft(aircraft_path))
 
+
+
+# ----------------------------------------------------------------------------- simulations
+
+
+@dataclass(frozen=True)
+class LoadedSimulation:
+    path: Path
+    simulation: Simulation
+
+    def file(self, relative: str) -> Path:
+        """A path of the simulation file, relative to it."""
+        p = Path(relative)
+        return p if p.is_absolute() else self.path.parent / p
+
+
+def load_simulation(path: str | Path) -> LoadedSimulation:
+    """A simulation file (mdao.config.schema.Simulation), its referenced files checked to exist."""
+    path = Path(path)
+    file = str(path)
+    data, locator, problems = _read_yaml(path)
+    if data is None or not isinstance(data, dict):
+        raise ConfigError(problems)
+    try:
+        sim = Simulation.model_validate(data)
+    except ValidationError as exc:
+        raise ConfigError(problems + _schema_problems(exc, Simulation, data, locator, file)) from None
+    loaded = LoadedSimulation(path, sim)
+    v = sim.vehicle
+    for field_name in ("aero", "propulsion", "inertia"):
+        value = getattr(v, field_name)
+        if value is not None and not loaded.file(value).is_file():
+            problems.append(Problem(file, f"vehicle.{field_name}", locator.line(("vehicle", field_name)),
+                                    f"file '{value}' not found"))
+    if sim.control_history is not None and not loaded.file(sim.control_history).is_file():
+        problems.append(Problem(file, "control_history", locator.line(("control_history",)),
+                                f"file '{sim.control_history}' not found"))
+    if problems:
+        raise ConfigError(problems)
+    return loaded

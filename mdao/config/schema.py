@@ -332,3 +332,82 @@ class Study(StrictModel):
     driver: Driver = Field(default_factory=Driver)
     recorder: Recorder = Field(default_factory=Recorder)
     results: str = Field("results", description="Results folder, relative to the study file.")
+
+
+# ----------------------------------------------------------------------------- simulations
+
+
+class SimVehicle(StrictModel):
+    """A vehicle from DAVE-ML files (paths relative to the simulation file)."""
+
+    aero: Optional[str] = Field(None, description="DAVE-ML aerodynamic model (S-119 names); none: no aerodynamic loads.")
+    propulsion: Optional[str] = Field(None, description="DAVE-ML propulsion model (thrustBodyForce_*, thrustBodyMoment_*).")
+    inertia: str = Field(description="DAVE-ML inertia model (totalMass, bodyMomentOfInertia_*, bodyProductOfInertia_*).")
+    inertia_inputs: dict[str, FiniteFloat] = Field(
+        default_factory=dict, description="Inputs of the inertia model, e.g. {vrsPositionOfCM: 25} (its units); its "
+        "bodyPositionOfCmWrtMrc_* outputs, if any, move the loads from the moment reference to the centre of mass.")
+    aero_forces: bool = Field(True, description="Apply the aerodynamic model's forces (false: its moments only).")
+    aero_moments: bool = Field(True, description="Apply the aerodynamic model's moments.")
+
+
+class SimInitial(StrictModel):
+    """The initial state: geodetic position, Earth-relative velocity in local NED, attitude w.r.t. NED, and
+    body rates w.r.t. the inertial frame; lengths in the file's length unit, angles in deg."""
+
+    latitude: FiniteFloat = 0.0
+    longitude: FiniteFloat = 0.0
+    altitude: FiniteFloat = 0.0
+    velocity_ned: Vector3 = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+    euler: Vector3 = Field(default_factory=lambda: [0.0, 0.0, 0.0], description="Yaw, pitch, roll (3-2-1), deg.")
+    rates: Vector3 = Field(default_factory=lambda: [0.0, 0.0, 0.0], description="Body rates p, q, r, deg/s.")
+
+
+class SimControl(StrictModel):
+    name: str = Field(min_length=1, description="A control input of the vehicle's models, in their units.")
+    lower: FiniteFloat
+    upper: FiniteFloat
+    initial: FiniteFloat = 0.0
+
+    @model_validator(mode="after")
+    def _bounds(self):
+        if self.upper <= self.lower:
+            raise ValueError(f"upper {self.upper} must be greater than lower {self.lower}")
+        return self
+
+
+class SimTrim(StrictModel):
+    """Trim before the run; the trimmed attitude, rates and controls replace the initial ones."""
+
+    kind: Literal["level", "climb", "turn", "pullup"] = "level"
+    speed: PositiveFloat = Field(description="True airspeed, length/s.")
+    altitude: FiniteFloat
+    heading: FiniteFloat = 0.0
+    flight_path: FiniteFloat = Field(0.0, description="Climb (+) or glide (-) angle, deg (kind climb).")
+    turn_rate: FiniteFloat = Field(0.0, description="deg/s (kind turn).")
+    load_factor: FiniteFloat = Field(1.0, description="Pull-up load factor (kind pullup).")
+    controls: list[SimControl] = Field(min_length=1)
+    over_rotating_earth: bool = Field(
+        True, description="Kind level with the WGS-84 Earth: trim for level flight over the rotating Earth.")
+
+
+class SimIntegrator(StrictModel):
+    method: Literal["DOP853", "RK45", "rk4"] = "DOP853"
+    step: Optional[PositiveFloat] = Field(None, description="rk4 step, s (default: output_step).")
+    rtol: PositiveFloat = 1e-9
+    atol: PositiveFloat = 1e-9
+
+
+class Simulation(StrictModel):
+    name: str = Field(min_length=1)
+    units: Literal["m", "ft"] = Field("m", description="Length unit of the file.")
+    vehicle: SimVehicle
+    earth: Literal["wgs84", "flat"] = "wgs84"
+    initial: SimInitial = Field(default_factory=SimInitial)
+    trim: Optional[SimTrim] = None
+    controls: dict[str, FiniteFloat] = Field(default_factory=dict, description="Constant control values (model units).")
+    control_history: Optional[str] = Field(
+        None, description="CSV with a time column (s) and any control columns, interpolated linearly; overrides "
+        "the constant value of each control it has.")
+    duration: PositiveFloat = Field(description="s")
+    output_step: PositiveFloat = Field(0.1, description="s")
+    integrator: SimIntegrator = Field(default_factory=SimIntegrator)

@@ -142,3 +142,34 @@ def history_plot(case_files, path: Path) -> Path:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     return path
+
+
+def time_history_plot(columns: dict, path, title: str) -> Path:
+    """Altitude, true airspeed, angles of attack and sideslip, Euler angles and body rates against time
+    (S-119 columns of a simulation)."""
+    t = columns["time"]
+    panels = [
+        ("altitude (ft)", [("altitudeMsl_ft", "altitude")]),
+        ("true airspeed (kt)", [("trueAirspeed_nmi_h", "TAS")]),
+        ("alpha, beta (deg)", [("angleOfAttack_deg", "alpha"), ("angleOfSideslip_deg", "beta")]),
+        ("Euler angles (deg)", [("eulerAngle_deg_Roll", "roll"), ("eulerAngle_deg_Pitch", "pitch"),
+                                ("eulerAngle_deg_Yaw", "yaw")]),
+        ("body rates (deg/s)", [("bodyAngularRateWrtEi_deg_s_Roll", "p"), ("bodyAngularRateWrtEi_deg_s_Pitch", "q"),
+                                ("bodyAngularRateWrtEi_deg_s_Yaw", "r")]),
+    ]
+    fig, axes = _figure(len(panels), 1, figsize=(9, 2.1 * len(panels)), sharex=True)
+    for ax, (label, series) in zip(axes, panels):
+        for key, name in series:
+            if key in columns:
+                ax.plot(t, columns[key], lw=1.2, label=name)
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+        if len(series) > 1:
+            ax.legend(loc="best", fontsize=8)
+    axes[-1].set_xlabel("time (s)")
+    fig.suptitle(title)
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    return path
