@@ -133,6 +133,7 @@ class Combined:
 
     def __init__(self, *parts):
         self.parts = parts
+        self.uses_alpha_dot = any(getattr(p, "uses_alpha_dot", False) for p in parts)
 
     def __call__(self, air, controls: dict):
         force, moment = np.zeros(3), np.zeros(3)

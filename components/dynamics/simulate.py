@@ -44,6 +44,7 @@ class AirData:
     speed_of_sound: float
     temperature: float
     pressure: float
+    alpha_dot: float = 0.0  # rad/s, for models with alpha-dot derivatives (see state_derivatives)
 
     @property
     def dynamic_pressure(self) -> float:
@@ -118,6 +119,36 @@ def _loads(vehicle: Vehicle, air: AirData, controls: dict):
     return vehicle.forces(air, controls)
 
 
+def state_derivatives(vehicle: Vehicle, earth, t: float, x: np.ndarray, controls: dict, inverse=None) -> np.ndarray:
+    """dx/dt of the 13-state rigid body with the vehicle's loads. A model whose loads depend on the rate
+    of the angle of attack (`uses_alpha_dot`) makes the equations implicit; as those loads are linear in
+    alpha-dot, two evaluations (alpha-dot 0 and 1) give the exact solution of
+    alpha_dot = (u w_dot - w u_dot) / (u^2 + w^2) with the body accelerations the loads produce."""
+    import dataclasses
+
+    inverse = vehicle.mass.inverse if inverse is None else inverse
+    air = air_data(earth, t, x)
+    g = earth.gravitation(t, x[0:3])
+
+    def with_alpha_dot(value):
+        a = dataclasses.replace(air, alpha_dot=value) if value else air
+        force, moment = _loads(vehicle, a, controls)
+        return derivatives(x, force, moment, g, vehicle.mass, inverse)
+
+    dx0 = with_alpha_dot(0.0)
+    if not getattr(vehicle.forces, "uses_alpha_dot", False):
+        return dx0
+    u, w = air.velocity_b[0], air.velocity_b[2]
+
+    def rate(dx):
+        return (u * dx[5] - w * dx[3]) / (u * u + w * w)
+
+    dx1 = with_alpha_dot(1.0)
+    r0, r1 = rate(dx0), rate(dx1)
+    alpha_dot = r0 / (1.0 - (r1 - r0))
+    return dx0 + alpha_dot * (dx1 - dx0)
+
+
 def simulate(vehicle: Vehicle, earth, init: InitialState, t_end: float, dt_out: float, method: str = "DOP853",
              rtol: float = 1e-10, atol: float = 1e-10, step: float | None = None, controls=None,
              stop_at_ground: bool = True) -> Result:
@@ -130,9 +161,7 @@ def simulate(vehicle: Vehicle, earth, init: InitialState, t_end: float, dt_out: 
     x0 = initial_vector(earth, init)
 
     def rhs(t, x):
-        air = air_data(earth, t, x)
-        force, moment = _loads(vehicle, air, schedule(t))
-        return derivatives(x, force, moment, earth.gravitation(t, x[0:3]), vehicle.mass, inverse)
+        return state_derivatives(vehicle, earth, t, x, schedule(t), inverse)
 
     times = np.round(np.arange(0.0, t_end + 0.5 * dt_out, dt_out), 12)
     if method == "rk4":
