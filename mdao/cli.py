@@ -1,6 +1,6 @@
 """The `mdao` command.
 
-Verbs: check, schema, dsm, run, analyze, sweep, stability, compare, polar, trim, simulate, replay. Every error prints one line on
+Verbs: check, schema, dsm, run, analyze, sweep, stability, compare, polar, trim, simulate, modes, replay. Every error prints one line on
 stderr (a configuration file prints one line per problem found) and exits with status 2.
 """
 from __future__ import annotations
@@ -360,6 +360,26 @@ def cmd_simulate(args) -> int:
     return 0
 
 
+def cmd_modes(args) -> int:
+    from .config import load_simulation
+    from .studies.simulate import run_modes
+
+    try:
+        out = run_modes(load_simulation(args.simulation))
+    except ValueError as exc:
+        raise CliError(f"mdao modes: {exc}") from None
+    if args.json:
+        print(json.dumps(out))
+        return 0
+    print(f"{out['simulation']}: modes about the trim (alpha {out['trim']['alpha_deg']:.3f} deg)")
+    print(f"  {'mode':<16}{'eigenvalue':>24}{'freq rad/s':>12}{'damping':>10}{'t half/dbl s':>14}")
+    for m in out["modes"]:
+        t = m.get("time_to_half_s", m.get("time_to_double_s"))
+        lam = f"{m['eigenvalue'][0]:.4f} {m['eigenvalue'][1]:+.4f}j"
+        print(f"  {m['name']:<16}{lam:>24}{m['frequency_rad_s']:12.4f}{m['damping']:10.4f}{t:14.3f}")
+    return 0
+
+
 def cmd_replay(args) -> int:
     from .studies.simulate import replay
 
@@ -444,6 +464,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true")
     p.add_argument("--plot", action="store_true", help="also time_history.png")
     p.set_defaults(func=cmd_simulate)
+
+    p = sub.add_parser("modes", help="linearise a simulation file's trimmed vehicle and name its modes")
+    p.add_argument("simulation")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_modes)
 
     p = sub.add_parser("replay", help="re-run a recorded simulation and check it reproduces its results")
     p.add_argument("record", help="record.json of a run")

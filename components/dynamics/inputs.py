@@ -52,3 +52,46 @@ def schedule(constant: dict, history: ControlHistory | None = None):
     if history is None:
         return lambda t: dict(constant)
     return lambda t: {**constant, **history(t)}
+
+
+class Gust:
+    """An imposed air-mass velocity (m/s): a step from `start`, or a 1-cosine gust
+    (amplitude/2 (1 - cos(2 pi (t - start) / duration)) over `duration`, the certification shape), in
+    local NED or body axes."""
+
+    def __init__(self, kind: str, axes: str, start: float, amplitude, duration: float = 0.0):
+        if kind not in ("step", "one_minus_cosine"):
+            raise InputError(f"gust kind '{kind}' is not step or one_minus_cosine")
+        if axes not in ("ned", "body"):
+            raise InputError(f"gust axes '{axes}' are not ned or body")
+        if kind == "one_minus_cosine" and not duration > 0:
+            raise InputError("a 1-cosine gust needs a positive duration")
+        self.kind, self.axes, self.start, self.duration = kind, axes, float(start), float(duration)
+        self.amplitude = np.asarray(amplitude, float)
+
+    def __call__(self, t: float) -> np.ndarray:
+        s = t - self.start
+        if s < 0:
+            return np.zeros(3)
+        if self.kind == "step":
+            return self.amplitude.copy()
+        if s > self.duration:
+            return np.zeros(3)
+        return 0.5 * self.amplitude * (1.0 - np.cos(2 * np.pi * s / self.duration))
+
+
+def wind_field(gusts: list[Gust]):
+    """wind(t) -> (NED velocity, body velocity) of the air mass, m/s, summing the gusts; None without."""
+    if not gusts:
+        return None
+
+    def wind(t):
+        ned, body = np.zeros(3), np.zeros(3)
+        for g in gusts:
+            if g.axes == "ned":
+                ned = ned + g(t)
+            else:
+                body = body + g(t)
+        return ned, body
+
+    return wind

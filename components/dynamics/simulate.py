@@ -97,11 +97,15 @@ def initial_vector(earth, init: InitialState) -> np.ndarray:
     return x
 
 
-def air_data(earth, t: float, x: np.ndarray) -> AirData:
+def air_data(earth, t: float, x: np.ndarray, wind=None) -> AirData:
+    """The air data of state x at time t; wind(t) -> (NED, body) air-mass velocity (m/s) or None."""
     r_i, v_b, q, w = x[0:3], x[3:6], x[6:10], x[10:13]
     c_bi = dcm_from_quaternion(q)
     place = earth.place(t, r_i)
     v_rel = v_b - c_bi @ np.cross(earth.omega, r_i)
+    if wind is not None:
+        ned, body = wind(t)
+        v_rel = v_rel - c_bi @ (place.C_in @ ned) - body
     speed = float(np.sqrt(v_rel @ v_rel))
     alpha = float(np.arctan2(v_rel[2], v_rel[0])) if speed > 0 else 0.0
     beta = float(np.arcsin(np.clip(v_rel[1] / speed, -1.0, 1.0))) if speed > 0 else 0.0
@@ -119,7 +123,8 @@ def _loads(vehicle: Vehicle, air: AirData, controls: dict):
     return vehicle.forces(air, controls)
 
 
-def state_derivatives(vehicle: Vehicle, earth, t: float, x: np.ndarray, controls: dict, inverse=None) -> np.ndarray:
+def state_derivatives(vehicle: Vehicle, earth, t: float, x: np.ndarray, controls: dict, inverse=None,
+                      wind=None) -> np.ndarray:
     """dx/dt of the 13-state rigid body with the vehicle's loads. A model whose loads depend on the rate
     of the angle of attack (`uses_alpha_dot`) makes the equations implicit; as those loads are linear in
     alpha-dot, two evaluations (alpha-dot 0 and 1) give the exact solution of
@@ -127,7 +132,7 @@ def state_derivatives(vehicle: Vehicle, earth, t: float, x: np.ndarray, controls
     import dataclasses
 
     inverse = vehicle.mass.inverse if inverse is None else inverse
-    air = air_data(earth, t, x)
+    air = air_data(earth, t, x, wind)
     g = earth.gravitation(t, x[0:3])
 
     def with_alpha_dot(value):
@@ -151,9 +156,10 @@ def state_derivatives(vehicle: Vehicle, earth, t: float, x: np.ndarray, controls
 
 def simulate(vehicle: Vehicle, earth, init: InitialState, t_end: float, dt_out: float, method: str = "DOP853",
              rtol: float = 1e-10, atol: float = 1e-10, step: float | None = None, controls=None,
-             stop_at_ground: bool = True) -> Result:
+             stop_at_ground: bool = True, wind=None) -> Result:
     """Fly from `init` to t_end, sampling every dt_out. method: a solve_ivp method, or 'rk4' with a fixed
-    `step` (default dt_out). controls(t) -> dict of control values (default none)."""
+    `step` (default dt_out). controls(t) -> dict of control values (default none); wind(t) -> (NED, body)
+    air-mass velocity, m/s (components.dynamics.inputs.wind_field; default still air)."""
     if t_end <= 0 or dt_out <= 0:
         raise SimulationError(f"t_end {t_end} and dt_out {dt_out} must be positive")
     schedule = controls or (lambda t: {})
@@ -161,7 +167,7 @@ def simulate(vehicle: Vehicle, earth, init: InitialState, t_end: float, dt_out: 
     x0 = initial_vector(earth, init)
 
     def rhs(t, x):
-        return state_derivatives(vehicle, earth, t, x, schedule(t), inverse)
+        return state_derivatives(vehicle, earth, t, x, schedule(t), inverse, wind)
 
     times = np.round(np.arange(0.0, t_end + 0.5 * dt_out, dt_out), 12)
     if method == "rk4":
@@ -179,7 +185,7 @@ def simulate(vehicle: Vehicle, earth, init: InitialState, t_end: float, dt_out: 
         states, message = sol.y.T, ("ground contact" if sol.status == 1 else "")
         times = sol.t
     result = Result(times[: len(states)], states, message=message)
-    result.outputs = outputs(vehicle, earth, result.times, result.states, schedule)
+    result.outputs = outputs(vehicle, earth, result.times, result.states, schedule, wind)
     return result
 
 
@@ -202,11 +208,11 @@ def _rk4(rhs, x0, times, h):
     return np.array(states), ""
 
 
-def outputs(vehicle: Vehicle, earth, times: np.ndarray, states: np.ndarray, schedule) -> dict:
+def outputs(vehicle: Vehicle, earth, times: np.ndarray, states: np.ndarray, schedule, wind=None) -> dict:
     """The S-119 named time histories (check-case units: ft, ft/s, deg, deg/s, slug/ft^3, lbf, ...)."""
     rows = []
     for t, x in zip(times, states):
-        air = air_data(earth, t, x)
+        air = air_data(earth, t, x, wind)
         c_bi = dcm_from_quaternion(x[6:10])
         place = air.place
         c_bn = c_bi @ place.C_in

@@ -397,6 +397,16 @@ class SimIntegrator(StrictModel):
     atol: PositiveFloat = 1e-9
 
 
+class SimGust(StrictModel):
+    """An imposed air-mass velocity: a step, or a 1-cosine gust over `duration`."""
+
+    kind: Literal["step", "one_minus_cosine"]
+    axes: Literal["ned", "body"] = "ned"
+    start: NonNegativeFloat = 0.0
+    duration: NonNegativeFloat = 0.0
+    amplitude: Vector3 = Field(description="Air-mass velocity at the peak, length/s, in `axes`.")
+
+
 class Simulation(StrictModel):
     name: str = Field(min_length=1)
     units: Literal["m", "ft"] = Field("m", description="Length unit of the file.")
@@ -408,6 +418,7 @@ class Simulation(StrictModel):
     control_history: Optional[str] = Field(
         None, description="CSV with a time column (s) and any control columns, interpolated linearly; overrides "
         "the constant value of each control it has.")
+    disturbances: list[SimGust] = Field(default_factory=list)
     duration: PositiveFloat = Field(description="s")
     output_step: PositiveFloat = Field(0.1, description="s")
     integrator: SimIntegrator = Field(default_factory=SimIntegrator)

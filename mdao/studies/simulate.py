@@ -12,7 +12,7 @@ import numpy as np
 
 from components.dynamics.daveml import read_daveml
 from components.dynamics.earth import FlatEarth, RotatingEarth
-from components.dynamics.inputs import ControlHistory, schedule
+from components.dynamics.inputs import ControlHistory, Gust, schedule, wind_field
 from components.dynamics.models import Combined, DaveAero, DavePropulsion, mass_properties
 from components.dynamics.simulate import InitialState, Vehicle, simulate
 from components.dynamics.trim import Control, trim, trim_level_rotating
@@ -87,8 +87,11 @@ def run_simulation(loaded: LoadedSimulation) -> dict:
     history = ControlHistory(loaded.file(sim.control_history)) if sim.control_history else None
     started = time.perf_counter()
     i = sim.integrator
+    L = length(loaded)
+    gusts = [Gust(g.kind, g.axes, g.start, np.array(g.amplitude) * L, g.duration) for g in sim.disturbances]
     result = simulate(vehicle, earth_of(loaded), init, sim.duration, sim.output_step, method=i.method,
-                      rtol=i.rtol, atol=i.atol, step=i.step, controls=schedule(constant, history))
+                      rtol=i.rtol, atol=i.atol, step=i.step, controls=schedule(constant, history),
+                      wind=wind_field(gusts))
     record = {"version": RECORD_VERSION, "simulation": str(loaded.path.resolve()),
               "spec": sim.model_dump(mode="json"), "initial_state": asdict(init), "controls": constant,
               "trim": None if trimmed is None else trim_summary(trimmed),
@@ -129,3 +132,25 @@ def replay(record_path: Path) -> tuple[dict, float]:
             return run, float("inf")
         worst = max(worst, float(np.max(np.abs(values - old))) / max(float(np.max(np.abs(old))), 1e-300))
     return run, worst
+
+
+def run_modes(loaded: LoadedSimulation) -> dict:
+    """Linearise the file's vehicle about its trim (over a flat Earth at the trim place: the rotating
+    Earth's terms are too small to move the modes) and name the modes."""
+    from components.dynamics.modes import linearize, modes, trim_state
+    from components.dynamics.trim import trim as trim_flat
+
+    sim = loaded.simulation
+    if sim.trim is None:
+        raise ValueError(f"{loaded.path}: the modes need a trim block")
+    vehicle = vehicle_of(loaded)
+    t, L = sim.trim, length(loaded)
+    controls = [Control(c.name, c.lower, c.upper, c.initial) for c in t.controls]
+    fixed = {k: v for k, v in sim.controls.items() if k not in {c.name for c in t.controls}}
+    trimmed = trim_flat(vehicle, controls, t.speed * L, t.altitude * L, heading=t.heading * DEG, fixed=fixed)
+    y0 = trim_state(t.speed * L, t.altitude * L, trimmed.alpha, trimmed.euler[1], trimmed.euler[0])
+    found = modes(linearize(vehicle, FlatEarth(), y0, trimmed.controls))
+    return {"simulation": sim.name, "trim": trim_summary(trimmed),
+            "modes": [{"name": m.name, "eigenvalue": [m.eigenvalue.real, m.eigenvalue.imag],
+                       "frequency_rad_s": m.frequency, "damping": m.damping,
+                       ("time_to_half_s" if m.stable else "time_to_double_s"): m.time_constant} for m in found]}

@@ -59,3 +59,29 @@ def test_bad_control_history_and_simulation_files(tmp_path, capsys):
     assert main(["simulate", str(sim), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "vehicle.inertia" in err[0] and "missing.dml" in err[0] and ":2:" in err[0]
+
+
+def test_updraft_gust_raises_the_angle_of_attack(tmp_path, capsys):
+    """configs/sim/f16_gust.yaml: a 20 ft/s vertical 1-cosine gust over 2 s at 565.7 ft/s. Entered
+    instantly it would add atan(20 / 565.7) = 2.02 deg of incidence; the aircraft plunges and pitches with
+    it, so the peak gain is less (measured 1.03 deg at 1.75 s), inside the gust."""
+    import csv
+
+    assert main(["simulate", str(CONFIGS / "sim" / "f16_gust.yaml"), "--out", str(tmp_path / "g")]) == 0
+    rows = list(csv.DictReader((tmp_path / "g" / "results.csv").open()))
+    alpha = np.array([float(r["angleOfAttack_deg"]) for r in rows])
+    t = np.array([float(r["time"]) for r in rows])
+    rise = alpha.max() - alpha[0]
+    assert 0.5 < rise < np.degrees(np.arctan(20 / 565.6854))
+    assert 1.0 < t[alpha.argmax()] < 3.0
+
+
+def test_modes_verb_on_the_f16(capsys):
+    """`mdao modes` trims the check cases' F-16 (flat Earth) and names five stable modes (measured: short
+    period 2.50 rad/s zeta 0.45, phugoid 0.075 rad/s zeta 0.095, Dutch roll 3.32 rad/s zeta 0.12)."""
+    assert main(["modes", str(CONFIGS / "sim" / "f16_level.yaml"), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    found = {m["name"]: m for m in out["modes"]}
+    assert set(found) == {"phugoid", "short period", "Dutch roll", "roll subsidence", "spiral"}
+    assert found["short period"]["frequency_rad_s"] == pytest.approx(2.50, abs=0.05)
+    assert found["phugoid"]["frequency_rad_s"] < 0.2
