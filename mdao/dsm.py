@@ -277,7 +277,9 @@ DISCIPLINES: tuple[Discipline, ...] = (
                {"balance": Method(None, "not built yet (issue: flying the project's own aircraft)")}, _nothing,
                block="trim"),
     Discipline("simulation", "6-DOF time simulation of the trimmed aircraft",
-               {"six_dof": Method(None, "not built yet (issue: flight-dynamics stage)")}, _nothing,
+               {"six_dof": Method(None, "the simulator flies DAVE-ML vehicles (mdao simulate, components/dynamics); "
+                                        "flying this configuration needs its aerodynamic deck (issue: flying the "
+                                        "project's own aircraft)")}, _nothing,
                placement="outside"),
 )
 

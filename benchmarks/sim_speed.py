@@ -1,0 +1,55 @@
+"""Simulator speed (issue 16): the check cases' F-16, trimmed as in case 11, flown for 60 s of simulated
+time with the fixed-step RK4 at 100 Hz, wall time printed (target 0.2 s on the 2-core machine). With
+JSBSim installed (PyPI `jsbsim`), its c172x flown for 60 s at 120 Hz is timed beside it.
+
+    .venv/bin/python benchmarks/sim_speed.py
+"""
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+from components.dynamics.simulate import simulate  # noqa: E402
+from mdao.config import load_simulation  # noqa: E402
+from mdao.studies.simulate import earth_of, run_trim, vehicle_of  # noqa: E402
+
+
+def ours() -> tuple[float, float]:
+    loaded = load_simulation(ROOT / "configs" / "sim" / "f16_level.yaml")
+    vehicle = vehicle_of(loaded)
+    trimmed = run_trim(loaded, vehicle)
+    start = time.perf_counter()
+    controls = dict(trimmed.controls)
+    simulate(vehicle, earth_of(loaded), trimmed.initial, 60.0, 1.0, method="rk4", step=0.01,
+             controls=lambda t: controls)
+    total = time.perf_counter() - start
+    return total, total / (6000 * 4) * 1e6
+
+
+def jsbsim_c172() -> float | None:
+    try:
+        import jsbsim
+    except ImportError:
+        return None
+    fdm = jsbsim.FGFDMExec(None)
+    fdm.set_debug_level(0)
+    fdm.load_model("c172x")
+    fdm.set_dt(1.0 / 120.0)
+    fdm["ic/h-sl-ft"] = 5000.0
+    fdm["ic/vc-kts"] = 100.0
+    fdm.run_ic()
+    start = time.perf_counter()
+    for _ in range(60 * 120):
+        fdm.run()
+    return time.perf_counter() - start
+
+
+if __name__ == "__main__":
+    wall, per_call = ours()
+    print(f"{'simulator':<44}{'wall s':>10}")
+    print(f"{'this project, F-16 60 s, RK4 100 Hz':<44}{wall:>10.3f}   ({per_call:.0f} us per right-hand side; target 0.2 s)")
+    js = jsbsim_c172()
+    print(f"{'JSBSim c172x 60 s at 120 Hz':<44}{js:>10.3f}" if js is not None else "JSBSim not installed (pip install jsbsim)")
