@@ -76,9 +76,9 @@ def check_report(ac, planform_properties) -> str:
 
 
 def cmd_schema(args) -> int:
-    from .config.schema import Aircraft, Study
+    from .config.schema import Aircraft, Simulation, Study
 
-    model = Study if args.study else Aircraft
+    model = Study if args.study else Simulation if args.simulation else Aircraft
     schema = model.model_json_schema()
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     text = json.dumps(schema, indent=2)
@@ -435,6 +435,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("schema", help="print the JSON Schema of aircraft (or study) YAML")
     p.add_argument("--study", action="store_true", help="the study schema instead of the aircraft schema")
+    p.add_argument("--simulation", action="store_true", help="the simulation-file schema (mdao simulate)")
     p.add_argument("--out", help="write to this file instead of stdout")
     p.set_defaults(func=cmd_schema)
 
