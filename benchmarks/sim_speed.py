@@ -20,7 +20,7 @@ from mdao.studies.simulate import earth_of, run_trim, vehicle_of  # noqa: E402
 def ours() -> tuple[float, float]:
     loaded = load_simulation(ROOT / "configs" / "sim" / "f16_level.yaml")
     vehicle = vehicle_of(loaded)
-    trimmed = run_trim(loaded, vehicle)
+    trimmed = run_trim(loaded)
     start = time.perf_counter()
     controls = dict(trimmed.controls)
     simulate(vehicle, earth_of(loaded), trimmed.initial, 60.0, 1.0, method="rk4", step=0.01,

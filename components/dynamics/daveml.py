@@ -96,6 +96,12 @@ class DaveModel:
             return self.by_name[key]
         raise DaveMLError(f"{self.path.name}: no variable '{key}'")
 
+    def accepts(self, key: str) -> bool:
+        """Whether a value by this name or varID can be given: a variable the model does not compute."""
+        var_id = self.by_name.get(key, key)
+        var = self.variables.get(var_id)
+        return var is not None and var.math is None and var_id not in self.tables
+
     @property
     def inputs(self) -> list[str]:
         return [k for k, v in self.variables.items() if v.is_input]

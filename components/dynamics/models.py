@@ -69,7 +69,7 @@ class DaveAero:
 
     def __call__(self, air, controls: dict):
         m = self.model
-        controls = {k: v for k, v in controls.items() if k in m.by_name or k in m.variables}
+        controls = {k: v for k, v in controls.items() if m.accepts(k)}
         si_values = {"trueAirspeed": air.speed, "angleOfAttack": air.alpha, "angleOfSideslip": air.beta,
                      "bodyAngularRate_Roll": air.rates_b[0], "bodyAngularRate_Pitch": air.rates_b[1],
                      "bodyAngularRate_Yaw": air.rates_b[2]}
@@ -112,7 +112,7 @@ class DavePropulsion:
 
     def __call__(self, air, controls: dict):
         m = self.model
-        inputs = {k: v for k, v in controls.items() if k in m.by_name or k in m.variables}
+        inputs = {k: v for k, v in controls.items() if m.accepts(k)}
         for name, value in (("altitudeMSL", air.place.altitude), ("mach", air.mach)):
             if name in m.by_name:
                 key = m.var_id(name)
@@ -156,3 +156,40 @@ def f16(aero_path, prop_path, inertia_path, cg_percent_mac: float = 25.0):
     mass = mass_properties(inertia)
     forces = Combined(DaveAero(aero_path, moment_reference=-offset), DavePropulsion(prop_path, moment_reference=-offset))
     return Vehicle(mass, forces, "F-16 (NASA TM-2015-218675)")
+
+
+SEA_LEVEL_DENSITY = 1.225  # kg/m^3, for the equivalent airspeed
+
+
+class DaveController:
+    """A DAVE-ML control law in the loop (e.g. the check cases' F16_control.dml: stability augmentation
+    and autopilot): each evaluation feeds it the vehicle's state by S-119 names (altitudeMsl,
+    equivalentAirspeed, angleOfAttack, angleOfSideslip, eulerAngle_Roll/Pitch/Yaw, bodyAngularRate_*)
+    and the commands among the controls, and passes its outputs (surface deflections, throttle) on to
+    the plant's force model with the other controls."""
+
+    def __init__(self, law: DaveModel | str, plant):
+        self.law = read_daveml(law) if not isinstance(law, DaveModel) else law
+        self.plant = plant
+        self.uses_alpha_dot = getattr(plant, "uses_alpha_dot", False)
+        self.warnings: list[str] = []
+
+    def commands(self, air, controls: dict) -> dict:
+        m = self.law
+        yaw, pitch, roll = air.euler
+        states = {"altitudeMsl": air.place.altitude,
+                  "equivalentAirspeed": air.speed * np.sqrt(air.density / SEA_LEVEL_DENSITY),
+                  "angleOfAttack": air.alpha, "angleOfSideslip": air.beta, "eulerAngle_Roll": roll,
+                  "eulerAngle_Pitch": pitch, "eulerAngle_Yaw": yaw % (2 * np.pi),
+                  "bodyAngularRate_Roll": air.rates_b[0], "bodyAngularRate_Pitch": air.rates_b[1],
+                  "bodyAngularRate_Yaw": air.rates_b[2]}
+        inputs = {k: v for k, v in controls.items() if m.accepts(k)}
+        for name, value in states.items():
+            if name in m.by_name:
+                key = m.var_id(name)
+                inputs[key] = from_si(value, m.variables[key].units)
+        values = m.evaluate(inputs, self.warnings)
+        return {m.variables[k].name: values[k] for k in m.outputs}
+
+    def __call__(self, air, controls: dict):
+        return self.plant(air, {**controls, **self.commands(air, controls)})

@@ -45,6 +45,7 @@ class AirData:
     temperature: float
     pressure: float
     alpha_dot: float = 0.0  # rad/s, for models with alpha-dot derivatives (see state_derivatives)
+    euler: tuple = (0.0, 0.0, 0.0)  # yaw, pitch, roll of the body w.r.t. local NED, rad (for controllers)
 
     @property
     def dynamic_pressure(self) -> float:
@@ -114,7 +115,7 @@ def air_data(earth, t: float, x: np.ndarray, wind=None) -> AirData:
     except AtmosphereError as exc:
         raise SimulationError(f"t = {t:.3f} s: {exc}") from None
     return AirData(t, place, v_rel, speed, alpha, beta, w - c_bi @ earth.omega, atm.density, atm.speed_of_sound,
-                   atm.temperature, atm.pressure)
+                   atm.temperature, atm.pressure, 0.0, euler_from_dcm(c_bi @ place.C_in))
 
 
 def _loads(vehicle: Vehicle, air: AirData, controls: dict):

@@ -15,7 +15,7 @@ FACTORS = {"m": 1.0, "ft": FT, "ft_s": FT, "ft_s2": FT, "m_s": 1.0, "ft2": FT**2
            "slug": SLUG, "kg": 1.0, "slugft2": SLUG * FT**2, "kgm2": 1.0, "lbf": LBF, "N": 1.0,
            "ftlbf": FT * LBF, "lb": LBF, "Nm": 1.0, "deg": DEG, "rad": 1.0, "deg_s": DEG, "rad_s": 1.0, "nd": 1.0,
            "_rad": 1.0, "pct": 1.0, "lbf_ft2": LBF / FT**2, "slug_ft3": SLUG / FT**3, "s": 1.0,
-           "": 1.0, "nmi_h": 1852.0 / 3600.0, "dgR": 5.0 / 9.0, "ft_min": FT / 60.0}
+           "": 1.0, "nmi_h": 1852.0 / 3600.0, "dgR": 5.0 / 9.0, "ft_min": FT / 60.0, "frac": 1.0}
 
 
 class UnitError(ValueError):

@@ -391,7 +391,7 @@ def load_simulation(path: str | Path) -> LoadedSimulation:
         raise ConfigError(problems + _schema_problems(exc, Simulation, data, locator, file)) from None
     loaded = LoadedSimulation(path, sim)
     v = sim.vehicle
-    for field_name in ("aero", "propulsion", "inertia"):
+    for field_name in ("aero", "propulsion", "inertia", "control"):
         value = getattr(v, field_name)
         if value is not None and not loaded.file(value).is_file():
             problems.append(Problem(file, f"vehicle.{field_name}", locator.line(("vehicle", field_name)),

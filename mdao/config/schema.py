@@ -343,6 +343,8 @@ class SimVehicle(StrictModel):
     aero: Optional[str] = Field(None, description="DAVE-ML aerodynamic model (S-119 names); none: no aerodynamic loads.")
     propulsion: Optional[str] = Field(None, description="DAVE-ML propulsion model (thrustBodyForce_*, thrustBodyMoment_*).")
     inertia: str = Field(description="DAVE-ML inertia model (totalMass, bodyMomentOfInertia_*, bodyProductOfInertia_*).")
+    control: Optional[str] = Field(None, description="DAVE-ML control law in the loop (e.g. stability augmentation and "
+                                   "autopilot): its commands come from the controls, its outputs drive the models.")
     inertia_inputs: dict[str, FiniteFloat] = Field(
         default_factory=dict, description="Inputs of the inertia model, e.g. {vrsPositionOfCM: 25} (its units); its "
         "bodyPositionOfCmWrtMrc_* outputs, if any, move the loads from the moment reference to the centre of mass.")

@@ -13,7 +13,7 @@ import numpy as np
 from components.dynamics.daveml import read_daveml
 from components.dynamics.earth import FlatEarth, RotatingEarth
 from components.dynamics.inputs import ControlHistory, Gust, schedule, wind_field
-from components.dynamics.models import Combined, DaveAero, DavePropulsion, mass_properties
+from components.dynamics.models import Combined, DaveAero, DaveController, DavePropulsion, mass_properties
 from components.dynamics.simulate import InitialState, Vehicle, simulate
 from components.dynamics.trim import Control, trim, trim_level_rotating
 from components.dynamics.units import DEG, FT, to_si
@@ -23,7 +23,8 @@ from ..config.loader import LoadedSimulation, load_simulation
 RECORD_VERSION = 1
 
 
-def vehicle_of(loaded: LoadedSimulation) -> Vehicle:
+def vehicle_of(loaded: LoadedSimulation, with_control: bool = True) -> Vehicle:
+    """The file's vehicle; with_control=False leaves its control law out (the plant, which trim solves)."""
     v = loaded.simulation.vehicle
     inertia = read_daveml(loaded.file(v.inertia))
     values = inertia.evaluate(v.inertia_inputs)
@@ -40,7 +41,10 @@ def vehicle_of(loaded: LoadedSimulation) -> Vehicle:
                               moment_reference=reference))
     if v.propulsion:
         parts.append(DavePropulsion(loaded.file(v.propulsion), moment_reference=reference))
-    return Vehicle(mass_properties(inertia), Combined(*parts) if parts else None, loaded.simulation.name)
+    forces = Combined(*parts) if parts else None
+    if v.control and with_control and forces is not None:
+        forces = DaveController(loaded.file(v.control), forces)
+    return Vehicle(mass_properties(inertia), forces, loaded.simulation.name)
 
 
 def earth_of(loaded: LoadedSimulation):
@@ -63,7 +67,7 @@ def run_trim(loaded: LoadedSimulation, vehicle: Vehicle | None = None):
     if sim.trim is None:
         return None
     t, L = sim.trim, length(loaded)
-    vehicle = vehicle or vehicle_of(loaded)
+    vehicle = vehicle or vehicle_of(loaded, with_control=False)
     controls = [Control(c.name, c.lower, c.upper, c.initial) for c in t.controls]
     fixed = {k: v for k, v in sim.controls.items() if k not in {c.name for c in t.controls}}
     init = initial_of(loaded)
@@ -81,7 +85,7 @@ def run_simulation(loaded: LoadedSimulation) -> dict:
     """Trim (if asked), fly, and return {result, trim, record}."""
     sim = loaded.simulation
     vehicle = vehicle_of(loaded)
-    trimmed = run_trim(loaded, vehicle)
+    trimmed = run_trim(loaded)
     init = trimmed.initial if trimmed is not None else initial_of(loaded)
     constant = {**sim.controls, **(trimmed.controls if trimmed is not None else {})}
     history = ControlHistory(loaded.file(sim.control_history)) if sim.control_history else None
@@ -143,7 +147,7 @@ def run_modes(loaded: LoadedSimulation) -> dict:
     sim = loaded.simulation
     if sim.trim is None:
         raise ValueError(f"{loaded.path}: the modes need a trim block")
-    vehicle = vehicle_of(loaded)
+    vehicle = vehicle_of(loaded, with_control=False)
     t, L = sim.trim, length(loaded)
     controls = [Control(c.name, c.lower, c.upper, c.initial) for c in t.controls]
     fixed = {k: v for k, v in sim.controls.items() if k not in {c.name for c in t.controls}}

@@ -139,3 +139,31 @@ def test_case_11_f16_holds_its_trim_over_the_rotating_earth_for_180_s():
     assert _largest(run.outputs, ref, ["altitudeMsl_ft"]) < 45.0
     assert _largest(run.outputs, ref, ["eulerAngle_deg_Pitch"], angles=True) < 0.08
     assert _largest(run.outputs, ref, ["eulerAngle_deg_Yaw"], angles=True) < 1.2
+
+
+AUTOPILOT = dict(sasOn=1.0, apOn=1.0, keasCmd=287.8809, altCmd=10013.0, latOffset=0.0, baseChiCmd=45.0,
+                 throttle=0.0, longStk=0.0, latStk=0.0, pedal=0.0)
+
+
+@pytest.mark.parametrize("folder, command, at, value, band", [
+    ("Atmos_13p1_SubsonicAltitudeChangeF16", ("altCmd", 5.0, 10113.0), 20.0, "altitudeMsl_ft", (10112.0, 10113.0, 2.0)),
+    ("Atmos_13p3_SubsonicHeadingChangeF16", ("baseChiCmd", 15.0, 60.0), 30.0, "eulerAngle_deg_Yaw", (59.92, 59.94, 0.5))])
+def test_case_13_f16_autopilot(folder, command, at, value, band):
+    """Stretch cases 13.1 (+100 ft altitude command at 5 s) and 13.3 (+15 deg heading command at 15 s):
+    the F-16 with its DAVE-ML stability augmentation and autopilot (F16_control.dml) in the loop, from
+    sim 04's initial state. Issue 16: altitude at 20 s within 2 ft of the 10,112-10,113 ft band (measured
+    10,112.85); heading at 30 s within 0.5 deg of the 59.92-59.94 deg band (measured 59.919)."""
+    from components.dynamics.models import DaveController
+
+    ref = _case(folder, "04")
+    plant = _f16()
+    vehicle = Vehicle(plant.mass, DaveController(_model("F16_control"), plant.forces))
+    name, start, new = command
+
+    def controls(t):
+        return {**AUTOPILOT, name: new} if t >= start else dict(AUTOPILOT)
+
+    run = simulate(vehicle, RotatingEarth(), _initial(ref), at, float(ref["time"][1] - ref["time"][0]), rtol=1e-8,
+                   atol=1e-8, controls=controls)
+    low, high, tolerance = band
+    assert low - tolerance <= run.outputs[value][-1] <= high + tolerance
