@@ -336,8 +336,10 @@ def cmd_simulate(args) -> int:
     from .report.plots import time_history_plot
     from .studies.simulate import run_simulation, write_run
 
+    from .report.progress import time_progress
+
     loaded = load_simulation(args.simulation)
-    run = run_simulation(loaded)
+    run = run_simulation(loaded, time_progress(loaded.simulation.duration))
     folder = Path(args.out) if args.out else Path("results") / loaded.simulation.name
     if folder.exists() and (folder / "record.json").exists() and not args.overwrite:
         raise CliError(f"mdao simulate: {folder} already holds a run (record.json); use --overwrite or --out")
@@ -357,6 +359,8 @@ def cmd_simulate(args) -> int:
         print(f"  final: altitude {last['altitudeMsl_ft']:.2f} ft, TAS {last['trueAirspeed_nmi_h']:.2f} kt, pitch "
               f"{last['eulerAngle_deg_Pitch']:.3f} deg, heading {last['eulerAngle_deg_Yaw']:.3f} deg")
         print("  written: " + ", ".join(summary["written"]))
+    for message in run["record"]["limits"]:
+        print(f"mdao simulate: warning: {message}", file=sys.stderr)
     return 0
 
 

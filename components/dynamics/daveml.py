@@ -139,12 +139,10 @@ class DaveModel:
         """The value held to the variable's declared minValue / maxValue (e.g. the brick model's
         airspeed >= 0.5 ft/s, which keeps its rate normalisation finite at rest)."""
         if var.minimum is not None and value < var.minimum:
-            if warnings is not None:
-                warnings.append(f"{var.name} {value:g} below its minimum {var.minimum:g}: clamped")
+            _warn(warnings, var.name, value, var.minimum, "below its minimum")
             return var.minimum
         if var.maximum is not None and value > var.maximum:
-            if warnings is not None:
-                warnings.append(f"{var.name} {value:g} above its maximum {var.maximum:g}: clamped")
+            _warn(warnings, var.name, value, var.maximum, "above its maximum")
             return var.maximum
         return value
 
@@ -155,12 +153,10 @@ class DaveModel:
             lo_ok = extrapolate in ("min", "both")
             hi_ok = extrapolate in ("max", "both")
             if x < lo and not lo_ok:
-                if warnings is not None:
-                    warnings.append(f"{self.variables[name].name} {x:g} below the table range {lo:g}: clamped")
+                _warn(warnings, self.variables[name].name, x, lo, "below the table range")
                 x = lo
             elif x > hi and not hi_ok:
-                if warnings is not None:
-                    warnings.append(f"{self.variables[name].name} {x:g} above the table range {hi:g}: clamped")
+                _warn(warnings, self.variables[name].name, x, hi, "above the table range")
                 x = hi
             point.append(x)
         return _multilinear(table.breakpoints, table.data, point)
@@ -175,6 +171,39 @@ class DaveModel:
             for signal, expected, tol in case.outputs:
                 out.append(CheckResult(case.name, signal, expected, values[self.var_id(signal)], tol))
         return out
+
+
+class LimitLog:
+    """Clamped values during a run, one entry per (variable, limit): how often, and the farthest value,
+    so a long simulation reports each departure from a model's range once instead of at every step."""
+
+    def __init__(self):
+        self.entries: dict[tuple[str, str], list] = {}
+
+    def note(self, name: str, value: float, bound: float, what: str):
+        entry = self.entries.setdefault((name, what), [0, value, bound])
+        entry[0] += 1
+        if abs(value - bound) > abs(entry[1] - bound):
+            entry[1] = value
+
+    def append(self, text: str):  # a plain message (list-like use)
+        self.note(text, 0.0, 0.0, "")
+
+    def messages(self) -> list[str]:
+        return [f"{name} {what} {bound:g} (farthest {value:g}): clamped {count} times" if what else name
+                for (name, what), (count, value, bound) in self.entries.items()]
+
+    def __len__(self):
+        return len(self.entries)
+
+
+def _warn(warnings, name: str, value: float, bound: float, what: str):
+    if warnings is None:
+        return
+    if isinstance(warnings, LimitLog):
+        warnings.note(name, value, bound, what)
+    else:
+        warnings.append(f"{name} {value:g} {what} {bound:g}: clamped")
 
 
 # ---------------------------------------------------------------------- interpolation

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .daveml import DaveModel, read_daveml
+from .daveml import DaveModel, LimitLog, read_daveml
 from .rigid_body import MassProperties
 from .units import from_si, to_si
 
@@ -56,7 +56,7 @@ class DaveAero:
                 self.inputs[name] = self.model.var_id(name)
             except ValueError:
                 continue
-        self.warnings: list[str] = []
+        self.warnings = LimitLog()
 
     def _value(self, values: dict, name: str, default: float | None = None) -> float:
         try:
@@ -108,7 +108,7 @@ class DavePropulsion:
     def __init__(self, model: DaveModel | str, moment_reference=(0.0, 0.0, 0.0)):
         self.model = read_daveml(model) if not isinstance(model, DaveModel) else model
         self.moment_reference = np.asarray(moment_reference, float)
-        self.warnings: list[str] = []
+        self.warnings = LimitLog()
 
     def __call__(self, air, controls: dict):
         m = self.model
@@ -134,6 +134,10 @@ class Combined:
     def __init__(self, *parts):
         self.parts = parts
         self.uses_alpha_dot = any(getattr(p, "uses_alpha_dot", False) for p in parts)
+
+    @property
+    def warnings(self) -> list[str]:
+        return [m for p in self.parts for m in model_warnings(p)]
 
     def __call__(self, air, controls: dict):
         force, moment = np.zeros(3), np.zeros(3)
@@ -172,7 +176,7 @@ class DaveController:
         self.law = read_daveml(law) if not isinstance(law, DaveModel) else law
         self.plant = plant
         self.uses_alpha_dot = getattr(plant, "uses_alpha_dot", False)
-        self.warnings: list[str] = []
+        self.warnings = LimitLog()
 
     def commands(self, air, controls: dict) -> dict:
         m = self.law
@@ -193,3 +197,16 @@ class DaveController:
 
     def __call__(self, air, controls: dict):
         return self.plant(air, {**controls, **self.commands(air, controls)})
+
+
+def model_warnings(model) -> list[str]:
+    """Every clamped range a force model (or a combination, or a controlled plant) met in a run."""
+    log = getattr(model, "warnings", None)
+    if isinstance(log, LimitLog):
+        own = [f"{getattr(getattr(model, 'model', None) or getattr(model, 'law', None), 'path', '?').name}: {m}"
+               for m in log.messages()]
+    elif isinstance(log, list):
+        own = list(log)
+    else:
+        own = []
+    return own + (model_warnings(model.plant) if hasattr(model, "plant") else [])

@@ -157,17 +157,23 @@ def state_derivatives(vehicle: Vehicle, earth, t: float, x: np.ndarray, controls
 
 def simulate(vehicle: Vehicle, earth, init: InitialState, t_end: float, dt_out: float, method: str = "DOP853",
              rtol: float = 1e-10, atol: float = 1e-10, step: float | None = None, controls=None,
-             stop_at_ground: bool = True, wind=None) -> Result:
+             stop_at_ground: bool = True, wind=None, progress=None) -> Result:
     """Fly from `init` to t_end, sampling every dt_out. method: a solve_ivp method, or 'rk4' with a fixed
     `step` (default dt_out). controls(t) -> dict of control values (default none); wind(t) -> (NED, body)
-    air-mass velocity, m/s (components.dynamics.inputs.wind_field; default still air)."""
+    air-mass velocity, m/s (components.dynamics.inputs.wind_field; default still air); progress(t), if
+    given, is called as simulated time advances (the caller draws a bar; the kernel prints nothing)."""
     if t_end <= 0 or dt_out <= 0:
         raise SimulationError(f"t_end {t_end} and dt_out {dt_out} must be positive")
     schedule = controls or (lambda t: {})
     inverse = vehicle.mass.inverse
     x0 = initial_vector(earth, init)
 
+    reported = [0.0]
+
     def rhs(t, x):
+        if progress is not None and t >= reported[0] + 0.01 * t_end:
+            reported[0] = t
+            progress(t)
         return state_derivatives(vehicle, earth, t, x, schedule(t), inverse, wind)
 
     times = np.round(np.arange(0.0, t_end + 0.5 * dt_out, dt_out), 12)

@@ -22,3 +22,19 @@ def polar_progress():
             bar.close()
 
     return update
+
+
+def time_progress(t_end: float):
+    """A `progress(t)` callback drawing a simulated-time bar to t_end, or None off a terminal."""
+    if not sys.stderr.isatty():
+        return None
+    from tqdm import tqdm
+
+    bar = tqdm(total=t_end, desc="simulated time (s)", leave=False, bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f}")
+
+    def update(t: float):
+        bar.update(min(t, t_end) - bar.n)
+        if t >= t_end:
+            bar.close()
+
+    return update

@@ -13,7 +13,9 @@ import numpy as np
 from components.dynamics.daveml import read_daveml
 from components.dynamics.earth import FlatEarth, RotatingEarth
 from components.dynamics.inputs import ControlHistory, Gust, schedule, wind_field
-from components.dynamics.models import Combined, DaveAero, DaveController, DavePropulsion, mass_properties
+from components.dynamics.models import (
+    Combined, DaveAero, DaveController, DavePropulsion, mass_properties, model_warnings,
+)
 from components.dynamics.simulate import InitialState, Vehicle, simulate
 from components.dynamics.trim import Control, trim, trim_level_rotating
 from components.dynamics.units import DEG, FT, to_si
@@ -81,7 +83,7 @@ def run_trim(loaded: LoadedSimulation, vehicle: Vehicle | None = None):
                 latitude=init.latitude, longitude=init.longitude, fixed=fixed)
 
 
-def run_simulation(loaded: LoadedSimulation) -> dict:
+def run_simulation(loaded: LoadedSimulation, progress=None) -> dict:
     """Trim (if asked), fly, and return {result, trim, record}."""
     sim = loaded.simulation
     vehicle = vehicle_of(loaded)
@@ -95,11 +97,12 @@ def run_simulation(loaded: LoadedSimulation) -> dict:
     gusts = [Gust(g.kind, g.axes, g.start, np.array(g.amplitude) * L, g.duration) for g in sim.disturbances]
     result = simulate(vehicle, earth_of(loaded), init, sim.duration, sim.output_step, method=i.method,
                       rtol=i.rtol, atol=i.atol, step=i.step, controls=schedule(constant, history),
-                      wind=wind_field(gusts))
+                      wind=wind_field(gusts), progress=progress)
     record = {"version": RECORD_VERSION, "simulation": str(loaded.path.resolve()),
               "spec": sim.model_dump(mode="json"), "initial_state": asdict(init), "controls": constant,
               "trim": None if trimmed is None else trim_summary(trimmed),
-              "seconds": time.perf_counter() - started, "message": result.message}
+              "seconds": time.perf_counter() - started, "message": result.message,
+              "limits": model_warnings(vehicle.forces) if vehicle.forces is not None else []}
     return {"result": result, "trim": trimmed, "record": record}
 
 

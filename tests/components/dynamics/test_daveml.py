@@ -56,3 +56,15 @@ def test_bad_files_are_refused(tmp_path):
                          '<cn>1</cn></apply></math></calculation></variableDef></DAVEfunc>')
     with pytest.raises(DaveMLError, match="'y' uses undefined variable"):
         read_daveml(undefined)
+
+
+def test_a_long_run_reports_each_clamp_once():
+    """The limit log keeps one entry per variable and limit, with the count and the farthest value, so a
+    run that sits outside a model's range for many steps says so once."""
+    from components.dynamics.daveml import LimitLog
+
+    model, log = _model("brick_aero"), LimitLog()
+    for speed in (0.0, 0.1, 0.2):
+        model.evaluate({"trueAirspeed": speed, "bodyAngularRate_Roll": 0.0, "bodyAngularRate_Pitch": 0.0,
+                        "bodyAngularRate_Yaw": 0.0}, log)
+    assert log.messages() == ["trueAirspeed below its minimum 0.5 (farthest 0): clamped 3 times"]
