@@ -323,6 +323,13 @@ def cmd_trim(args) -> int:
     out = {"simulation": loaded.simulation.name, **trim_summary(run_trim(loaded))}
     if args.json:
         print(json.dumps(out))
+    elif args.csv:
+        print("quantity,value")
+        print(f"alpha_deg,{out['alpha_deg']!r}\nbeta_deg,{out['beta_deg']!r}")
+        for k, v in zip(("yaw_deg", "pitch_deg", "roll_deg"), out["euler_deg"]):
+            print(f"{k},{v!r}")
+        for k, v in {**out["controls"], **{f"residual_{n}": r for n, r in out["residuals"].items()}}.items():
+            print(f"{k},{v!r}")
     else:
         print(f"{out['simulation']}: trimmed, alpha {out['alpha_deg']:.4f} deg, pitch {out['euler_deg'][1]:.4f} deg")
         for name, value in out["controls"].items():
@@ -353,6 +360,8 @@ def cmd_simulate(args) -> int:
                "trim": run["record"]["trim"], "written": [str(p) for p in paths]}
     if args.json:
         print(json.dumps(summary))
+    elif args.csv:
+        print((folder / "results.csv").read_text(), end="")
     else:
         print(f"{summary['simulation']}: {summary['steps']} samples to t = {last['time']:g} s in "
               f"{summary['seconds']:.2f} s{' (' + result.message + ')' if result.message else ''}")
@@ -372,8 +381,18 @@ def cmd_modes(args) -> int:
         out = run_modes(load_simulation(args.simulation))
     except ValueError as exc:
         raise CliError(f"mdao modes: {exc}") from None
+    if args.plot:
+        from .report.plots import modes_plot
+
+        out["plot"] = str(modes_plot(out["modes"], Path(args.plot), out["simulation"]))
     if args.json:
         print(json.dumps(out))
+        return 0
+    if args.csv:
+        print("mode,real,imag,frequency_rad_s,damping,time_s")
+        for m in out["modes"]:
+            t = m.get("time_to_half_s", m.get("time_to_double_s"))
+            print(f"{m['name']},{m['eigenvalue'][0]!r},{m['eigenvalue'][1]!r},{m['frequency_rad_s']!r},{m['damping']!r},{t!r}")
         return 0
     print(f"{out['simulation']}: modes about the trim (alpha {out['trim']['alpha_deg']:.3f} deg)")
     print(f"  {'mode':<16}{'eigenvalue':>24}{'freq rad/s':>12}{'damping':>10}{'t half/dbl s':>14}")
@@ -459,20 +478,27 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("trim", help="trim a simulation file's vehicle (DAVE-ML models)")
     p.add_argument("simulation")
-    p.add_argument("--json", action="store_true")
+    fmt = p.add_mutually_exclusive_group()
+    fmt.add_argument("--json", action="store_true")
+    fmt.add_argument("--csv", action="store_true")
     p.set_defaults(func=cmd_trim)
 
     p = sub.add_parser("simulate", help="fly a simulation file: 6-DOF over the flat or WGS-84 Earth")
     p.add_argument("simulation")
     p.add_argument("--out", help="results folder (default results/<name>)")
     p.add_argument("--overwrite", action="store_true", help="replace a run already in the folder")
-    p.add_argument("--json", action="store_true")
+    fmt = p.add_mutually_exclusive_group()
+    fmt.add_argument("--json", action="store_true")
+    fmt.add_argument("--csv", action="store_true", help="print the S-119 time history")
     p.add_argument("--plot", action="store_true", help="also time_history.png")
     p.set_defaults(func=cmd_simulate)
 
     p = sub.add_parser("modes", help="linearise a simulation file's trimmed vehicle and name its modes")
     p.add_argument("simulation")
-    p.add_argument("--json", action="store_true")
+    fmt = p.add_mutually_exclusive_group()
+    fmt.add_argument("--json", action="store_true")
+    fmt.add_argument("--csv", action="store_true")
+    p.add_argument("--plot", metavar="FILE", help="the roots in the complex plane, PNG")
     p.set_defaults(func=cmd_modes)
 
     p = sub.add_parser("replay", help="re-run a recorded simulation and check it reproduces its results")

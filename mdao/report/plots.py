@@ -173,3 +173,28 @@ def time_history_plot(columns: dict, path, title: str) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     return path
+
+
+def modes_plot(modes: list[dict], path: Path, title: str) -> Path:
+    """The modes' roots in the complex plane, each named, with lines of constant damping ratio."""
+    fig, ax = _figure(figsize=(7, 5))
+    for m in modes:
+        re, im = m["eigenvalue"]
+        ax.plot([re, re], [im, -im], "x", ms=8, mew=2, label=f"{m['name']} ({m['frequency_rad_s']:.3g} rad/s, "
+                f"zeta {m['damping']:.2f})")
+    lim = max(max(abs(m["eigenvalue"][0]), abs(m["eigenvalue"][1])) for m in modes) * 1.15
+    for zeta in (0.1, 0.3, 0.5, 0.7):
+        angle = np.arccos(zeta)
+        ax.plot([0, -lim * np.cos(angle)], [0, lim * np.sin(angle)], ":", color="0.7", lw=0.8)
+        ax.text(-lim * np.cos(angle) * 0.95, lim * np.sin(angle) * 0.95, f"{zeta}", color="0.5", fontsize=7)
+    ax.axhline(0, color="0.5", lw=0.6)
+    ax.axvline(0, color="0.5", lw=0.6)
+    ax.set_xlabel("real (1/s)")
+    ax.set_ylabel("imaginary (rad/s)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="lower left")
+    ax.set_title(title)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    return path

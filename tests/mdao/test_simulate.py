@@ -85,3 +85,14 @@ def test_modes_verb_on_the_f16(capsys):
     assert set(found) == {"phugoid", "short period", "Dutch roll", "roll subsidence", "spiral"}
     assert found["short period"]["frequency_rad_s"] == pytest.approx(2.50, abs=0.05)
     assert found["phugoid"]["frequency_rad_s"] < 0.2
+
+
+def test_csv_and_plot_outputs(tmp_path, capsys):
+    """trim and modes print CSV tables; modes --plot writes the root plot."""
+    assert main(["trim", str(CONFIGS / "sim" / "f16_level.yaml"), "--csv"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0] == "quantity,value" and any(line.startswith("powerLeverAngle,") for line in lines)
+    plot = tmp_path / "modes.png"
+    assert main(["modes", str(CONFIGS / "sim" / "f16_level.yaml"), "--csv", "--plot", str(plot)]) == 0
+    rows = capsys.readouterr().out.splitlines()
+    assert rows[0].startswith("mode,real,imag") and len(rows) == 6 and plot.stat().st_size > 10_000
