@@ -447,6 +447,12 @@ def cmd_results(args) -> int:
 # ----------------------------------------------------------------------------- parser
 
 
+def _json_or_csv(parser, csv_help: str = "print a CSV table"):
+    fmt = parser.add_mutually_exclusive_group()
+    fmt.add_argument("--json", action="store_true")
+    fmt.add_argument("--csv", action="store_true", help=csv_help)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="mdao", description="Multi-fidelity aircraft aerodynamics and flight dynamics on OpenMDAO.")
     parser.add_argument("--version", action="version", version="mdao 0.1.0")
@@ -478,26 +484,20 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("trim", help="trim a simulation file's vehicle (DAVE-ML models)")
     p.add_argument("simulation")
-    fmt = p.add_mutually_exclusive_group()
-    fmt.add_argument("--json", action="store_true")
-    fmt.add_argument("--csv", action="store_true")
+    _json_or_csv(p)
     p.set_defaults(func=cmd_trim)
 
     p = sub.add_parser("simulate", help="fly a simulation file: 6-DOF over the flat or WGS-84 Earth")
     p.add_argument("simulation")
     p.add_argument("--out", help="results folder (default results/<name>)")
     p.add_argument("--overwrite", action="store_true", help="replace a run already in the folder")
-    fmt = p.add_mutually_exclusive_group()
-    fmt.add_argument("--json", action="store_true")
-    fmt.add_argument("--csv", action="store_true", help="print the S-119 time history")
+    _json_or_csv(p, "print the S-119 time history")
     p.add_argument("--plot", action="store_true", help="also time_history.png")
     p.set_defaults(func=cmd_simulate)
 
     p = sub.add_parser("modes", help="linearise a simulation file's trimmed vehicle and name its modes")
     p.add_argument("simulation")
-    fmt = p.add_mutually_exclusive_group()
-    fmt.add_argument("--json", action="store_true")
-    fmt.add_argument("--csv", action="store_true")
+    _json_or_csv(p)
     p.add_argument("--plot", metavar="FILE", help="the roots in the complex plane, PNG")
     p.set_defaults(func=cmd_modes)
 

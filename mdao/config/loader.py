@@ -342,16 +342,23 @@ class LoadedStudy:
     aircraft: LoadedAircraft
 
 
-def load_study(path: str | Path) -> LoadedStudy:
-    path = Path(path)
+def _validated(path: Path, model: type[BaseModel]):
+    """(the file validated against `model`, its locator, problems so far): schema problems raise
+    ConfigError at once, each with file, line and field."""
     file = str(path)
     data, locator, problems = _read_yaml(path)
     if data is None or not isinstance(data, dict):
         raise ConfigError(problems)
     try:
-        study = Study.model_validate(data)
+        return model.model_validate(data), locator, problems
     except ValidationError as exc:
-        raise ConfigError(problems + _schema_problems(exc, Study, data, locator, file)) from None
+        raise ConfigError(problems + _schema_problems(exc, model, data, locator, file)) from None
+
+
+def load_study(path: str | Path) -> LoadedStudy:
+    path = Path(path)
+    file = str(path)
+    study, locator, problems = _validated(path, Study)
     if problems:
         raise ConfigError(problems)
     aircraft_path = resolve_config_path(path.parent / study.aircraft)
@@ -382,13 +389,7 @@ def load_simulation(path: str | Path) -> LoadedSimulation:
     """A simulation file (mdao.config.schema.Simulation), its referenced files checked to exist."""
     path = Path(path)
     file = str(path)
-    data, locator, problems = _read_yaml(path)
-    if data is None or not isinstance(data, dict):
-        raise ConfigError(problems)
-    try:
-        sim = Simulation.model_validate(data)
-    except ValidationError as exc:
-        raise ConfigError(problems + _schema_problems(exc, Simulation, data, locator, file)) from None
+    sim, locator, problems = _validated(path, Simulation)
     loaded = LoadedSimulation(path, sim)
     v = sim.vehicle
     for field_name in ("aero", "propulsion", "inertia", "control"):
