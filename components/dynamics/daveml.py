@@ -18,6 +18,7 @@ Units are the file's own (ft, deg, slug, ...): callers convert at the boundary (
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -85,6 +86,12 @@ class DaveModel:
 
     def __post_init__(self):
         self.by_name = {v.name: k for k, v in self.variables.items()}
+        computed = set(self.order)
+        self._initial_values = {k: v.initial for k, v in self.variables.items()
+                                if k not in computed and v.initial is not None}
+        self._required_inputs = [k for k, v in self.variables.items()
+                                 if v.is_input and k not in computed and v.initial is None]
+        self._program = _compile(self)
 
     # ------------------------------------------------------------------ evaluation
 
@@ -113,53 +120,19 @@ class DaveModel:
     def evaluate(self, inputs: dict | None = None, warnings: list | None = None) -> dict:
         """Every variable's value (varID -> float) for the given inputs (varID or name -> value).
         Inputs not given take their initialValue; an input with neither is an error. Clamped table
-        look-ups and input limits are appended to `warnings` when given."""
-        values: dict[str, float] = {}
-        given = {self.var_id(k): float(v) for k, v in (inputs or {}).items()}
-        for key, var in self.variables.items():
-            if key in given:
-                values[key] = self._limited(var, given[key], warnings)
-            elif var.math is None and key not in self.tables:
-                if var.initial is None:
-                    if var.is_input:
-                        raise DaveMLError(f"{self.path.name}: input '{var.name}' ({key}) has no value and no "
-                                          "initialValue")
-                    continue
-                values[key] = var.initial
-        for key in self.order:
-            if key in given:
-                continue
-            value = (self._lookup(self.tables[key], values, warnings) if key in self.tables
-                     else _eval_math(self.variables[key].math, values, self, key))
-            values[key] = self._limited(self.variables[key], value, warnings)
+        look-ups and input limits are appended to `warnings` when given. A given value for a computed
+        variable replaces its calculation (as a check case may fix an intermediate signal)."""
+        values = dict(self._initial_values)
+        given = {}
+        for k, v in (inputs or {}).items():
+            key = self.var_id(k)
+            given[key] = values[key] = _limited(self.variables[key], float(v), warnings)
+        for key in self._required_inputs:
+            if key not in given:
+                raise DaveMLError(f"{self.path.name}: input '{self.variables[key].name}' ({key}) has no value "
+                                  "and no initialValue")
+        self._program(values, given, warnings)
         return values
-
-    @staticmethod
-    def _limited(var: Variable, value: float, warnings) -> float:
-        """The value held to the variable's declared minValue / maxValue (e.g. the brick model's
-        airspeed >= 0.5 ft/s, which keeps its rate normalisation finite at rest)."""
-        if var.minimum is not None and value < var.minimum:
-            _warn(warnings, var.name, value, var.minimum, "below its minimum")
-            return var.minimum
-        if var.maximum is not None and value > var.maximum:
-            _warn(warnings, var.name, value, var.maximum, "above its maximum")
-            return var.maximum
-        return value
-
-    def _lookup(self, table: Table, values: dict, warnings) -> float:
-        point = []
-        for name, (lo, hi, extrapolate) in zip(table.independents, table.limits):
-            x = values[name]
-            lo_ok = extrapolate in ("min", "both")
-            hi_ok = extrapolate in ("max", "both")
-            if x < lo and not lo_ok:
-                _warn(warnings, self.variables[name].name, x, lo, "below the table range")
-                x = lo
-            elif x > hi and not hi_ok:
-                _warn(warnings, self.variables[name].name, x, hi, "above the table range")
-                x = hi
-            point.append(x)
-        return _multilinear(table.breakpoints, table.data, point)
 
     # ------------------------------------------------------------------ self-checks
 
@@ -206,92 +179,187 @@ def _warn(warnings, name: str, value: float, bound: float, what: str):
         warnings.append(f"{name} {value:g} {what} {bound:g}: clamped")
 
 
+def _limited(var: Variable, value: float, warnings) -> float:
+    """The value held to the variable's declared minValue / maxValue (e.g. the brick model's
+    airspeed >= 0.5 ft/s, which keeps its rate normalisation finite at rest)."""
+    if var.minimum is not None and value < var.minimum:
+        _warn(warnings, var.name, value, var.minimum, "below its minimum")
+        return var.minimum
+    if var.maximum is not None and value > var.maximum:
+        _warn(warnings, var.name, value, var.maximum, "above its maximum")
+        return var.maximum
+    return value
+
+
 # ---------------------------------------------------------------------- interpolation
 
 
-def _multilinear(breakpoints: list[np.ndarray], data: np.ndarray, point: list[float]) -> float:
-    """Multilinear interpolation on a regular grid (linear extrapolation outside, as asked)."""
-    index, weight = [], []
-    for bp, x in zip(breakpoints, point):
-        if len(bp) == 1:
-            index.append(0)
-            weight.append(0.0)
-            continue
-        i = int(np.clip(np.searchsorted(bp, x, side="right") - 1, 0, len(bp) - 2))
-        index.append(i)
-        weight.append((x - bp[i]) / (bp[i + 1] - bp[i]))
-    total = 0.0
-    for corner in range(1 << len(point)):
-        w = 1.0
-        idx = []
-        for k in range(len(point)):
-            upper = (corner >> k) & 1
-            if len(breakpoints[k]) == 1:
-                if upper:
-                    w = 0.0
-                    break
-                idx.append(0)
+def _table_function(table: Table, names: list[str]):
+    """A look-up f(x_1, ..., x_n, warnings) of one gridded table: each independent variable clamped to
+    its [min, max] unless that side extrapolates, then multilinear interpolation (linear extrapolation
+    outside the breakpoints where asked). Plain Python on lists: a simulation calls it per table per
+    step, where numpy's per-call overhead would cost more than the arithmetic."""
+    grids = [[float(b) for b in bp] for bp in table.breakpoints]
+    data = np.ascontiguousarray(table.data, dtype=float)
+    flat = data.ravel().tolist()
+    strides = [s // data.itemsize for s in data.strides]
+    clamps = [(lo, hi, extrapolate not in ("min", "both"), extrapolate not in ("max", "both"), name)
+              for (lo, hi, extrapolate), name in zip(table.limits, names)]
+    axes = [k for k, g in enumerate(grids) if len(g) > 1]  # a single breakpoint contributes no weight
+    corners = []
+    for corner in range(1 << len(axes)):
+        corners.append((sum(strides[k] for j, k in enumerate(axes) if (corner >> j) & 1),
+                        [bool((corner >> j) & 1) for j in range(len(axes))]))
+
+    def lookup(*args):
+        *point, warnings = args
+        base = 0
+        weights = []
+        for k, x in enumerate(point):
+            lo, hi, clamp_lo, clamp_hi, name = clamps[k]
+            if x < lo and clamp_lo:
+                _warn(warnings, name, x, lo, "below the table range")
+                x = lo
+            elif x > hi and clamp_hi:
+                _warn(warnings, name, x, hi, "above the table range")
+                x = hi
+            grid = grids[k]
+            if len(grid) == 1:
                 continue
-            w *= weight[k] if upper else 1.0 - weight[k]
-            idx.append(index[k] + upper)
-        if w != 0.0:
-            total += w * data[tuple(idx)]
-    return float(total)
+            i = min(max(bisect_right(grid, x) - 1, 0), len(grid) - 2)
+            base += i * strides[k]
+            weights.append((x - grid[i]) / (grid[i + 1] - grid[i]))
+        total = 0.0
+        for offset, upper in corners:
+            w = 1.0
+            for j, up in enumerate(upper):
+                w *= weights[j] if up else 1.0 - weights[j]
+            if w != 0.0:
+                total += w * flat[base + offset]
+        return total
+
+    return lookup
 
 
-# ---------------------------------------------------------------------- MathML
+# ---------------------------------------------------------------------- MathML, compiled
 
-_NARY = {"plus": lambda a: math.fsum(a), "times": lambda a: math.prod(a),
-         "max": max, "min": min, "and": all, "or": any}
-_UNARY = {"abs": abs, "sin": math.sin, "cos": math.cos, "tan": math.tan, "arcsin": math.asin,
-          "arccos": math.acos, "arctan": math.atan, "exp": math.exp, "ln": math.log, "floor": math.floor,
-          "ceiling": math.ceil, "not": lambda x: not x, "root": math.sqrt}
-_BINARY = {"divide": lambda a, b: a / b, "power": lambda a, b: a**b, "lt": lambda a, b: a < b,
-           "gt": lambda a, b: a > b, "leq": lambda a, b: a <= b, "geq": lambda a, b: a >= b,
-           "eq": lambda a, b: a == b, "neq": lambda a, b: a != b, "arctan2": math.atan2}
+_NARY = {"plus": " + ", "times": " * "}
+_CALLS = {"max": "max", "min": "min", "abs": "abs", "sin": "math.sin", "cos": "math.cos", "tan": "math.tan",
+          "arcsin": "math.asin", "arccos": "math.acos", "arctan": "math.atan", "exp": "math.exp", "ln": "math.log",
+          "floor": "math.floor", "ceiling": "math.ceil", "root": "math.sqrt", "arctan2": "math.atan2"}
+_ARITY = {"abs": 1, "sin": 1, "cos": 1, "tan": 1, "arcsin": 1, "arccos": 1, "arctan": 1, "exp": 1, "ln": 1,
+          "floor": 1, "ceiling": 1, "root": 1, "not": 1, "arctan2": 2, "divide": 2, "power": 2}
+_INFIX = {"divide": " / ", "power": " ** ", "lt": " < ", "gt": " > ", "leq": " <= ", "geq": " >= ",
+          "eq": " == ", "neq": " != "}
 
 
 def _tag(element: ET.Element) -> str:
     return element.tag.rsplit("}", 1)[-1]
 
 
-def _eval_math(node: ET.Element, values: dict, model: DaveModel, owner: str):
+def _expression(node: ET.Element, local: dict, owner: str, path: Path) -> str:
+    """Python source of one content-MathML expression; variables as the locals `local` names them."""
+    def fail(what):
+        raise DaveMLError(f"{path.name}: variable '{owner}': {what} is not supported")
+
+    def sub(n):
+        return _expression(n, local, owner, path)
+
     tag = _tag(node)
     if tag == "cn":
-        return float(node.text.strip())
+        return _literal(float(node.text.strip()))
     if tag == "ci":
-        name = node.text.strip()
-        if name not in values:
-            raise DaveMLError(f"{model.path.name}: variable '{owner}' uses '{name}', which has no value")
-        return values[name]
+        return local[node.text.strip()]
     if tag == "piecewise":
+        pieces, otherwise = [], f"_no_piece({owner!r})"
         for piece in node:
             if _tag(piece) == "piece":
                 expression, condition = list(piece)
-                if _eval_math(condition, values, model, owner):
-                    return _eval_math(expression, values, model, owner)
+                pieces.append((sub(expression), sub(condition)))
             elif _tag(piece) == "otherwise":
-                return _eval_math(list(piece)[0], values, model, owner)
-        raise DaveMLError(f"{model.path.name}: variable '{owner}': no piece of a piecewise applies")
-    if tag == "apply":
-        children = list(node)
-        op = _tag(children[0])
-        if op == "piecewise" and len(children) == 1:  # <apply><piecewise>..., as the F-16 files write it
-            return _eval_math(children[0], values, model, owner)
-        args = [_eval_math(c, values, model, owner) for c in children[1:]]
-        if op == "minus":
-            return -args[0] if len(args) == 1 else args[0] - args[1]
-        if op in _NARY:
-            return _NARY[op](args)
-        if op in _UNARY and len(args) == 1:
-            return _UNARY[op](args[0])
-        if op in _BINARY and len(args) == 2:
-            return _BINARY[op](*args)
-        raise DaveMLError(f"{model.path.name}: variable '{owner}': MathML operator '{op}' with {len(args)} "
-                          "arguments is not supported")
+                otherwise = sub(list(piece)[0])
+        source = otherwise
+        for expression, condition in reversed(pieces):
+            source = f"({expression} if {condition} else {source})"
+        return source
     if tag in ("math", "semantics"):
-        return _eval_math(list(node)[0], values, model, owner)
-    raise DaveMLError(f"{model.path.name}: variable '{owner}': MathML element '{tag}' is not supported")
+        return sub(list(node)[0])
+    if tag != "apply":
+        fail(f"MathML element '{tag}'")
+    children = list(node)
+    op = _tag(children[0])
+    if op == "piecewise" and len(children) == 1:  # <apply><piecewise>..., as the F-16 files write it
+        return sub(children[0])
+    args = [sub(c) for c in children[1:]]
+    if op in _ARITY and len(args) != _ARITY[op] or not args:
+        fail(f"MathML operator '{op}' with {len(args)} arguments")
+    if op == "minus" and len(args) in (1, 2):
+        return f"(-{args[0]})" if len(args) == 1 else f"({args[0]} - {args[1]})"
+    if op in _NARY:
+        return "(" + _NARY[op].join(args) + ")"
+    if op in ("and", "or"):
+        return f"{'all' if op == 'and' else 'any'}(({', '.join(args)},))"
+    if op == "not":
+        return f"(not {args[0]})"
+    if op in _INFIX and len(args) == 2:
+        return f"({args[0]}{_INFIX[op]}{args[1]})"
+    if op in _CALLS and (op not in ("max", "min") or len(args) > 1):
+        return f"{_CALLS[op]}({', '.join(args)})"
+    if op in ("max", "min"):
+        return args[0]
+    fail(f"MathML operator '{op}' with {len(args)} arguments")
+
+
+def _literal(value: float) -> str:
+    return repr(value) if math.isfinite(value) else f"float({str(value)!r})"
+
+
+def _compile(model: DaveModel):
+    """The model's calculations as one Python function program(values, given, warnings), generated once
+    when the file is read: each variable a local, each table a bound look-up, in evaluation order. It
+    fills `values` (which arrives with the inputs and initial values) and leaves a given value of a
+    computed variable in place of its calculation. An unsupported operator is an error here, at read
+    time, naming the variable."""
+    local = {key: f"v{i}" for i, key in enumerate(model.variables)}
+    scope = {"math": math, "_warn": _warn, "_no_piece": None, "DaveMLError": DaveMLError}
+
+    def no_piece(owner):
+        raise DaveMLError(f"{model.path.name}: variable '{owner}': no piece of a piecewise applies")
+
+    scope["_no_piece"] = no_piece
+    computed = set(model.order)
+    referenced = set()
+    for key in model.order:
+        referenced |= (set(model.tables[key].independents) if key in model.tables
+                       else _references(model.variables[key].math))
+    lines = ["def program(values, given, warnings):", "    try:"]
+    for key in sorted(referenced - computed, key=list(model.variables).index):
+        lines.append(f"        {local[key]} = values[{key!r}]")
+    lines.append("    except KeyError as missing:")
+    lines.append(f"        raise DaveMLError({model.path.name!r} + ': variable ' + str(missing) + "
+                 "' is used but has no value') from None")
+    for key in model.order:
+        var = model.variables[key]
+        if key in model.tables:
+            table = model.tables[key]
+            scope[f"_t_{local[key]}"] = _table_function(table, [model.variables[n].name for n in table.independents])
+            source = f"_t_{local[key]}({', '.join(local[n] for n in table.independents)}, warnings)"
+        else:
+            source = _expression(var.math, local, key, model.path)
+        name = local[key]
+        lines.append(f"    {name} = values[{key!r}] if {key!r} in given else {source}")
+        if var.minimum is not None:
+            lines.append(f"    if {name} < {_literal(var.minimum)}:")
+            lines.append(f"        _warn(warnings, {var.name!r}, {name}, {_literal(var.minimum)}, 'below its minimum')")
+            lines.append(f"        {name} = {_literal(var.minimum)}")
+        if var.maximum is not None:
+            lines.append(f"    if {name} > {_literal(var.maximum)}:")
+            lines.append(f"        _warn(warnings, {var.name!r}, {name}, {_literal(var.maximum)}, 'above its maximum')")
+            lines.append(f"        {name} = {_literal(var.maximum)}")
+        lines.append(f"    values[{key!r}] = {name}")
+    code = compile("\n".join(lines), f"<DAVE-ML {model.path.name}>", "exec")
+    exec(code, scope)  # noqa: S102 - source generated above from the parsed model, never from raw text
+    return scope["program"]
 
 
 def _references(node: ET.Element) -> set[str]:
