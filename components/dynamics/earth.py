@@ -14,6 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .rigid_body import cross
+
 # WGS-84 (NIMA TR8350.2): semi-major axis, flattening, GM, rotation rate; J2 (unnormalised, from
 # C20 = -4.84166774985e-4 x sqrt(5)).
 WGS84_A = 6378137.0
@@ -116,7 +118,7 @@ class RotatingEarth:
 
     def earth_fixed_velocity(self, t, r_i, v_i) -> np.ndarray:
         """Velocity relative to the Earth, in inertial axes."""
-        return v_i - np.cross(self.omega, r_i)
+        return v_i - cross(self.omega, r_i)
 
 
 class FlatEarth:

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from .daveml import DaveModel, LimitLog, read_daveml
-from .rigid_body import MassProperties
+from .rigid_body import MassProperties, cross
 from .units import from_si, to_si
 
 AIR_INPUTS = ("trueAirspeed", "angleOfAttack", "angleOfSideslip", "bodyAngularRate_Roll", "bodyAngularRate_Pitch",
@@ -96,7 +96,7 @@ class DaveAero:
         if self.use_moments:
             c = [self._value(values, f"aeroBodyMomentCoefficient_{a}", 0.0) for a in ("Roll", "Pitch", "Yaw")]
             moment = qbar * area * np.array([span * c[0], chord * c[1], span * c[2]])
-            moment = moment + np.cross(self.moment_reference, force)
+            moment = moment + cross(self.moment_reference, force)
         return force, moment
 
 
@@ -125,7 +125,7 @@ class DavePropulsion:
 
         force = np.array([si(f"thrustBodyForce_{a}") for a in "XYZ"])
         moment = np.array([si(f"thrustBodyMoment_{a}") for a in ("Roll", "Pitch", "Yaw")])
-        return force, moment + np.cross(self.moment_reference, force)
+        return force, moment + cross(self.moment_reference, force)
 
 
 class Combined:

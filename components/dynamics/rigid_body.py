@@ -38,6 +38,12 @@ class MassProperties:
         return np.linalg.inv(self.inertia)
 
 
+def cross(a, b) -> np.ndarray:
+    """The cross product a x b of two 3-vectors, written out: numpy's general np.cross costs ~20 us a call, which a
+    simulation step pays several times."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
 def dcm_from_quaternion(q: np.ndarray) -> np.ndarray:
     """C_bi (inertial -> body components) of a scalar-first quaternion (normalised here)."""
     q0, q1, q2, q3 = q / np.sqrt(q @ q)
@@ -104,7 +110,7 @@ def derivatives(x: np.ndarray, force_b: np.ndarray, moment_b: np.ndarray, gravit
     c_bi = dcm_from_quaternion(q)
     out = np.empty(13)
     out[0:3] = c_bi.T @ v_b
-    out[3:6] = force_b / mass.mass + c_bi @ gravitation_i - np.cross(w, v_b)
+    out[3:6] = force_b / mass.mass + c_bi @ gravitation_i - cross(w, v_b)
     out[6:10] = quaternion_rate(q, w)
-    out[10:13] = inertia_inverse @ (moment_b - np.cross(w, mass.inertia @ w))
+    out[10:13] = inertia_inverse @ (moment_b - cross(w, mass.inertia @ w))
     return out

@@ -12,6 +12,7 @@ units (ft, deg, ...), so a comparison selects columns by name.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -21,7 +22,7 @@ from scipy.integrate import solve_ivp
 from components.atmosphere.isa import AtmosphereError, isa
 
 from .earth import FlatEarth, Place, RotatingEarth, geopotential_altitude
-from .rigid_body import MassProperties, dcm_from_euler, dcm_from_quaternion, derivatives, euler_from_dcm, quaternion_from_dcm
+from .rigid_body import MassProperties, cross, dcm_from_euler, dcm_from_quaternion, derivatives, euler_from_dcm, quaternion_from_dcm
 from .units import DEG, FT, LBF, SLUG
 
 
@@ -89,7 +90,7 @@ def initial_vector(earth, init: InitialState) -> np.ndarray:
     place = earth.place(0.0, r_i)
     c_bn = dcm_from_euler(*init.euler)
     c_bi = c_bn @ place.C_in.T
-    v_i = place.C_in @ np.asarray(init.velocity_ned, float) + np.cross(earth.omega, r_i)
+    v_i = place.C_in @ np.asarray(init.velocity_ned, float) + cross(earth.omega, r_i)
     x = np.empty(13)
     x[0:3] = r_i
     x[3:6] = c_bi @ v_i
@@ -103,13 +104,13 @@ def air_data(earth, t: float, x: np.ndarray, wind=None) -> AirData:
     r_i, v_b, q, w = x[0:3], x[3:6], x[6:10], x[10:13]
     c_bi = dcm_from_quaternion(q)
     place = earth.place(t, r_i)
-    v_rel = v_b - c_bi @ np.cross(earth.omega, r_i)
+    v_rel = v_b - c_bi @ cross(earth.omega, r_i)
     if wind is not None:
         ned, body = wind(t)
         v_rel = v_rel - c_bi @ (place.C_in @ ned) - body
-    speed = float(np.sqrt(v_rel @ v_rel))
-    alpha = float(np.arctan2(v_rel[2], v_rel[0])) if speed > 0 else 0.0
-    beta = float(np.arcsin(np.clip(v_rel[1] / speed, -1.0, 1.0))) if speed > 0 else 0.0
+    speed = math.sqrt(v_rel @ v_rel)
+    alpha = math.atan2(v_rel[2], v_rel[0]) if speed > 0 else 0.0
+    beta = math.asin(min(max(v_rel[1] / speed, -1.0), 1.0)) if speed > 0 else 0.0
     try:
         atm = isa(geopotential_altitude(place.altitude))
     except AtmosphereError as exc:

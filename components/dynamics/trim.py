@@ -18,7 +18,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from .earth import FlatEarth
-from .rigid_body import derivatives, dcm_from_euler
+from .rigid_body import cross, dcm_from_euler, derivatives
 from .simulate import InitialState, SimulationError, Vehicle, air_data
 
 RESIDUALS = ("u_dot", "v_dot", "w_dot", "p_dot", "q_dot", "r_dot")
@@ -150,7 +150,7 @@ def trim_level_rotating(vehicle: Vehicle, earth, controls: list[Control], speed:
         theta, values = z[0], {c.name: v for c, v in zip(controls, z[1:])}
         c_bn = dcm_from_euler(heading, theta, 0.0)
         c_bi = c_bn @ place.C_in.T
-        v_i = place.C_in @ v_ned + np.cross(earth.omega, r_i)
+        v_i = place.C_in @ v_ned + cross(earth.omega, r_i)
         x = np.concatenate([r_i, c_bi @ v_i, quaternion_from_dcm(c_bi), c_bn @ omega_n])
         return x, {**fixed, **values}
 
@@ -160,9 +160,9 @@ def trim_level_rotating(vehicle: Vehicle, earth, controls: list[Control], speed:
         force, moment = vehicle.forces(air, ctl)
         dx = derivatives(x, force, moment, earth.gravitation(0.0, r_i), vehicle.mass, inverse)
         c_ib = dcm_from_quaternion(x[6:10]).T
-        a_i = c_ib @ (dx[3:6] + np.cross(x[10:13], x[3:6]))
+        a_i = c_ib @ (dx[3:6] + cross(x[10:13], x[3:6]))
         v_i = c_ib @ x[3:6]
-        a_ned = place.C_in.T @ (a_i - np.cross(earth.omega, v_i)) - np.cross(omega_n, v_ned)
+        a_ned = place.C_in.T @ (a_i - cross(earth.omega, v_i)) - cross(omega_n, v_ned)
         along = a_ned[:2] @ (v_ned[:2] / speed)
         return np.array([along, a_ned[2], dx[11] * size])
 
