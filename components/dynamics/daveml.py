@@ -194,51 +194,49 @@ def _limited(var: Variable, value: float, warnings) -> float:
 # ---------------------------------------------------------------------- interpolation
 
 
-def _table_function(table: Table, names: list[str]):
-    """A look-up f(x_1, ..., x_n, warnings) of one gridded table: each independent variable clamped to
-    its [min, max] unless that side extrapolates, then multilinear interpolation (linear extrapolation
-    outside the breakpoints where asked). Plain Python on lists: a simulation calls it per table per
-    step, where numpy's per-call overhead would cost more than the arithmetic."""
-    grids = [[float(b) for b in bp] for bp in table.breakpoints]
+def _table_source(table: Table, arguments: list[str], names: list[str], prefix: str, scope: dict) -> list[str]:
+    """Python statements that look one gridded table up into the local `prefix`: each independent
+    variable (the locals `arguments`) clamped to its [min, max] unless that side extrapolates, then
+    multilinear interpolation written out corner by corner (linear extrapolation outside the breakpoints
+    where asked). Written out rather than called: a simulation looks up every table at every step,
+    where a general routine's loops cost more than the arithmetic. The grids and the data (C order)
+    are bound into `scope` as lists."""
     data = np.ascontiguousarray(table.data, dtype=float)
-    flat = data.ravel().tolist()
+    scope[f"{prefix}_d"] = data.ravel().tolist()
     strides = [s // data.itemsize for s in data.strides]
-    clamps = [(lo, hi, extrapolate not in ("min", "both"), extrapolate not in ("max", "both"), name)
-              for (lo, hi, extrapolate), name in zip(table.limits, names)]
-    axes = [k for k, g in enumerate(grids) if len(g) > 1]  # a single breakpoint contributes no weight
-    corners = []
-    for corner in range(1 << len(axes)):
-        corners.append((sum(strides[k] for j, k in enumerate(axes) if (corner >> j) & 1),
-                        [bool((corner >> j) & 1) for j in range(len(axes))]))
+    lines, active = [], []
+    for k, (argument, name, grid, (lo, hi, extrapolate)) in enumerate(
+            zip(arguments, names, table.breakpoints, table.limits)):
+        x, i, w, g = f"{prefix}_x{k}", f"{prefix}_i{k}", f"{prefix}_w{k}", f"{prefix}_g{k}"
+        lines.append(f"{x} = {argument}")
+        if extrapolate not in ("min", "both"):
+            lines += [f"if {x} < {_literal(lo)}:",
+                      f"    _warn(warnings, {name!r}, {x}, {_literal(lo)}, 'below the table range')",
+                      f"    {x} = {_literal(lo)}"]
+        if extrapolate not in ("max", "both"):
+            lines += [f"if {x} > {_literal(hi)}:",
+                      f"    _warn(warnings, {name!r}, {x}, {_literal(hi)}, 'above the table range')",
+                      f"    {x} = {_literal(hi)}"]
+        if len(grid) == 1:  # a single breakpoint: the table does not vary along this axis
+            continue
+        scope[g] = [float(b) for b in grid]
+        lines += [f"{i} = _bisect({g}, {x}) - 1",
+                  f"if {i} < 0:", f"    {i} = 0",
+                  f"elif {i} > {len(grid) - 2}:", f"    {i} = {len(grid) - 2}",
+                  f"{w} = ({x} - {g}[{i}]) / ({g}[{i} + 1] - {g}[{i}])"]
+        active.append((w, strides[k], i))
+    base = " + ".join(f"{i} * {stride}" for _, stride, i in active) or "0"
+    lines.append(f"{prefix}_b = {base}")
 
-    def lookup(*args):
-        *point, warnings = args
-        base = 0
-        weights = []
-        for k, x in enumerate(point):
-            lo, hi, clamp_lo, clamp_hi, name = clamps[k]
-            if x < lo and clamp_lo:
-                _warn(warnings, name, x, lo, "below the table range")
-                x = lo
-            elif x > hi and clamp_hi:
-                _warn(warnings, name, x, hi, "above the table range")
-                x = hi
-            grid = grids[k]
-            if len(grid) == 1:
-                continue
-            i = min(max(bisect_right(grid, x) - 1, 0), len(grid) - 2)
-            base += i * strides[k]
-            weights.append((x - grid[i]) / (grid[i + 1] - grid[i]))
-        total = 0.0
-        for offset, upper in corners:
-            w = 1.0
-            for j, up in enumerate(upper):
-                w *= weights[j] if up else 1.0 - weights[j]
-            if w != 0.0:
-                total += w * flat[base + offset]
-        return total
+    def lerp(axis: int, offset: int) -> str:  # interpolate along active axes axis.. at a fixed corner offset
+        if axis == len(active):
+            return f"{prefix}_d[{prefix}_b + {offset}]"
+        w, stride, _ = active[axis]
+        low, high = lerp(axis + 1, offset), lerp(axis + 1, offset + stride)
+        return f"((1.0 - {w}) * {low} + {w} * {high})"
 
-    return lookup
+    lines.append(f"{prefix} = {lerp(0, 0)}")
+    return lines
 
 
 # ---------------------------------------------------------------------- MathML, compiled
@@ -321,7 +319,7 @@ def _compile(model: DaveModel):
     computed variable in place of its calculation. An unsupported operator is an error here, at read
     time, naming the variable."""
     local = {key: f"v{i}" for i, key in enumerate(model.variables)}
-    scope = {"math": math, "_warn": _warn, "_no_piece": None, "DaveMLError": DaveMLError}
+    scope = {"math": math, "_bisect": bisect_right, "_warn": _warn, "_no_piece": None, "DaveMLError": DaveMLError}
 
     def no_piece(owner):
         raise DaveMLError(f"{model.path.name}: variable '{owner}': no piece of a piecewise applies")
@@ -332,7 +330,7 @@ def _compile(model: DaveModel):
     for key in model.order:
         referenced |= (set(model.tables[key].independents) if key in model.tables
                        else _references(model.variables[key].math))
-    lines = ["def program(values, given, warnings):", "    try:"]
+    lines = ["def program(values, given, warnings):", "    try:", "        pass"]
     for key in sorted(referenced - computed, key=list(model.variables).index):
         lines.append(f"        {local[key]} = values[{key!r}]")
     lines.append("    except KeyError as missing:")
@@ -340,14 +338,15 @@ def _compile(model: DaveModel):
                  "' is used but has no value') from None")
     for key in model.order:
         var = model.variables[key]
+        name = local[key]
+        lines += [f"    if {key!r} in given:", f"        {name} = values[{key!r}]", "    else:"]
         if key in model.tables:
             table = model.tables[key]
-            scope[f"_t_{local[key]}"] = _table_function(table, [model.variables[n].name for n in table.independents])
-            source = f"_t_{local[key]}({', '.join(local[n] for n in table.independents)}, warnings)"
+            body = _table_source(table, [local[n] for n in table.independents],
+                                 [model.variables[n].name for n in table.independents], f"_{name}", scope)
+            lines += [f"        {line}" for line in body] + [f"        {name} = _{name}"]
         else:
-            source = _expression(var.math, local, key, model.path)
-        name = local[key]
-        lines.append(f"    {name} = values[{key!r}] if {key!r} in given else {source}")
+            lines.append(f"        {name} = {_expression(var.math, local, key, model.path)}")
         if var.minimum is not None:
             lines.append(f"    if {name} < {_literal(var.minimum)}:")
             lines.append(f"        _warn(warnings, {var.name!r}, {name}, {_literal(var.minimum)}, 'below its minimum')")
