@@ -6,6 +6,8 @@ Layer constants: U.S. Standard Atmosphere 1976, NOAA-S/T 76-1562, Table 4 (lapse
 """
 from __future__ import annotations
 
+import math
+from bisect import bisect_right
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,20 +40,24 @@ class Atmosphere:
     viscosity: float
 
 
+_H_LIST = [float(h) for h in _H]
+
+
 def isa(altitude_m: float) -> Atmosphere:
+    # scalar math, not numpy: a simulation calls this at every step, where numpy's per-call cost dominates
     h = float(altitude_m)
-    if not np.isfinite(h) or h < H_MIN or h > H_MAX:
+    if not math.isfinite(h) or h < H_MIN or h > H_MAX:
         raise AtmosphereError(f"altitude {h:g} m outside the ISA model's range {H_MIN:g} .. {H_MAX:g} m")
-    i = int(np.clip(np.searchsorted(_H, h, side="right") - 1, 0, 3))
+    i = min(max(bisect_right(_H_LIST, h) - 1, 0), 3)
     dh = h - _H[i]
     lapse = _LAPSE[i]
     T = _T[i] + lapse * dh
     if lapse == 0.0:
-        p = _P[i] * np.exp(-G0 * dh / (R_AIR * _T[i]))
+        p = _P[i] * math.exp(-G0 * dh / (R_AIR * _T[i]))
     else:
         p = _P[i] * (T / _T[i]) ** (-G0 / (R_AIR * lapse))
     rho = p / (R_AIR * T)
-    a = np.sqrt(GAMMA * R_AIR * T)
+    a = math.sqrt(GAMMA * R_AIR * T)
     mu = SUTHERLAND_BETA * T**1.5 / (T + SUTHERLAND_S)
     return Atmosphere(T, p, rho, a, mu)
 

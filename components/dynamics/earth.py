@@ -10,6 +10,7 @@ constant along +z. All SI: m, m/s, rad.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,23 +44,23 @@ def ecef_to_geodetic(r: np.ndarray) -> tuple[float, float, float]:
     """Geodetic latitude, longitude (rad) and height (m) by Newton iteration on the latitude (converged
     to 1e-15 rad within a few steps from Bowring's start)."""
     x, y, z = r
-    lon = np.arctan2(y, x)
-    p = np.hypot(x, y)
+    lon = math.atan2(y, x)
+    p = math.hypot(x, y)
     if p < 1e-9:
-        return np.sign(z) * np.pi / 2, lon, abs(z) - WGS84_B
-    lat = np.arctan2(z, p * (1.0 - WGS84_E2))
+        return math.copysign(math.pi, z) / 2, lon, abs(z) - WGS84_B
+    lat = math.atan2(z, p * (1.0 - WGS84_E2))
     for _ in range(10):
-        sl = np.sin(lat)
-        n = WGS84_A / np.sqrt(1.0 - WGS84_E2 * sl * sl)
-        h = p / np.cos(lat) - n
-        new = np.arctan2(z, p * (1.0 - WGS84_E2 * n / (n + h)))
+        sl = math.sin(lat)
+        n = WGS84_A / math.sqrt(1.0 - WGS84_E2 * sl * sl)
+        h = p / math.cos(lat) - n
+        new = math.atan2(z, p * (1.0 - WGS84_E2 * n / (n + h)))
         if abs(new - lat) < 1e-15:
             lat = new
             break
         lat = new
-    sl = np.sin(lat)
-    n = WGS84_A / np.sqrt(1.0 - WGS84_E2 * sl * sl)
-    return float(lat), float(lon), float(p / np.cos(lat) - n)
+    sl = math.sin(lat)
+    n = WGS84_A / math.sqrt(1.0 - WGS84_E2 * sl * sl)
+    return float(lat), float(lon), float(p / math.cos(lat) - n)
 
 
 def ned_to_ecef(lat: float, lon: float) -> np.ndarray:

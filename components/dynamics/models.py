@@ -14,9 +14,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .daveml import DaveModel, LimitLog, read_daveml
+from .daveml import DaveMLError, DaveModel, LimitLog, read_daveml
 from .rigid_body import MassProperties, cross
-from .units import from_si, to_si
+from .units import factor, from_si, to_si
 
 AIR_INPUTS = ("trueAirspeed", "angleOfAttack", "angleOfSideslip", "bodyAngularRate_Roll", "bodyAngularRate_Pitch",
               "bodyAngularRate_Yaw")
@@ -41,6 +41,48 @@ def mass_properties(model: DaveModel | str) -> MassProperties:
         si("bodyProductOfInertia_ZX", 0.0), si("bodyProductOfInertia_XY", 0.0), si("bodyProductOfInertia_YZ", 0.0))
 
 
+class _Signals:
+    """A DAVE-ML model's S-119 named signals resolved once: varIDs and SI factors of the inputs it reads
+    and the outputs asked for, and which control names it accepts (the simulation asks at every step)."""
+
+    def __init__(self, model: DaveModel, inputs, outputs):
+        self.model = model
+        def key(name):  # as DaveModel.var_id, but None for a signal the model does not have
+            return name if name in model.variables else model.by_name.get(name)
+
+        self.inputs = [(name, key(name), 1.0 / factor(model.variables[key(name)].units))
+                       for name in inputs if key(name) is not None]
+        self.outputs = {name: (key(name), factor(model.variables[key(name)].units))
+                        for name in outputs if key(name) is not None}
+        self._accepted: dict[str, bool] = {}
+
+    def controls(self, controls: dict) -> dict:
+        accepted = self._accepted
+        out = {}
+        for name, value in controls.items():
+            ok = accepted.get(name)
+            if ok is None:
+                ok = accepted[name] = self.model.accepts(name)
+            if ok:
+                out[name] = value
+        return out
+
+    def evaluate(self, si_inputs: dict, controls: dict, warnings) -> dict:
+        """Evaluate with SI inputs (by S-119 name) and controls (model units); SI outputs by name
+        (an output the model does not declare is absent)."""
+        given = self.controls(controls)
+        for name, key, to_model in self.inputs:
+            given[key] = si_inputs[name] * to_model
+        values = self.model.evaluate(given, warnings)
+        return {name: values[key] * to_si for name, (key, to_si) in self.outputs.items()}
+
+
+_AERO_OUTPUTS = ("referenceWingArea", "referenceWingSpan", "referenceWingChord", "aeroBodyForceCoefficient_X",
+                 "aeroBodyForceCoefficient_Y", "aeroBodyForceCoefficient_Z", "totalCoefficientOfLift",
+                 "totalCoefficientOfDrag", "aeroBodyMomentCoefficient_Roll", "aeroBodyMomentCoefficient_Pitch",
+                 "aeroBodyMomentCoefficient_Yaw")
+
+
 class DaveAero:
     """Aerodynamic loads from a DAVE-ML model (see the module docstring). forces / moments switch either
     part off (a check case that keeps a model's damping but not its drag)."""
@@ -50,52 +92,35 @@ class DaveAero:
         self.model = read_daveml(model) if not isinstance(model, DaveModel) else model
         self.use_forces, self.use_moments = forces, moments
         self.moment_reference = np.asarray(moment_reference, float)
-        self.inputs = {}
-        for name in AIR_INPUTS:
-            try:
-                self.inputs[name] = self.model.var_id(name)
-            except ValueError:
-                continue
+        self.signals = _Signals(self.model, AIR_INPUTS, _AERO_OUTPUTS)
+        if "referenceWingArea" not in self.signals.outputs:
+            raise DaveMLError(f"{self.model.path.name}: no referenceWingArea, which the loads are scaled by")
+        self.body_axes = "aeroBodyForceCoefficient_X" in self.signals.outputs
         self.warnings = LimitLog()
 
-    def _value(self, values: dict, name: str, default: float | None = None) -> float:
-        try:
-            key = self.model.var_id(name)
-        except ValueError:
-            if default is None:
-                raise
-            return default
-        return to_si(values[key], self.model.variables[key].units)
-
     def __call__(self, air, controls: dict):
-        m = self.model
-        controls = {k: v for k, v in controls.items() if m.accepts(k)}
-        si_values = {"trueAirspeed": air.speed, "angleOfAttack": air.alpha, "angleOfSideslip": air.beta,
-                     "bodyAngularRate_Roll": air.rates_b[0], "bodyAngularRate_Pitch": air.rates_b[1],
-                     "bodyAngularRate_Yaw": air.rates_b[2]}
-        inputs = {key: from_si(si_values[name], m.variables[key].units) for name, key in self.inputs.items()}
-        inputs.update(controls)
-        values = m.evaluate(inputs, self.warnings)
-        qbar = air.dynamic_pressure
-        area = self._value(values, "referenceWingArea")
-        span = self._value(values, "referenceWingSpan", 0.0)
-        chord = self._value(values, "referenceWingChord", 0.0)
+        rates = air.rates_b
+        out = self.signals.evaluate(
+            {"trueAirspeed": air.speed, "angleOfAttack": air.alpha, "angleOfSideslip": air.beta,
+             "bodyAngularRate_Roll": rates[0], "bodyAngularRate_Pitch": rates[1], "bodyAngularRate_Yaw": rates[2]},
+            controls, self.warnings)
+        q_area = air.dynamic_pressure * out["referenceWingArea"]
         force = np.zeros(3)
         if self.use_forces:
-            if "aeroBodyForceCoefficient_X" in m.by_name:
-                c = [self._value(values, f"aeroBodyForceCoefficient_{a}", 0.0) for a in "XYZ"]
-                force = qbar * area * np.array(c)
+            cy = out.get("aeroBodyForceCoefficient_Y", 0.0)
+            if self.body_axes:
+                force = q_area * np.array([out["aeroBodyForceCoefficient_X"], cy, out.get("aeroBodyForceCoefficient_Z", 0.0)])
             else:
-                cl = self._value(values, "totalCoefficientOfLift", 0.0)
-                cd = self._value(values, "totalCoefficientOfDrag", 0.0)
-                cy = self._value(values, "aeroBodyForceCoefficient_Y", 0.0)
+                cl, cd = out.get("totalCoefficientOfLift", 0.0), out.get("totalCoefficientOfDrag", 0.0)
                 v_hat = air.velocity_b / air.speed if air.speed > 0 else np.array([1.0, 0.0, 0.0])
                 lift_dir = np.array([np.sin(air.alpha), 0.0, -np.cos(air.alpha)])
-                force = qbar * area * (-cd * v_hat + cl * lift_dir + np.array([0.0, cy, 0.0]))
+                force = q_area * (-cd * v_hat + cl * lift_dir + np.array([0.0, cy, 0.0]))
         moment = np.zeros(3)
         if self.use_moments:
-            c = [self._value(values, f"aeroBodyMomentCoefficient_{a}", 0.0) for a in ("Roll", "Pitch", "Yaw")]
-            moment = qbar * area * np.array([span * c[0], chord * c[1], span * c[2]])
+            span, chord = out.get("referenceWingSpan", 0.0), out.get("referenceWingChord", 0.0)
+            moment = q_area * np.array([span * out.get("aeroBodyMomentCoefficient_Roll", 0.0),
+                                        chord * out.get("aeroBodyMomentCoefficient_Pitch", 0.0),
+                                        span * out.get("aeroBodyMomentCoefficient_Yaw", 0.0)])
             moment = moment + cross(self.moment_reference, force)
         return force, moment
 
@@ -108,23 +133,15 @@ class DavePropulsion:
     def __init__(self, model: DaveModel | str, moment_reference=(0.0, 0.0, 0.0)):
         self.model = read_daveml(model) if not isinstance(model, DaveModel) else model
         self.moment_reference = np.asarray(moment_reference, float)
+        self.signals = _Signals(self.model, ("altitudeMSL", "mach"),
+                                [f"thrustBodyForce_{a}" for a in "XYZ"]
+                                + [f"thrustBodyMoment_{a}" for a in ("Roll", "Pitch", "Yaw")])
         self.warnings = LimitLog()
 
     def __call__(self, air, controls: dict):
-        m = self.model
-        inputs = {k: v for k, v in controls.items() if m.accepts(k)}
-        for name, value in (("altitudeMSL", air.place.altitude), ("mach", air.mach)):
-            if name in m.by_name:
-                key = m.var_id(name)
-                inputs[key] = from_si(value, m.variables[key].units)
-        values = m.evaluate(inputs, self.warnings)
-
-        def si(name):
-            key = m.var_id(name)
-            return to_si(values[key], m.variables[key].units) if name in m.by_name else 0.0
-
-        force = np.array([si(f"thrustBodyForce_{a}") for a in "XYZ"])
-        moment = np.array([si(f"thrustBodyMoment_{a}") for a in ("Roll", "Pitch", "Yaw")])
+        out = self.signals.evaluate({"altitudeMSL": air.place.altitude, "mach": air.mach}, controls, self.warnings)
+        force = np.array([out.get(f"thrustBodyForce_{a}", 0.0) for a in "XYZ"])
+        moment = np.array([out.get(f"thrustBodyMoment_{a}", 0.0) for a in ("Roll", "Pitch", "Yaw")])
         return force, moment + cross(self.moment_reference, force)
 
 
