@@ -309,6 +309,7 @@ def _expression(node: ET.Element, local: dict, owner: str, path: Path) -> str:
 
 
 def _literal(value: float) -> str:
+    value = float(value)  # a numpy scalar's repr is not a Python literal
     return repr(value) if math.isfinite(value) else f"float({str(value)!r})"
 
 

@@ -68,3 +68,55 @@ def test_a_long_run_reports_each_clamp_once():
         model.evaluate({"trueAirspeed": speed, "bodyAngularRate_Roll": 0.0, "bodyAngularRate_Pitch": 0.0,
                         "bodyAngularRate_Yaw": 0.0}, log)
     assert log.messages() == ["trueAirspeed below its minimum 0.5 (farthest 0): clamped 3 times"]
+
+
+_SMALL = """<DAVEfunc xmlns="http://daveml.org/2010/DAVEML">
+ <variableDef name="x" varID="x" units="nd"><isInput/></variableDef>
+ <variableDef name="b" varID="b" units="nd" initialValue="1.5"/>
+ <variableDef name="y" varID="y" units="nd"><calculation><math xmlns="http://www.w3.org/1998/Math/MathML">
+  <piecewise><piece><apply><minus/><ci>x</ci></apply><apply><lt/><ci>x</ci><cn>0</cn></apply></piece>
+  <otherwise><apply><power/><ci>x</ci><cn>2</cn></apply></otherwise></piecewise></math></calculation></variableDef>
+ <variableDef name="z" varID="z" units="nd"><calculation><math xmlns="http://www.w3.org/1998/Math/MathML">
+  <apply><max/><ci>x</ci><cn>1</cn><apply><divide/><ci>y</ci><cn>4</cn></apply></apply></math></calculation>
+ </variableDef>
+ <variableDef name="t" varID="t" units="nd"/>
+ <variableDef name="s" varID="s" units="nd"/>
+ <breakpointDef bpID="X"><bpVals>0, 1, 2</bpVals></breakpointDef>
+ <breakpointDef bpID="A"><bpVals>0, 1</bpVals></breakpointDef>
+ <function name="t_of_x"><independentVarRef varID="x" extrapolate="max"/><dependentVarRef varID="t"/>
+  <functionDefn><griddedTableDef><breakpointRefs><bpRef bpID="X"/></breakpointRefs>
+  <dataTable>0, 10, 30</dataTable></griddedTableDef></functionDefn></function>
+ <function name="s_of_xb"><independentVarRef varID="x" min="0" max="1"/><independentVarRef varID="b"/>
+  <dependentVarRef varID="s"/>
+  <functionDefn><griddedTableDef><breakpointRefs><bpRef bpID="A"/><bpRef bpID="X"/></breakpointRefs>
+  <dataTable>0, 1, 2, 10, 11, 12</dataTable></griddedTableDef></functionDefn></function>
+</DAVEfunc>"""
+
+
+@pytest.mark.parametrize("x, y, z, t, s", [
+    (-1.0, 1.0, 1.0, 0.0, 1.5),       # t and s clamp x to 0
+    (0.5, 0.25, 1.0, 5.0, 6.5),       # s: half-way in both axes, C order (b fastest)
+    (3.0, 9.0, 3.0, 50.0, 11.5),      # t extrapolates past its last breakpoint; s clamps x to 1
+])
+def test_compiled_calculations_by_hand(tmp_path, x, y, z, t, s):
+    """The calculations compiled from MathML and the written-out tables, against values worked by hand:
+    piecewise, power, n-ary max, divide; 1-D linear extrapolation on the "max" side and clamping on the
+    other; a 2-D table in C order (the last breakpoint set varying fastest, S-119 sec. 5.4)."""
+    path = tmp_path / "small.dml"
+    path.write_text(_SMALL)
+    log = []
+    values = read_daveml(path).evaluate({"x": x}, log)
+    assert [values[k] for k in "yzts"] == pytest.approx([y, z, t, s], abs=1e-12)
+    assert bool(log) == (x < 0 or x > 1)
+
+
+def test_unsupported_mathml_is_refused_when_read(tmp_path):
+    """An operator the compiler does not know is an error at read time naming the variable, not a
+    failure part-way through a simulation."""
+    path = tmp_path / "quotient.dml"
+    path.write_text('<DAVEfunc xmlns="http://daveml.org/2010/DAVEML"><variableDef name="x" varID="x" units="nd">'
+                    '<isInput/></variableDef><variableDef name="y" varID="y" units="nd"><calculation>'
+                    '<math xmlns="http://www.w3.org/1998/Math/MathML"><apply><quotient/><ci>x</ci><cn>2</cn>'
+                    '</apply></math></calculation></variableDef></DAVEfunc>')
+    with pytest.raises(DaveMLError, match="'y': MathML operator 'quotient'"):
+        read_daveml(path)
