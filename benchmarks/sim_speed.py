@@ -1,11 +1,13 @@
 """Simulator speed (issue 16): the check cases' F-16, trimmed as in case 11, flown for 60 s of simulated
 time with the fixed-step RK4 at 100 Hz, wall time printed (target 0.2 s on the 2-core machine). With
-JSBSim installed (PyPI `jsbsim`), its c172x flown for 60 s at 120 Hz is timed beside it.
+JSBSim installed (PyPI `jsbsim`, the `bench` extra), its c172x flown for 60 s at 120 Hz is timed beside it.
 
-    .venv/bin/python benchmarks/sim_speed.py
+    .venv/bin/pip install -e '.[bench]' && .venv/bin/python benchmarks/sim_speed.py
 """
 from __future__ import annotations
 
+import contextlib
+import os
 import sys
 import time
 from pathlib import Path
@@ -29,14 +31,28 @@ def ours() -> tuple[float, float]:
     return total, total / (6000 * 4) * 1e6
 
 
+@contextlib.contextmanager
+def _quiet_stdout():
+    sys.stdout.flush()
+    saved = os.dup(1)
+    with open(os.devnull, "w") as null:
+        os.dup2(null.fileno(), 1)
+        try:
+            yield
+        finally:
+            os.dup2(saved, 1)
+            os.close(saved)
+
+
 def jsbsim_c172() -> float | None:
     try:
         import jsbsim
     except ImportError:
         return None
-    fdm = jsbsim.FGFDMExec(None)
-    fdm.set_debug_level(0)
-    fdm.load_model("c172x")
+    with _quiet_stdout():  # JSBSim's C++ banner goes to file descriptor 1, past sys.stdout
+        fdm = jsbsim.FGFDMExec(None)
+        fdm.set_debug_level(0)
+        fdm.load_model("c172x")
     fdm.set_dt(1.0 / 120.0)
     fdm["ic/h-sl-ft"] = 5000.0
     fdm["ic/vc-kts"] = 100.0
