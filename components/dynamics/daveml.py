@@ -6,7 +6,9 @@ A DAVEfunc file declares variables (`variableDef`: a constant `initialValue`, a 
 dependent variable up in a table from independent variables (`function`, with each independent
 variable's `min`, `max` and `extrapolate`). The model is evaluated as a graph: every variable is
 computed once its dependencies are, in an order fixed when the file is read (a cycle or a reference to
-an undefined variable is an error naming the variable).
+an undefined variable is an error naming the variable). That order is compiled, when the file is read,
+into one generated Python function (each variable a local, each table look-up written out), so an
+evaluation costs about 20 us for the F-16's aerodynamics instead of interpreting the XML tree.
 
 Interpolation is multilinear (S-119's default). `extrapolate="neither"` (and an absent attribute)
 clamps the independent variable to [min, max] and records a warning for the caller; "min"/"max"/"both"
