@@ -93,6 +93,7 @@ class DaveModel:
                                 if k not in computed and v.initial is not None}
         self._required_inputs = [k for k, v in self.variables.items()
                                  if v.is_input and k not in computed and v.initial is None]
+        self._limited_keys = {k for k, v in self.variables.items() if v.minimum is not None or v.maximum is not None}
         self._program = _compile(self)
 
     # ------------------------------------------------------------------ evaluation
@@ -126,9 +127,11 @@ class DaveModel:
         variable replaces its calculation (as a check case may fix an intermediate signal)."""
         values = dict(self._initial_values)
         given = {}
+        variables, limited = self.variables, self._limited_keys
         for k, v in (inputs or {}).items():
-            key = self.var_id(k)
-            given[key] = values[key] = _limited(self.variables[key], float(v), warnings)
+            key = k if k in variables else self.var_id(k)
+            v = float(v)
+            given[key] = values[key] = _limited(variables[key], v, warnings) if key in limited else v
         for key in self._required_inputs:
             if key not in given:
                 raise DaveMLError(f"{self.path.name}: input '{self.variables[key].name}' ({key}) has no value "

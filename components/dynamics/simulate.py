@@ -12,6 +12,7 @@ units (ft, deg, ...), so a comparison selects columns by name.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Callable
@@ -131,27 +132,18 @@ def state_derivatives(vehicle: Vehicle, earth, t: float, x: np.ndarray, controls
     of the angle of attack (`uses_alpha_dot`) makes the equations implicit; as those loads are linear in
     alpha-dot, two evaluations (alpha-dot 0 and 1) give the exact solution of
     alpha_dot = (u w_dot - w u_dot) / (u^2 + w^2) with the body accelerations the loads produce."""
-    import dataclasses
-
     inverse = vehicle.mass.inverse if inverse is None else inverse
     air = air_data(earth, t, x, wind)
     g = earth.gravitation(t, x[0:3])
-
-    def with_alpha_dot(value):
-        a = dataclasses.replace(air, alpha_dot=value) if value else air
-        force, moment = _loads(vehicle, a, controls)
-        return derivatives(x, force, moment, g, vehicle.mass, inverse)
-
-    dx0 = with_alpha_dot(0.0)
+    force, moment = _loads(vehicle, air, controls)
+    dx0 = derivatives(x, force, moment, g, vehicle.mass, inverse)
     if not getattr(vehicle.forces, "uses_alpha_dot", False):
         return dx0
+    force, moment = _loads(vehicle, dataclasses.replace(air, alpha_dot=1.0), controls)
+    dx1 = derivatives(x, force, moment, g, vehicle.mass, inverse)
     u, w = air.velocity_b[0], air.velocity_b[2]
-
-    def rate(dx):
-        return (u * dx[5] - w * dx[3]) / (u * u + w * w)
-
-    dx1 = with_alpha_dot(1.0)
-    r0, r1 = rate(dx0), rate(dx1)
+    r0 = (u * dx0[5] - w * dx0[3]) / (u * u + w * w)
+    r1 = (u * dx1[5] - w * dx1[3]) / (u * u + w * w)
     alpha_dot = r0 / (1.0 - (r1 - r0))
     return dx0 + alpha_dot * (dx1 - dx0)
 
