@@ -7,10 +7,10 @@ Layer constants: U.S. Standard Atmosphere 1976, NOAA-S/T 76-1562, Table 4 (lapse
 from __future__ import annotations
 
 import math
-from bisect import bisect_right
 from dataclasses import dataclass
 
 import numpy as np
+from numba.extending import register_jitable  # plain Python when called from Python; compiled inside numba code
 
 R_AIR = 287.05287  # J/(kg K)
 GAMMA = 1.4
@@ -40,15 +40,14 @@ class Atmosphere:
     viscosity: float
 
 
-_H_LIST = [float(h) for h in _H]
-
-
-def isa(altitude_m: float) -> Atmosphere:
-    # scalar math, not numpy: a simulation calls this at every step, where numpy's per-call cost dominates
-    h = float(altitude_m)
-    if not math.isfinite(h) or h < H_MIN or h > H_MAX:
-        raise AtmosphereError(f"altitude {h:g} m outside the ISA model's range {H_MIN:g} .. {H_MAX:g} m")
-    i = min(max(bisect_right(_H_LIST, h) - 1, 0), 3)
+@register_jitable
+def isa_values(h: float) -> tuple[float, float, float, float, float]:
+    """(temperature K, pressure Pa, density kg/m^3, speed of sound m/s, viscosity Pa s) at geopotential
+    altitude h (m), unchecked. Scalar code that numba compiles as it stands (the simulator's compiled
+    right-hand side calls it), and cheap in Python: no numpy call per evaluation."""
+    i = 0
+    while i < 3 and h >= _H[i + 1]:
+        i += 1
     dh = h - _H[i]
     lapse = _LAPSE[i]
     T = _T[i] + lapse * dh
@@ -56,10 +55,14 @@ def isa(altitude_m: float) -> Atmosphere:
         p = _P[i] * math.exp(-G0 * dh / (R_AIR * _T[i]))
     else:
         p = _P[i] * (T / _T[i]) ** (-G0 / (R_AIR * lapse))
-    rho = p / (R_AIR * T)
-    a = math.sqrt(GAMMA * R_AIR * T)
-    mu = SUTHERLAND_BETA * T**1.5 / (T + SUTHERLAND_S)
-    return Atmosphere(T, p, rho, a, mu)
+    return T, p, p / (R_AIR * T), math.sqrt(GAMMA * R_AIR * T), SUTHERLAND_BETA * T**1.5 / (T + SUTHERLAND_S)
+
+
+def isa(altitude_m: float) -> Atmosphere:
+    h = float(altitude_m)
+    if not math.isfinite(h) or h < H_MIN or h > H_MAX:
+        raise AtmosphereError(f"altitude {h:g} m outside the ISA model's range {H_MIN:g} .. {H_MAX:g} m")
+    return Atmosphere(*(float(v) for v in isa_values(h)))
 
 
 @dataclass(frozen=True)

@@ -199,15 +199,21 @@ def _limited(var: Variable, value: float, warnings) -> float:
 # ---------------------------------------------------------------------- interpolation
 
 
-def _table_source(table: Table, arguments: list[str], names: list[str], prefix: str, scope: dict) -> list[str]:
+def _python_warning(name: str, x: str, bound: str, what: str) -> str:
+    return f"_warn(warnings, {name!r}, {x}, {bound}, {what!r})"
+
+
+def _table_source(table: Table, arguments: list[str], names: list[str], prefix: str, scope: dict,
+                  warning=_python_warning, arrays: bool = False) -> list[str]:
     """Python statements that look one gridded table up into the local `prefix`: each independent
     variable (the locals `arguments`) clamped to its [min, max] unless that side extrapolates, then
     multilinear interpolation written out corner by corner (linear extrapolation outside the breakpoints
     where asked). Written out rather than called: a simulation looks up every table at every step,
     where a general routine's loops cost more than the arithmetic. The grids and the data (C order)
-    are bound into `scope` as lists."""
+    are bound into `scope` as lists (as arrays, for numba, with `arrays`). `warning(name, x, bound,
+    what)` gives the statement that records a clamp."""
     data = np.ascontiguousarray(table.data, dtype=float)
-    scope[f"{prefix}_d"] = data.ravel().tolist()
+    scope[f"{prefix}_d"] = data.ravel() if arrays else data.ravel().tolist()
     strides = [s // data.itemsize for s in data.strides]
     lines, active = [], []
     for k, (argument, name, grid, (lo, hi, extrapolate)) in enumerate(
@@ -216,15 +222,15 @@ def _table_source(table: Table, arguments: list[str], names: list[str], prefix: 
         lines.append(f"{x} = {argument}")
         if extrapolate not in ("min", "both"):
             lines += [f"if {x} < {_literal(lo)}:",
-                      f"    _warn(warnings, {name!r}, {x}, {_literal(lo)}, 'below the table range')",
+                      f"    {warning(name, x, _literal(lo), 'below the table range')}",
                       f"    {x} = {_literal(lo)}"]
         if extrapolate not in ("max", "both"):
             lines += [f"if {x} > {_literal(hi)}:",
-                      f"    _warn(warnings, {name!r}, {x}, {_literal(hi)}, 'above the table range')",
+                      f"    {warning(name, x, _literal(hi), 'above the table range')}",
                       f"    {x} = {_literal(hi)}"]
         if len(grid) == 1:  # a single breakpoint: the table does not vary along this axis
             continue
-        scope[g] = [float(b) for b in grid]
+        scope[g] = np.asarray(grid, dtype=float) if arrays else [float(b) for b in grid]
         lines += [f"{i} = _bisect({g}, {x}) - 1",
                   f"if {i} < 0:", f"    {i} = 0",
                   f"elif {i} > {len(grid) - 2}:", f"    {i} = {len(grid) - 2}",
@@ -301,7 +307,7 @@ def _expression(node: ET.Element, local: dict, owner: str, path: Path) -> str:
     if op in _NARY:
         return "(" + _NARY[op].join(args) + ")"
     if op in ("and", "or"):
-        return f"{'all' if op == 'and' else 'any'}(({', '.join(args)},))"
+        return "(" + f" {op} ".join(args) + ")"
     if op == "not":
         return f"(not {args[0]})"
     if op in _INFIX and len(args) == 2:
@@ -498,3 +504,56 @@ def _check_cases(root: ET.Element) -> list[CheckCase]:
         inputs = {k: v for k, v, _ in signals(shot.find("d:checkInputs", NS))}
         cases.append(CheckCase(shot.get("name", "?"), inputs, signals(shot.find("d:checkOutputs", NS))))
     return cases
+
+
+def array_program_source(model: DaveModel) -> tuple[str, dict, list]:
+    """The same calculations as plain scalar code on one float array, for a compiler (numba) to take
+    whole: program(v, clamp_count, clamp_far), v indexed as model.variables (inputs and initial values
+    filled in; each computed value written in place). Limits on inputs are applied here too. Every
+    clamp site has a counter j: clamp_count[j] counts its clamps and clamp_far[j] (starting at the
+    bound) keeps the farthest value. Returns the source, the constants it needs (grids and data as
+    arrays; the caller adds `_bisect(grid, x)` and `_no_piece(owner)`) and the (name, what, bound) of
+    each counter."""
+    index = {key: i for i, key in enumerate(model.variables)}
+    local = {key: f"v{i}" for key, i in index.items()}
+    scope: dict = {"math": math}
+    clamps: list = []
+
+    def warning(name: str, x: str, bound: str, what: str) -> str:
+        j = len(clamps)
+        clamps.append((name, what, float(eval(bound))))  # noqa: S307 - bound is a _literal() above
+        return (f"clamp_count[{j}] += 1; clamp_far[{j}] = {x} if abs({x} - {bound}) > abs(clamp_far[{j}] - {bound}) "
+                f"else clamp_far[{j}]")
+
+    def limits(var: Variable, name: str, indent: str) -> list[str]:
+        out = []
+        for bound, test, what in ((var.minimum, "<", "below its minimum"), (var.maximum, ">", "above its maximum")):
+            if bound is not None:
+                out += [f"{indent}if {name} {test} {_literal(bound)}:",
+                        f"{indent}    {warning(var.name, name, _literal(bound), what)}",
+                        f"{indent}    {name} = {_literal(bound)}"]
+        return out
+
+    computed = set(model.order)
+    referenced = set()
+    for key in model.order:
+        referenced |= (set(model.tables[key].independents) if key in model.tables
+                       else _references(model.variables[key].math))
+    lines = ["def program(v, clamp_count, clamp_far):"]
+    for key in sorted(referenced - computed, key=index.get):
+        lines.append(f"    {local[key]} = v[{index[key]}]")
+        lines += limits(model.variables[key], local[key], "    ")
+    for key in model.order:
+        var, name = model.variables[key], local[key]
+        if key in model.tables:
+            table = model.tables[key]
+            lines += [f"    {line}" for line in _table_source(
+                table, [local[n] for n in table.independents], [model.variables[n].name for n in table.independents],
+                f"_{name}", scope, warning, arrays=True)]
+            lines.append(f"    {name} = _{name}")
+        else:
+            lines.append(f"    {name} = {_expression(var.math, local, key, model.path)}")
+        lines += limits(var, name, "    ")
+        lines.append(f"    v[{index[key]}] = {name}")
+    lines.append("    return 0")
+    return "\n".join(lines), scope, clamps

@@ -14,6 +14,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba.extending import register_jitable  # plain Python when called from Python; compiled inside numba code
 
 from .rigid_body import cross
 
@@ -30,6 +31,7 @@ WGS84_OMEGA = 7.292115e-5
 R0_GEOPOTENTIAL = 6356766.0
 
 
+@register_jitable
 def geopotential_altitude(h_geometric: float) -> float:
     return R0_GEOPOTENTIAL * h_geometric / (R0_GEOPOTENTIAL + h_geometric)
 
@@ -40,6 +42,7 @@ def geodetic_to_ecef(lat: float, lon: float, h: float) -> np.ndarray:
     return np.array([(n + h) * cl * np.cos(lon), (n + h) * cl * np.sin(lon), (n * (1.0 - WGS84_E2) + h) * sl])
 
 
+@register_jitable
 def ecef_to_geodetic(r: np.ndarray) -> tuple[float, float, float]:
     """Geodetic latitude, longitude (rad) and height (m) by Newton iteration on the latitude (converged
     to 1e-15 rad within a few steps from Bowring's start)."""
@@ -63,12 +66,14 @@ def ecef_to_geodetic(r: np.ndarray) -> tuple[float, float, float]:
     return float(lat), float(lon), float(p / math.cos(lat) - n)
 
 
+@register_jitable
 def ned_to_ecef(lat: float, lon: float) -> np.ndarray:
     """C_en: columns are the north, east and down unit vectors in ECEF."""
     sl, cl, so, co = np.sin(lat), np.cos(lat), np.sin(lon), np.cos(lon)
     return np.array([[-sl * co, -so, -cl * co], [-sl * so, co, -cl * so], [cl, 0.0, -sl]])
 
 
+@register_jitable
 def gravitation_j2(r: np.ndarray) -> np.ndarray:
     """WGS-84 gravitation with the J2 term (no centrifugal part), in the frame of r (ECEF or ECI: the
     field is symmetric about z)."""
@@ -79,6 +84,14 @@ def gravitation_j2(r: np.ndarray) -> np.ndarray:
     zz = 5.0 * z * z / r2
     f = -WGS84_GM / (r2 * rn)
     return np.array([f * x * (1.0 + k * (1.0 - zz)), f * y * (1.0 + k * (1.0 - zz)), f * z * (1.0 + k * (3.0 - zz))])
+
+
+@register_jitable
+def earth_rotation(t: float) -> np.ndarray:
+    """C_ie: the rotation taking Earth-fixed components to inertial ones at time t (s)."""
+    a = WGS84_OMEGA * t
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 @dataclass(frozen=True)
@@ -100,10 +113,7 @@ class RotatingEarth:
     omega = np.array([0.0, 0.0, WGS84_OMEGA])
 
     def _c_ie(self, t: float) -> np.ndarray:
-        """Rotation taking Earth-fixed components to inertial ones at time t."""
-        a = WGS84_OMEGA * t
-        c, s = np.cos(a), np.sin(a)
-        return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        return earth_rotation(t)
 
     def place(self, t: float, r_i: np.ndarray) -> Place:
         c_ie = self._c_ie(t)

@@ -13,6 +13,7 @@ F = q S C_F; L = q S b C_l, M = q S c C_m, N = q S b C_n, about the model's mome
 from __future__ import annotations
 
 import numpy as np
+from numba.extending import register_jitable
 
 from .daveml import DaveMLError, DaveModel, LimitLog, read_daveml
 from .rigid_body import MassProperties, cross
@@ -104,25 +105,27 @@ class DaveAero:
             {"trueAirspeed": air.speed, "angleOfAttack": air.alpha, "angleOfSideslip": air.beta,
              "bodyAngularRate_Roll": rates[0], "bodyAngularRate_Pitch": rates[1], "bodyAngularRate_Yaw": rates[2]},
             controls, self.warnings)
-        q_area = air.dynamic_pressure * out["referenceWingArea"]
-        force = np.zeros(3)
-        if self.use_forces:
-            cy = out.get("aeroBodyForceCoefficient_Y", 0.0)
-            if self.body_axes:
-                force = q_area * np.array([out["aeroBodyForceCoefficient_X"], cy, out.get("aeroBodyForceCoefficient_Z", 0.0)])
-            else:
-                cl, cd = out.get("totalCoefficientOfLift", 0.0), out.get("totalCoefficientOfDrag", 0.0)
-                v_hat = air.velocity_b / air.speed if air.speed > 0 else np.array([1.0, 0.0, 0.0])
-                lift_dir = np.array([np.sin(air.alpha), 0.0, -np.cos(air.alpha)])
-                force = q_area * (-cd * v_hat + cl * lift_dir + np.array([0.0, cy, 0.0]))
-        moment = np.zeros(3)
-        if self.use_moments:
-            span, chord = out.get("referenceWingSpan", 0.0), out.get("referenceWingChord", 0.0)
-            moment = q_area * np.array([span * out.get("aeroBodyMomentCoefficient_Roll", 0.0),
-                                        chord * out.get("aeroBodyMomentCoefficient_Pitch", 0.0),
-                                        span * out.get("aeroBodyMomentCoefficient_Yaw", 0.0)])
-            moment = moment + cross(self.moment_reference, force)
-        return force, moment
+        coefficients = np.array([out.get(name, 0.0) for name in _AERO_OUTPUTS])
+        if not self.body_axes:  # wind-axis lift and drag into body axes
+            cl, cd = coefficients[6], coefficients[7]
+            v_hat = air.velocity_b / air.speed if air.speed > 0 else np.array([1.0, 0.0, 0.0])
+            lift_dir = np.array([np.sin(air.alpha), 0.0, -np.cos(air.alpha)])
+            coefficients[3:6] = coefficients[3:6] * np.array([0.0, 1.0, 0.0]) - cd * v_hat + cl * lift_dir
+        return aero_loads(air.dynamic_pressure, coefficients, self.moment_reference, self.use_forces, self.use_moments)
+
+
+@register_jitable
+def aero_loads(dynamic_pressure: float, coefficients: np.ndarray, moment_reference: np.ndarray, use_forces: bool,
+               use_moments: bool):
+    """Body force (N) and moment about the centre of mass (N m) from the SI values of _AERO_OUTPUTS
+    (area, span, chord, body force coefficients X Y Z, CL, CD, moment coefficients roll pitch yaw)."""
+    q_area = dynamic_pressure * coefficients[0]
+    force = q_area * coefficients[3:6] if use_forces else np.zeros(3)
+    moment = np.zeros(3)
+    if use_moments:
+        moment = q_area * np.array([coefficients[1] * coefficients[8], coefficients[2] * coefficients[9],
+                                    coefficients[1] * coefficients[10]]) + cross(moment_reference, force)
+    return force, moment
 
 
 class DavePropulsion:

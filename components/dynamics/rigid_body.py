@@ -20,6 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba.extending import register_jitable  # plain Python when called from Python; compiled inside numba code
 
 
 @dataclass(frozen=True)
@@ -38,12 +39,14 @@ class MassProperties:
         return np.linalg.inv(self.inertia)
 
 
+@register_jitable
 def cross(a, b) -> np.ndarray:
     """The cross product a x b of two 3-vectors, written out: numpy's general np.cross costs ~20 us a call, which a
     simulation step pays several times."""
     return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
+@register_jitable
 def dcm_from_quaternion(q: np.ndarray) -> np.ndarray:
     """C_bi (inertial -> body components) of a scalar-first quaternion (normalised here)."""
     q0, q1, q2, q3 = q / np.sqrt(q @ q)
@@ -92,6 +95,7 @@ def euler_from_dcm(c: np.ndarray) -> tuple[float, float, float]:
     return float(yaw), float(pitch), float(roll)
 
 
+@register_jitable
 def quaternion_rate(q: np.ndarray, w: np.ndarray) -> np.ndarray:
     p, qq, r = w
     return 0.5 * np.array([
@@ -106,11 +110,18 @@ def derivatives(x: np.ndarray, force_b: np.ndarray, moment_b: np.ndarray, gravit
                 mass: MassProperties, inertia_inverse: np.ndarray) -> np.ndarray:
     """dx/dt of the 13-state rigid body (see the module docstring); force and moment in body axes, the
     moment about the centre of mass."""
+    return body_derivatives(x, force_b, moment_b, gravitation_i, mass.mass, mass.inertia, inertia_inverse)
+
+
+@register_jitable
+def body_derivatives(x: np.ndarray, force_b: np.ndarray, moment_b: np.ndarray, gravitation_i: np.ndarray,
+                     mass: float, inertia: np.ndarray, inertia_inverse: np.ndarray) -> np.ndarray:
+    """derivatives() on plain arrays (mass kg, inertia kg m^2): numba compiles it as it stands."""
     v_b, q, w = x[3:6], x[6:10], x[10:13]
     c_bi = dcm_from_quaternion(q)
     out = np.empty(13)
     out[0:3] = c_bi.T @ v_b
-    out[3:6] = force_b / mass.mass + c_bi @ gravitation_i - cross(w, v_b)
+    out[3:6] = force_b / mass + c_bi @ gravitation_i - cross(w, v_b)
     out[6:10] = quaternion_rate(q, w)
-    out[10:13] = inertia_inverse @ (moment_b - cross(w, mass.inertia @ w))
+    out[10:13] = inertia_inverse @ (moment_b - cross(w, inertia @ w))
     return out

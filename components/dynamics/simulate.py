@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
+from numba.extending import register_jitable
 from scipy.integrate import solve_ivp
 
 from components.atmosphere.isa import AtmosphereError, isa
@@ -100,6 +101,16 @@ def initial_vector(earth, init: InitialState) -> np.ndarray:
     return x
 
 
+@register_jitable
+def air_angles(v_rel: np.ndarray) -> tuple[float, float, float]:
+    """Airspeed (m/s), angle of attack and sideslip (rad) of the air-relative velocity in body axes;
+    zero angles at rest."""
+    speed = math.sqrt(v_rel[0] * v_rel[0] + v_rel[1] * v_rel[1] + v_rel[2] * v_rel[2])
+    if speed == 0.0:
+        return 0.0, 0.0, 0.0
+    return speed, math.atan2(v_rel[2], v_rel[0]), math.asin(min(max(v_rel[1] / speed, -1.0), 1.0))
+
+
 def air_data(earth, t: float, x: np.ndarray, wind=None) -> AirData:
     """The air data of state x at time t; wind(t) -> (NED, body) air-mass velocity (m/s) or None."""
     r_i, v_b, q, w = x[0:3], x[3:6], x[6:10], x[10:13]
@@ -109,9 +120,7 @@ def air_data(earth, t: float, x: np.ndarray, wind=None) -> AirData:
     if wind is not None:
         ned, body = wind(t)
         v_rel = v_rel - c_bi @ (place.C_in @ ned) - body
-    speed = math.sqrt(v_rel @ v_rel)
-    alpha = math.atan2(v_rel[2], v_rel[0]) if speed > 0 else 0.0
-    beta = math.asin(min(max(v_rel[1] / speed, -1.0), 1.0)) if speed > 0 else 0.0
+    speed, alpha, beta = air_angles(v_rel)
     try:
         atm = isa(geopotential_altitude(place.altitude))
     except AtmosphereError as exc:
