@@ -14,21 +14,21 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+from components.dynamics.compiled import cache_dir  # noqa: E402
 from components.dynamics.simulate import simulate  # noqa: E402
 from mdao.config import load_simulation  # noqa: E402
 from mdao.studies.simulate import earth_of, run_trim, vehicle_of  # noqa: E402
 
 
-def ours() -> tuple[float, float]:
+def ours(compiled: bool = True) -> float:
     loaded = load_simulation(ROOT / "configs" / "sim" / "f16_level.yaml")
     vehicle = vehicle_of(loaded)
     trimmed = run_trim(loaded)
     start = time.perf_counter()
     controls = dict(trimmed.controls)
     simulate(vehicle, earth_of(loaded), trimmed.initial, 60.0, 1.0, method="rk4", step=0.01,
-             controls=lambda t: controls)
-    total = time.perf_counter() - start
-    return total, total / (6000 * 4) * 1e6
+             controls=lambda t: controls, compiled=compiled)
+    return time.perf_counter() - start
 
 
 @contextlib.contextmanager
@@ -64,8 +64,12 @@ def jsbsim_c172() -> float | None:
 
 
 if __name__ == "__main__":
-    wall, per_call = ours()
-    print(f"{'simulator':<44}{'wall s':>10}")
-    print(f"{'this project, F-16 60 s, RK4 100 Hz':<44}{wall:>10.3f}   ({per_call:.0f} us per right-hand side; target 0.2 s)")
+    rows = [("compiled, first run in this process", ours()), ("compiled, again", ours()),
+            ("Python path (compiled=False)", ours(compiled=False))]
+    print(f"{'simulator: 60 s of flight':<58}{'wall s':>10}{'us per RHS':>12}")
+    for label, wall in rows:
+        print(f"{'F-16 RK4 100 Hz, ' + label:<58}{wall:>10.3f}{wall / 24000 * 1e6:>12.1f}")
+    print("(target 0.2 s; the first run includes loading, or on a new vehicle compiling, its code: "
+          f"cache {cache_dir()})")
     js = jsbsim_c172()
-    print(f"{'JSBSim c172x 60 s at 120 Hz':<44}{js:>10.3f}" if js is not None else "JSBSim not installed (pip install jsbsim)")
+    print(f"{'JSBSim c172x 60 s at 120 Hz':<58}{js:>10.3f}" if js is not None else "JSBSim not installed (pip install jsbsim)")

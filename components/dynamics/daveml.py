@@ -506,14 +506,14 @@ def _check_cases(root: ET.Element) -> list[CheckCase]:
     return cases
 
 
-def array_program_source(model: DaveModel) -> tuple[str, dict, list]:
+def array_program_source(model: DaveModel, name: str = "program") -> tuple[str, dict, list]:
     """The same calculations as plain scalar code on one float array, for a compiler (numba) to take
-    whole: program(v, clamp_count, clamp_far), v indexed as model.variables (inputs and initial values
-    filled in; each computed value written in place). Limits on inputs are applied here too. Every
+    whole: `name`(v, k, clamp_count, clamp_far), v indexed as model.variables (inputs and initial values
+    filled in; each computed value written in place), k every table's grids and data in one array (so
+    the code holds no global arrays, and numba can cache it and whatever calls it). Limits on inputs are applied here too. Every
     clamp site has a counter j: clamp_count[j] counts its clamps and clamp_far[j] (starting at the
-    bound) keeps the farthest value. Returns the source, the constants it needs (grids and data as
-    arrays; the caller adds `_bisect(grid, x)` and `_no_piece(owner)`) and the (name, what, bound) of
-    each counter."""
+    bound) keeps the farthest value. Returns the source (the caller provides `math`, `_bisect(grid, x)`
+    and `_no_piece(owner)`), k, and the (name, what, bound) of each counter."""
     index = {key: i for i, key in enumerate(model.variables)}
     local = {key: f"v{i}" for key, i in index.items()}
     scope: dict = {"math": math}
@@ -539,21 +539,27 @@ def array_program_source(model: DaveModel) -> tuple[str, dict, list]:
     for key in model.order:
         referenced |= (set(model.tables[key].independents) if key in model.tables
                        else _references(model.variables[key].math))
-    lines = ["def program(v, clamp_count, clamp_far):"]
+    lines = []
     for key in sorted(referenced - computed, key=index.get):
         lines.append(f"    {local[key]} = v[{index[key]}]")
         lines += limits(model.variables[key], local[key], "    ")
     for key in model.order:
-        var, name = model.variables[key], local[key]
+        var, value = model.variables[key], local[key]
         if key in model.tables:
             table = model.tables[key]
             lines += [f"    {line}" for line in _table_source(
                 table, [local[n] for n in table.independents], [model.variables[n].name for n in table.independents],
-                f"_{name}", scope, warning, arrays=True)]
-            lines.append(f"    {name} = _{name}")
+                f"{name}_{value}", scope, warning, arrays=True)]
+            lines.append(f"    {value} = {name}_{value}")
         else:
-            lines.append(f"    {name} = {_expression(var.math, local, key, model.path)}")
-        lines += limits(var, name, "    ")
-        lines.append(f"    v[{index[key]}] = {name}")
+            lines.append(f"    {value} = {_expression(var.math, local, key, model.path)}")
+        lines += limits(var, value, "    ")
+        lines.append(f"    v[{index[key]}] = {value}")
     lines.append("    return 0")
-    return "\n".join(lines), scope, clamps
+    head, pool, start = [f"def {name}(v, k, clamp_count, clamp_far):"], [], 0
+    for constant, values in scope.items():
+        if constant != "math":
+            head.append(f"    {constant} = k[{start}:{start + len(values)}]")
+            pool.append(np.asarray(values, float))
+            start += len(values)
+    return "\n".join(head + lines), (np.concatenate(pool) if pool else np.zeros(1)), clamps

@@ -17,6 +17,7 @@ kinematics) and 2.5 (flat-Earth and rotating-Earth equations).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -44,6 +45,16 @@ def cross(a, b) -> np.ndarray:
     """The cross product a x b of two 3-vectors, written out: numpy's general np.cross costs ~20 us a call, which a
     simulation step pays several times."""
     return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+@register_jitable
+def air_angles(v_rel: np.ndarray) -> tuple[float, float, float]:
+    """Airspeed (m/s), angle of attack and sideslip (rad) of the air-relative velocity in body axes;
+    zero angles at rest."""
+    speed = math.sqrt(v_rel[0] * v_rel[0] + v_rel[1] * v_rel[1] + v_rel[2] * v_rel[2])
+    if speed == 0.0:
+        return 0.0, 0.0, 0.0
+    return speed, math.atan2(v_rel[2], v_rel[0]), math.asin(min(max(v_rel[1] / speed, -1.0), 1.0))
 
 
 @register_jitable

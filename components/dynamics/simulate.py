@@ -13,18 +13,17 @@ units (ft, deg, ...), so a comparison selects columns by name.
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
-from numba.extending import register_jitable
 from scipy.integrate import solve_ivp
 
 from components.atmosphere.isa import AtmosphereError, isa
 
 from .earth import FlatEarth, Place, RotatingEarth, geopotential_altitude
-from .rigid_body import MassProperties, cross, dcm_from_euler, dcm_from_quaternion, derivatives, euler_from_dcm, quaternion_from_dcm
+from .rigid_body import (MassProperties, air_angles, cross, dcm_from_euler, dcm_from_quaternion, derivatives, euler_from_dcm,
+                         quaternion_from_dcm)
 from .units import DEG, FT, LBF, SLUG
 
 
@@ -101,16 +100,6 @@ def initial_vector(earth, init: InitialState) -> np.ndarray:
     return x
 
 
-@register_jitable
-def air_angles(v_rel: np.ndarray) -> tuple[float, float, float]:
-    """Airspeed (m/s), angle of attack and sideslip (rad) of the air-relative velocity in body axes;
-    zero angles at rest."""
-    speed = math.sqrt(v_rel[0] * v_rel[0] + v_rel[1] * v_rel[1] + v_rel[2] * v_rel[2])
-    if speed == 0.0:
-        return 0.0, 0.0, 0.0
-    return speed, math.atan2(v_rel[2], v_rel[0]), math.asin(min(max(v_rel[1] / speed, -1.0), 1.0))
-
-
 def air_data(earth, t: float, x: np.ndarray, wind=None) -> AirData:
     """The air data of state x at time t; wind(t) -> (NED, body) air-mass velocity (m/s) or None."""
     r_i, v_b, q, w = x[0:3], x[3:6], x[6:10], x[10:13]
@@ -159,11 +148,13 @@ def state_derivatives(vehicle: Vehicle, earth, t: float, x: np.ndarray, controls
 
 def simulate(vehicle: Vehicle, earth, init: InitialState, t_end: float, dt_out: float, method: str = "DOP853",
              rtol: float = 1e-10, atol: float = 1e-10, step: float | None = None, controls=None,
-             stop_at_ground: bool = True, wind=None, progress=None) -> Result:
+             stop_at_ground: bool = True, wind=None, progress=None, compiled: bool = True) -> Result:
     """Fly from `init` to t_end, sampling every dt_out. method: a solve_ivp method, or 'rk4' with a fixed
     `step` (default dt_out). controls(t) -> dict of control values (default none); wind(t) -> (NED, body)
     air-mass velocity, m/s (components.dynamics.inputs.wind_field; default still air); progress(t), if
-    given, is called as simulated time advances (the caller draws a bar; the kernel prints nothing)."""
+    given, is called as simulated time advances (the caller draws a bar; the kernel prints nothing).
+    With 'rk4', a vehicle of DAVE-ML models flies compiled (components.dynamics.compiled: same
+    equations, about 100x faster) unless `compiled` is False or the run needs the Python path."""
     if t_end <= 0 or dt_out <= 0:
         raise SimulationError(f"t_end {t_end} and dt_out {dt_out} must be positive")
     schedule = controls or (lambda t: {})
@@ -179,7 +170,22 @@ def simulate(vehicle: Vehicle, earth, init: InitialState, t_end: float, dt_out: 
         return state_derivatives(vehicle, earth, t, x, schedule(t), inverse, wind)
 
     times = np.round(np.arange(0.0, t_end + 0.5 * dt_out, dt_out), 12)
-    if method == "rk4":
+    planned = None
+    if method == "rk4" and compiled:
+        from . import compiled as fast
+
+        control_names, control_values = fast.sample_controls(schedule, times, step or dt_out)
+        planned = fast.plan(vehicle, earth, wind, control_names)
+    if planned is not None:
+        states, status, when = fast.fly(vehicle, earth, x0, times, step or dt_out, control_values, planned)
+        if status == fast.NON_FINITE:
+            raise SimulationError(f"the state became non-finite at t = {when:.3f} s")
+        if status == fast.OUT_OF_ATMOSPHERE:
+            raise SimulationError(f"t = {when:.3f} s: altitude outside the ISA model's range")
+        message = ""
+        if progress is not None:
+            progress(t_end)
+    elif method == "rk4":
         h = step or dt_out
         states, message = _rk4(rhs, x0, times, h)
     else:
