@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from .daveml import array_program_source
+from .daveml import UngriddedTable, array_program_source
 from .earth import FlatEarth, RotatingEarth
 from .models import _AERO_OUTPUTS, AIR_INPUTS, Combined, DaveAero, DavePropulsion
 
@@ -114,6 +114,8 @@ def plan(vehicle, earth, wind, control_names: list[str]):
     if aero and not aero[0].body_axes:
         return None
     names = list(control_names)
+    if any(isinstance(t, UngriddedTable) for p in aero + prop for t in p.model.tables.values()):
+        return None
     built = {}
     if aero:
         built["aero"] = (aero[0], _Part(aero[0].signals, AIR_INPUTS, _AERO_OUTPUTS, names, "program_aero"))

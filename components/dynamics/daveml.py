@@ -1,8 +1,10 @@
-"""DAVE-ML 2.0 (AIAA S-119) model files: variables, MathML calculations, gridded tables, check cases.
+"""DAVE-ML 2.0 (AIAA S-119) model files: variables, MathML calculations, gridded and ungridded tables,
+check cases.
 
 A DAVEfunc file declares variables (`variableDef`: a constant `initialValue`, a model input, or a
 `calculation` in content MathML), breakpoint sets (`breakpointDef`), gridded tables
-(`griddedTableDef`: data in C order, the last breakpoint changing fastest) and functions that look a
+(`griddedTableDef`: data in C order, the last breakpoint changing fastest), scattered-point tables
+(`ungriddedTableDef`, see UngriddedTable) and functions that look a
 dependent variable up in a table from independent variables (`function`, with each independent
 variable's `min`, `max` and `extrapolate`). The model is evaluated as a graph: every variable is
 computed once its dependencies are, in an order fixed when the file is read (a cycle or a reference to
@@ -59,6 +61,49 @@ class Table:
 
 
 @dataclass
+class UngriddedTable:
+    """A function given at scattered points (S-119 ungriddedTableDef): piecewise linear between the
+    points in 1-D, linear on their Delaunay triangulation (scipy) in more dimensions. Each independent
+    variable is first held to its [min, max] unless that side extrapolates; a point still outside the
+    points' convex hull takes the nearest point's value, and that is logged like a clamp."""
+
+    dependent: str
+    independents: list[str]
+    points: np.ndarray  # (n, d)
+    values: np.ndarray  # (n,)
+    limits: list[tuple[float, float, str]]
+
+    def __post_init__(self):
+        if self.points.shape[1] == 1:
+            order = np.argsort(self.points[:, 0])
+            self._x, self._y = self.points[order, 0], self.values[order]
+        else:
+            from scipy.interpolate import LinearNDInterpolator, NearestNDInterpolator
+
+            self._linear = LinearNDInterpolator(self.points, self.values)
+            self._nearest = NearestNDInterpolator(self.points, self.values)
+
+    def __call__(self, point, names, warnings) -> float:
+        point = list(point)
+        for k, (lo, hi, extrapolate) in enumerate(self.limits):
+            if point[k] < lo and extrapolate not in ("min", "both"):
+                _warn(warnings, names[k], point[k], lo, "below the table range")
+                point[k] = lo
+            elif point[k] > hi and extrapolate not in ("max", "both"):
+                _warn(warnings, names[k], point[k], hi, "above the table range")
+                point[k] = hi
+        if self.points.shape[1] == 1:
+            x, xs, ys = point[0], self._x, self._y
+            i = min(max(int(np.searchsorted(xs, x, side="right")) - 1, 0), len(xs) - 2)
+            return float(ys[i] + (ys[i + 1] - ys[i]) * (x - xs[i]) / (xs[i + 1] - xs[i]))
+        value = float(self._linear(*point))
+        if math.isnan(value):
+            _warn(warnings, " / ".join(names), 0.0, 0.0, "outside the table's points (nearest point's value)")
+            value = float(self._nearest(*point))
+        return value
+
+
+@dataclass
 class CheckCase:
     name: str
     inputs: dict  # signal name or varID -> value
@@ -82,7 +127,7 @@ class CheckResult:
 class DaveModel:
     path: Path
     variables: dict[str, Variable]
-    tables: dict[str, Table]  # dependent varID -> table
+    tables: dict[str, Table | UngriddedTable]  # dependent varID -> table
     order: list[str]  # evaluation order of every computed variable
     checks: list[CheckCase] = field(default_factory=list)
 
@@ -352,7 +397,13 @@ def _compile(model: DaveModel):
         var = model.variables[key]
         name = local[key]
         lines += [f"    if {key!r} in given:", f"        {name} = values[{key!r}]", "    else:"]
-        if key in model.tables:
+        if key in model.tables and isinstance(model.tables[key], UngriddedTable):
+            table = model.tables[key]
+            scope[f"_u_{name}"] = table
+            scope[f"_n_{name}"] = [model.variables[n].name for n in table.independents]
+            arguments = ", ".join(local[n] for n in table.independents)
+            lines.append(f"        {name} = _u_{name}(({arguments},), _n_{name}, warnings)")
+        elif key in model.tables:
             table = model.tables[key]
             body = _table_source(table, [local[n] for n in table.independents],
                                  [model.variables[n].name for n in table.independents], f"_{name}", scope)
@@ -422,13 +473,17 @@ def read_daveml(path: str | Path) -> DaveModel:
         if dependent is None:
             raise DaveMLError(f"{path}: function '{fname}' has no dependentVarRef")
         defn = f.find("d:functionDefn", NS)
+        scattered = _ungridded(root, defn)
+        if scattered is not None:
+            tables[dependent.get("varID")] = _ungridded_table(path, fname, scattered, independents, dependent)
+            continue
         table = defn.find("d:griddedTableDef", NS) if defn is not None else None
         if table is None and defn is not None and defn.find("d:griddedTableRef", NS) is not None:
             ref = defn.find("d:griddedTableRef", NS).get("gtID")
             table = shared_tables.get(ref) or next((t for t in root.iter(f"{{{NS['d']}}}griddedTableDef")
                                                     if t.get("gtID") == ref), None)
         if table is None:
-            raise DaveMLError(f"{path}: function '{fname}': only gridded tables are supported (no table found)")
+            raise DaveMLError(f"{path}: function '{fname}': no gridded or ungridded table found")
         bp_ids = [b.get("bpID") for b in table.findall("d:breakpointRefs/d:bpRef", NS)]
         missing = [b for b in bp_ids if b not in breakpoints]
         if missing:
@@ -455,6 +510,35 @@ def read_daveml(path: str | Path) -> DaveModel:
                 raise DaveMLError(f"{path}: a function uses variable '{name}', which is not defined")
     order = _evaluation_order(path, variables, tables)
     return DaveModel(path, variables, tables, order, _check_cases(root))
+
+
+def _ungridded(root: ET.Element, defn: ET.Element | None) -> ET.Element | None:
+    if defn is None:
+        return None
+    table = defn.find("d:ungriddedTableDef", NS)
+    if table is None and defn.find("d:ungriddedTableRef", NS) is not None:
+        ref = defn.find("d:ungriddedTableRef", NS).get("utID")
+        table = next((t for t in root.iter(f"{{{NS['d']}}}ungriddedTableDef") if t.get("utID") == ref), None)
+    return table
+
+
+def _ungridded_table(path: Path, fname: str, table: ET.Element, independents, dependent) -> UngriddedTable:
+    rows = [_numbers(p.text) for p in table.findall("d:dataPoint", NS)]
+    d = len(independents)
+    if len(rows) < d + 1 or any(r.size != d + 1 for r in rows):
+        raise DaveMLError(f"{path}: function '{fname}': an ungridded table needs at least {d + 1} dataPoints of "
+                          f"{d + 1} numbers ({d} independent values, then the dependent one)")
+    data = np.array(rows)
+    limits = []
+    for k, ref in enumerate(independents):
+        lo, hi = _float(ref.get("min")), _float(ref.get("max"))
+        limits.append((data[:, k].min() if lo is None else lo, data[:, k].max() if hi is None else hi,
+                       ref.get("extrapolate", "neither")))
+    try:
+        return UngriddedTable(dependent.get("varID"), [r.get("varID") for r in independents], data[:, :d], data[:, d],
+                              limits)
+    except Exception as exc:  # scipy's triangulation of degenerate points (e.g. all on one line)
+        raise DaveMLError(f"{path}: function '{fname}': the ungridded points cannot be triangulated ({exc})") from None
 
 
 def _evaluation_order(path: Path, variables: dict, tables: dict) -> list[str]:
@@ -545,6 +629,8 @@ def array_program_source(model: DaveModel, name: str = "program") -> tuple[str, 
         lines += limits(model.variables[key], local[key], "    ")
     for key in model.order:
         var, value = model.variables[key], local[key]
+        if isinstance(model.tables.get(key), UngriddedTable):
+            raise DaveMLError(f"{model.path.name}: '{key}' is an ungridded table, which is not compiled")
         if key in model.tables:
             table = model.tables[key]
             lines += [f"    {line}" for line in _table_source(

@@ -120,3 +120,42 @@ def test_unsupported_mathml_is_refused_when_read(tmp_path):
                     '</apply></math></calculation></variableDef></DAVEfunc>')
     with pytest.raises(DaveMLError, match="'y': MathML operator 'quotient'"):
         read_daveml(path)
+
+
+_UNGRIDDED = """<DAVEfunc xmlns="http://daveml.org/2010/DAVEML">
+ <variableDef name="x" varID="x" units="nd"><isInput/></variableDef>
+ <variableDef name="y" varID="y" units="nd"><isInput/></variableDef>
+ <variableDef name="plane" varID="plane" units="nd"/>
+ <variableDef name="line" varID="line" units="nd"/>
+ <ungriddedTableDef utID="shared">
+  <dataPoint>0 0 1</dataPoint><dataPoint>2 0 5</dataPoint><dataPoint>0 2 7</dataPoint>
+  <dataPoint>2 2 11</dataPoint><dataPoint>0.5 1.5 6.5</dataPoint>
+ </ungriddedTableDef>
+ <function name="plane_of_xy"><independentVarRef varID="x" extrapolate="both"/>
+  <independentVarRef varID="y" extrapolate="both"/><dependentVarRef varID="plane"/>
+  <functionDefn><ungriddedTableRef utID="shared"/></functionDefn></function>
+ <function name="line_of_x"><independentVarRef varID="x"/><dependentVarRef varID="line"/>
+  <functionDefn><ungriddedTableDef><dataPoint>1 10</dataPoint><dataPoint>0 0</dataPoint><dataPoint>3 20</dataPoint>
+  </ungriddedTableDef></functionDefn></function>
+</DAVEfunc>"""
+
+
+def test_ungridded_tables(tmp_path):
+    """S-119 ungridded tables: scattered samples of the plane 1 + 2x + 3y are reproduced exactly inside
+    their hull (linear interpolation on a triangulation is exact for a plane); outside it, the nearest
+    point's value, logged. A 1-D table (points given out of order) is piecewise linear and clamped to
+    its points' range. The compiled simulation path refuses such a model, so it flies in Python."""
+    path = tmp_path / "ungridded.dml"
+    path.write_text(_UNGRIDDED)
+    model = read_daveml(path)
+    log = []
+    values = model.evaluate({"x": 1.2, "y": 0.7}, log)
+    assert values["plane"] == pytest.approx(1 + 2 * 1.2 + 3 * 0.7, abs=1e-12)
+    assert values["line"] == pytest.approx(10 + 5 * 0.2, abs=1e-12) and not log
+    values = model.evaluate({"x": 4.0, "y": 3.0}, log)
+    assert values["plane"] == 11.0 and values["line"] == 20.0
+    assert any("outside the table's points" in m for m in log) and any("above the table range" in m for m in log)
+    with pytest.raises(DaveMLError, match="ungridded table"):
+        from components.dynamics.daveml import array_program_source
+
+        array_program_source(model)
