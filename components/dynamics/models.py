@@ -230,3 +230,12 @@ def model_warnings(model) -> list[str]:
     else:
         own = []
     return own + (model_warnings(model.plant) if hasattr(model, "plant") else [])
+
+
+def limit_logs(model) -> list[LimitLog]:
+    """The limit logs of a force model and of everything inside it (parts of a combination, the plant
+    under a controller)."""
+    logs = [model.warnings] if isinstance(getattr(model, "warnings", None), LimitLog) else []
+    for inner in list(getattr(model, "parts", ())) + ([model.plant] if hasattr(model, "plant") else []):
+        logs += limit_logs(inner)
+    return logs

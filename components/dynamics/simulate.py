@@ -148,12 +148,15 @@ def state_derivatives(vehicle: Vehicle, earth, t: float, x: np.ndarray, controls
 
 def simulate(vehicle: Vehicle, earth, init: InitialState, t_end: float, dt_out: float, method: str = "DOP853",
              rtol: float = 1e-10, atol: float = 1e-10, step: float | None = None, controls=None,
-             stop_at_ground: bool = True, wind=None, progress=None, compiled: bool = True) -> Result:
+             stop_at_ground: bool = True, wind=None, progress=None, compiled: bool = True,
+             stop_outside_tables: bool = False) -> Result:
     """Fly from `init` to t_end, sampling every dt_out. method: a solve_ivp method, or 'rk4' with a fixed
     `step` (default dt_out). controls(t) -> dict of control values (default none); wind(t) -> (NED, body)
     air-mass velocity, m/s (components.dynamics.inputs.wind_field; default still air); progress(t), if
     given, is called as simulated time advances (the caller draws a bar; the kernel prints nothing).
-    With 'rk4', a vehicle of DAVE-ML models flies compiled (components.dynamics.compiled: same
+    stop_outside_tables ends the run (an event for solve_ivp; after the step for 'rk4') where a model
+    first clamps a value to its table or variable range, with the message naming it, instead of
+    clamping and logging. With 'rk4', a vehicle of DAVE-ML models flies compiled (components.dynamics.compiled: same
     equations, about 100x faster) unless `compiled` is False or the run needs the Python path."""
     if t_end <= 0 or dt_out <= 0:
         raise SimulationError(f"t_end {t_end} and dt_out {dt_out} must be positive")
@@ -170,8 +173,9 @@ def simulate(vehicle: Vehicle, earth, init: InitialState, t_end: float, dt_out: 
         return state_derivatives(vehicle, earth, t, x, schedule(t), inverse, wind)
 
     times = np.round(np.arange(0.0, t_end + 0.5 * dt_out, dt_out), 12)
+    leaving = _leaving_tables(vehicle, earth, schedule, wind) if stop_outside_tables else None
     planned = None
-    if method == "rk4" and compiled:
+    if method == "rk4" and compiled and leaving is None:
         from . import compiled as fast
 
         control_names, control_values = fast.sample_controls(schedule, times, step or dt_out)
@@ -187,25 +191,65 @@ def simulate(vehicle: Vehicle, earth, init: InitialState, t_end: float, dt_out: 
             progress(t_end)
     elif method == "rk4":
         h = step or dt_out
-        states, message = _rk4(rhs, x0, times, h)
+        states, message = _rk4(rhs, x0, times, h, leaving)
     else:
         def ground(t, x):
             return earth.place(t, x[0:3]).altitude
 
         ground.terminal, ground.direction = True, -1
-        events = [ground] if stop_at_ground and init.altitude > 0 else None
-        sol = solve_ivp(rhs, (0.0, times[-1]), x0, method=method, t_eval=times, rtol=rtol, atol=atol, events=events)
+        events = [ground] if stop_at_ground and init.altitude > 0 else []
+        if leaving is not None:
+            seen = [""]
+
+            def inside(t, x):  # a step function: solve_ivp's root finder closes in on the jump
+                names = leaving(t, x)
+                seen[0] = names or seen[0]  # the root may land on the inside: keep what was found outside
+                return -1.0 if names else 1.0
+
+            inside.terminal, inside.direction = True, -1
+            events.append(inside)
+        sol = solve_ivp(rhs, (0.0, times[-1]), x0, method=method, t_eval=times, rtol=rtol, atol=atol,
+                        events=events or None)
         if sol.status < 0:
             raise SimulationError(f"integration failed at t = {sol.t[-1]:.3f} s: {sol.message}")
-        states, message = sol.y.T, ("ground contact" if sol.status == 1 else "")
+        message = ""
+        if sol.status == 1:
+            fired = next(k for k, e in enumerate(sol.t_events) if len(e))
+            message = "ground contact"
+            if leaving is not None and events[fired] is inside:
+                t_out, x_out = float(sol.t_events[fired][0]), sol.y_events[fired][0]
+                message = f"left a model's range at t = {t_out:.3f} s: {leaving(t_out, x_out) or seen[0]}"
+        states = sol.y.T
         times = sol.t
     result = Result(times[: len(states)], states, message=message)
     result.outputs = outputs(vehicle, earth, result.times, result.states, schedule, wind)
     return result
 
 
-def _rk4(rhs, x0, times, h):
-    """Classical fixed-step Runge-Kutta, landing exactly on every output time."""
+def _leaving_tables(vehicle, earth, schedule, wind):
+    """leaving(t, x) -> '' inside every model's ranges, else the names of the values a model would clamp
+    there (the probe's own clamps are taken back out of the logs, so the run's log stays the run's)."""
+    from .models import limit_logs
+
+    logs = limit_logs(vehicle.forces) if vehicle.forces is not None else []
+
+    def leaving(t, x):
+        before = [{k: list(v) for k, v in log.entries.items()} for log in logs]
+        _loads(vehicle, air_data(earth, t, x, wind), schedule(t))
+        new = []
+        for log, old in zip(logs, before):
+            new += [f"{name} {what} {bound:g}" for (name, what), (count, _, bound) in log.entries.items()
+                    if count != old.get((name, what), [0])[0]]
+            log.entries = old
+        return "; ".join(new)
+
+    return leaving
+
+
+def _rk4(rhs, x0, times, h, leaving=None):
+    """Classical fixed-step Runge-Kutta, landing exactly on every output time; with `leaving`, the run
+    ends after the first step that ends outside a model's range (the result keeps the output times
+    before it, as solve_ivp's terminal events do)."""
     states = [x0]
     x, t = x0.copy(), 0.0
     for t_next in times[1:]:
@@ -217,6 +261,9 @@ def _rk4(rhs, x0, times, h):
             k4 = rhs(t + dt, x + dt * k3)
             x = x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
             t += dt
+            outside = leaving(t, x) if leaving is not None else ""
+            if outside:
+                return np.array(states), f"left a model's range at t = {t:.3f} s: {outside}"
         if not np.all(np.isfinite(x)):
             raise SimulationError(f"the state became non-finite at t = {t:.3f} s")
         states.append(x.copy())

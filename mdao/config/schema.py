@@ -424,3 +424,6 @@ class Simulation(StrictModel):
     duration: PositiveFloat = Field(description="s")
     output_step: PositiveFloat = Field(0.1, description="s")
     integrator: SimIntegrator = Field(default_factory=SimIntegrator)
+    outside_tables: Literal["clamp", "stop"] = Field(
+        "clamp", description="A state beyond a model's table or variable range: clamp the value (as the DAVE-ML "
+        "file declares, logged once per variable and limit), or end the run there, naming it.")

@@ -97,7 +97,7 @@ def run_simulation(loaded: LoadedSimulation, progress=None) -> dict:
     gusts = [Gust(g.kind, g.axes, g.start, np.array(g.amplitude) * L, g.duration) for g in sim.disturbances]
     result = simulate(vehicle, earth_of(loaded), init, sim.duration, sim.output_step, method=i.method,
                       rtol=i.rtol, atol=i.atol, step=i.step, controls=schedule(constant, history),
-                      wind=wind_field(gusts), progress=progress)
+                      wind=wind_field(gusts), progress=progress, stop_outside_tables=sim.outside_tables == "stop")
     record = {"version": RECORD_VERSION, "simulation": str(loaded.path.resolve()),
               "spec": sim.model_dump(mode="json"), "initial_state": asdict(init), "controls": constant,
               "trim": None if trimmed is None else trim_summary(trimmed),

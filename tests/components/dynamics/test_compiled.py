@@ -66,3 +66,23 @@ def test_fixed_steps_land_on_output_times():
     assert size == pytest.approx([0.3, 0.2, 0.3, 0.2])
     assert start == pytest.approx([0.0, 0.3, 0.5, 0.8])
     assert record.tolist() == [False, True, False, True]
+
+
+@pytest.mark.parametrize("method", ["rk4", "DOP853"])
+def test_stop_outside_tables(f16, method):
+    """With stop_outside_tables, the push that takes alpha below the aero tables' -10 deg ends the run
+    there, naming the variable, instead of clamping: alpha reaches -10 deg between 1.4 and 2.2 s
+    (the clamping run above crosses it there); the samples kept stay inside the tables."""
+    loaded, trimmed = f16
+    trim = dict(trimmed.controls)
+
+    def schedule(t):
+        return {**trim, "elevatorDeflection": trim["elevatorDeflection"] + (8.0 if 1.0 < t < 2.0 else 0.0)}
+
+    vehicle = vehicle_of(loaded)
+    result = simulate(vehicle, earth_of(loaded), trimmed.initial, 10.0, 0.1, method=method, step=0.01,
+                      rtol=1e-8, atol=1e-8, controls=schedule, stop_outside_tables=True)
+    assert "left a model's range" in result.message and "angleOfAttack below the table range -10" in result.message
+    t_stop = float(result.message.split("t = ")[1].split(" s")[0])
+    assert 1.4 < t_stop < 2.2 and result.times[-1] <= t_stop
+    assert result.outputs["angleOfAttack_deg"].min() > -10.0
