@@ -143,13 +143,16 @@ class DaveModel:
 
     # ------------------------------------------------------------------ evaluation
 
+    def find(self, key: str) -> str | None:
+        """The varID of a varID or a variable name (S-119 standard names, as check cases use), or None."""
+        return key if key in self.variables else self.by_name.get(key)
+
     def var_id(self, key: str) -> str:
-        """A varID from a varID or a variable name (S-119 standard names, as check cases use)."""
-        if key in self.variables:
-            return key
-        if key in self.by_name:
-            return self.by_name[key]
-        raise DaveMLError(f"{self.path.name}: no variable '{key}'")
+        """find(), with an error naming the file where the model has no such variable."""
+        found = self.find(key)
+        if found is None:
+            raise DaveMLError(f"{self.path.name}: no variable '{key}'")
+        return found
 
     def accepts(self, key: str) -> bool:
         """Whether a value by this name or varID can be given: a variable the model does not compute."""
@@ -244,8 +247,32 @@ def _limited(var: Variable, value: float, warnings) -> float:
 # ---------------------------------------------------------------------- interpolation
 
 
-def _python_warning(name: str, x: str, bound: str, what: str) -> str:
-    return f"_warn(warnings, {name!r}, {x}, {bound}, {what!r})"
+def _python_warning(name: str, x: str, bound: float, what: str) -> str:
+    return f"_warn(warnings, {name!r}, {x}, {_literal(bound)}, {what!r})"
+
+
+def _limit_lines(var: Variable, name: str, indent: str, warning=_python_warning) -> list[str]:
+    """Statements holding the local `name` to the variable's declared minValue / maxValue, each clamp
+    recorded by the statement `warning(variable name, local, bound, what)` gives."""
+    out = []
+    for bound, test, what in ((var.minimum, "<", "below its minimum"), (var.maximum, ">", "above its maximum")):
+        if bound is not None:
+            out += [f"{indent}if {name} {test} {_literal(bound)}:",
+                    f"{indent}    {warning(var.name, name, bound, what)}",
+                    f"{indent}    {name} = {_literal(bound)}"]
+    return out
+
+
+def _dependencies(var: Variable, table) -> set[str]:
+    """The variables one calculation or table look-up reads."""
+    return set(table.independents) if table is not None else _references(var.math)
+
+
+def _inputs_read(model: DaveModel) -> list[str]:
+    """The variables the calculations read but do not compute (inputs, constants), in file order."""
+    computed = set(model.order)
+    read = set().union(*(_dependencies(model.variables[k], model.tables.get(k)) for k in model.order))
+    return [k for k in model.variables if k in read and k not in computed]
 
 
 def _table_source(table: Table, arguments: list[str], names: list[str], prefix: str, scope: dict,
@@ -256,7 +283,7 @@ def _table_source(table: Table, arguments: list[str], names: list[str], prefix: 
     where asked). Written out rather than called: a simulation looks up every table at every step,
     where a general routine's loops cost more than the arithmetic. The grids and the data (C order)
     are bound into `scope` as lists (as arrays, for numba, with `arrays`). `warning(name, x, bound,
-    what)` gives the statement that records a clamp."""
+    what)` gives the statement that records a clamp (bound a float)."""
     data = np.ascontiguousarray(table.data, dtype=float)
     scope[f"{prefix}_d"] = data.ravel() if arrays else data.ravel().tolist()
     strides = [s // data.itemsize for s in data.strides]
@@ -267,11 +294,11 @@ def _table_source(table: Table, arguments: list[str], names: list[str], prefix: 
         lines.append(f"{x} = {argument}")
         if extrapolate not in ("min", "both"):
             lines += [f"if {x} < {_literal(lo)}:",
-                      f"    {warning(name, x, _literal(lo), 'below the table range')}",
+                      f"    {warning(name, x, lo, 'below the table range')}",
                       f"    {x} = {_literal(lo)}"]
         if extrapolate not in ("max", "both"):
             lines += [f"if {x} > {_literal(hi)}:",
-                      f"    {warning(name, x, _literal(hi), 'above the table range')}",
+                      f"    {warning(name, x, hi, 'above the table range')}",
                       f"    {x} = {_literal(hi)}"]
         if len(grid) == 1:  # a single breakpoint: the table does not vary along this axis
             continue
@@ -382,13 +409,8 @@ def _compile(model: DaveModel):
         raise DaveMLError(f"{model.path.name}: variable '{owner}': no piece of a piecewise applies")
 
     scope["_no_piece"] = no_piece
-    computed = set(model.order)
-    referenced = set()
-    for key in model.order:
-        referenced |= (set(model.tables[key].independents) if key in model.tables
-                       else _references(model.variables[key].math))
     lines = ["def program(values, given, warnings):", "    try:", "        pass"]
-    for key in sorted(referenced - computed, key=list(model.variables).index):
+    for key in _inputs_read(model):
         lines.append(f"        {local[key]} = values[{key!r}]")
     lines.append("    except KeyError as missing:")
     lines.append(f"        raise DaveMLError({model.path.name!r} + ': variable ' + str(missing) + "
@@ -410,14 +432,7 @@ def _compile(model: DaveModel):
             lines += [f"        {line}" for line in body] + [f"        {name} = _{name}"]
         else:
             lines.append(f"        {name} = {_expression(var.math, local, key, model.path)}")
-        if var.minimum is not None:
-            lines.append(f"    if {name} < {_literal(var.minimum)}:")
-            lines.append(f"        _warn(warnings, {var.name!r}, {name}, {_literal(var.minimum)}, 'below its minimum')")
-            lines.append(f"        {name} = {_literal(var.minimum)}")
-        if var.maximum is not None:
-            lines.append(f"    if {name} > {_literal(var.maximum)}:")
-            lines.append(f"        _warn(warnings, {var.name!r}, {name}, {_literal(var.maximum)}, 'above its maximum')")
-            lines.append(f"        {name} = {_literal(var.maximum)}")
+        lines += _limit_lines(var, name, "    ")
         lines.append(f"    values[{key!r}] = {name}")
     code = compile("\n".join(lines), f"<DAVE-ML {model.path.name}>", "exec")
     exec(code, scope)  # noqa: S102 - source generated above from the parsed model, never from raw text
@@ -542,12 +557,8 @@ def _ungridded_table(path: Path, fname: str, table: ET.Element, independents, de
 
 
 def _evaluation_order(path: Path, variables: dict, tables: dict) -> list[str]:
-    deps = {}
-    for key, var in variables.items():
-        if key in tables:
-            deps[key] = set(tables[key].independents)
-        elif var.math is not None:
-            deps[key] = _references(var.math)
+    deps = {key: _dependencies(var, tables.get(key)) for key, var in variables.items()
+            if key in tables or var.math is not None}
     for key, refs in deps.items():
         undefined = sorted(r for r in refs if r not in variables)
         if undefined:
@@ -594,8 +605,8 @@ def array_program_source(model: DaveModel, name: str = "program") -> tuple[str, 
     """The same calculations as plain scalar code on one float array, for a compiler (numba) to take
     whole: `name`(v, k, clamp_count, clamp_far), v indexed as model.variables (inputs and initial values
     filled in; each computed value written in place), k every table's grids and data in one array (so
-    the code holds no global arrays, and numba can cache it and whatever calls it). Limits on inputs are applied here too. Every
-    clamp site has a counter j: clamp_count[j] counts its clamps and clamp_far[j] (starting at the
+    the code holds no global arrays, and numba can cache it and whatever calls it). Limits on inputs
+    are applied here too. Every clamp site has a counter j: clamp_count[j] counts its clamps and clamp_far[j] (starting at the
     bound) keeps the farthest value. Returns the source (the caller provides `math`, `_bisect(grid, x)`
     and `_no_piece(owner)`), k, and the (name, what, bound) of each counter."""
     index = {key: i for i, key in enumerate(model.variables)}
@@ -603,30 +614,16 @@ def array_program_source(model: DaveModel, name: str = "program") -> tuple[str, 
     scope: dict = {"math": math}
     clamps: list = []
 
-    def warning(name: str, x: str, bound: str, what: str) -> str:
+    def warning(name: str, x: str, bound: float, what: str) -> str:
         j = len(clamps)
-        clamps.append((name, what, float(eval(bound))))  # noqa: S307 - bound is a _literal() above
-        return (f"clamp_count[{j}] += 1; clamp_far[{j}] = {x} if abs({x} - {bound}) > abs(clamp_far[{j}] - {bound}) "
-                f"else clamp_far[{j}]")
+        clamps.append((name, what, float(bound)))
+        b = _literal(bound)
+        return f"clamp_count[{j}] += 1; clamp_far[{j}] = {x} if abs({x} - {b}) > abs(clamp_far[{j}] - {b}) else clamp_far[{j}]"
 
-    def limits(var: Variable, name: str, indent: str) -> list[str]:
-        out = []
-        for bound, test, what in ((var.minimum, "<", "below its minimum"), (var.maximum, ">", "above its maximum")):
-            if bound is not None:
-                out += [f"{indent}if {name} {test} {_literal(bound)}:",
-                        f"{indent}    {warning(var.name, name, _literal(bound), what)}",
-                        f"{indent}    {name} = {_literal(bound)}"]
-        return out
-
-    computed = set(model.order)
-    referenced = set()
-    for key in model.order:
-        referenced |= (set(model.tables[key].independents) if key in model.tables
-                       else _references(model.variables[key].math))
     lines = []
-    for key in sorted(referenced - computed, key=index.get):
+    for key in _inputs_read(model):
         lines.append(f"    {local[key]} = v[{index[key]}]")
-        lines += limits(model.variables[key], local[key], "    ")
+        lines += _limit_lines(model.variables[key], local[key], "    ", warning)
     for key in model.order:
         var, value = model.variables[key], local[key]
         if isinstance(model.tables.get(key), UngriddedTable):
@@ -639,7 +636,7 @@ def array_program_source(model: DaveModel, name: str = "program") -> tuple[str, 
             lines.append(f"    {value} = {name}_{value}")
         else:
             lines.append(f"    {value} = {_expression(var.math, local, key, model.path)}")
-        lines += limits(var, value, "    ")
+        lines += _limit_lines(var, value, "    ", warning)
         lines.append(f"    v[{index[key]}] = {value}")
     lines.append("    return 0")
     head, pool, start = [f"def {name}(v, k, clamp_count, clamp_far):"], [], 0

@@ -17,7 +17,7 @@ from numba.extending import register_jitable
 
 from .daveml import DaveMLError, DaveModel, LimitLog, read_daveml
 from .rigid_body import MassProperties, cross
-from .units import factor, from_si, to_si
+from .units import factor, to_si
 
 AIR_INPUTS = ("trueAirspeed", "angleOfAttack", "angleOfSideslip", "bodyAngularRate_Roll", "bodyAngularRate_Pitch",
               "bodyAngularRate_Yaw")
@@ -48,13 +48,11 @@ class _Signals:
 
     def __init__(self, model: DaveModel, inputs, outputs):
         self.model = model
-        def key(name):  # as DaveModel.var_id, but None for a signal the model does not have
-            return name if name in model.variables else model.by_name.get(name)
-
-        self.inputs = [(name, key(name), 1.0 / factor(model.variables[key(name)].units))
-                       for name in inputs if key(name) is not None]
-        self.outputs = {name: (key(name), factor(model.variables[key(name)].units))
-                        for name in outputs if key(name) is not None}
+        found = {name: model.find(name) for name in (*inputs, *outputs)}
+        self.inputs = [(name, found[name], 1.0 / factor(model.variables[found[name]].units))
+                       for name in inputs if found[name] is not None]
+        self.outputs = {name: (found[name], factor(model.variables[found[name]].units))
+                        for name in outputs if found[name] is not None}
         self._accepted: dict[str, bool] = {}
 
     def controls(self, controls: dict) -> dict:
@@ -68,13 +66,16 @@ class _Signals:
                 out[name] = value
         return out
 
-    def evaluate(self, si_inputs: dict, controls: dict, warnings) -> dict:
-        """Evaluate with SI inputs (by S-119 name) and controls (model units); SI outputs by name
-        (an output the model does not declare is absent)."""
+    def values(self, si_inputs: dict, controls: dict, warnings) -> dict:
+        """Every variable (varID -> model units) for SI inputs (by S-119 name) and controls (model units)."""
         given = self.controls(controls)
         for name, key, to_model in self.inputs:
             given[key] = si_inputs[name] * to_model
-        values = self.model.evaluate(given, warnings)
+        return self.model.evaluate(given, warnings)
+
+    def evaluate(self, si_inputs: dict, controls: dict, warnings) -> dict:
+        """The outputs asked for, SI, by name (an output the model does not declare is absent)."""
+        values = self.values(si_inputs, controls, warnings)
         return {name: values[key] * to_si for name, (key, to_si) in self.outputs.items()}
 
 
@@ -183,6 +184,9 @@ def f16(aero_path, prop_path, inertia_path, cg_percent_mac: float = 25.0):
 
 
 SEA_LEVEL_DENSITY = 1.225  # kg/m^3, for the equivalent airspeed
+_CONTROLLER_STATES = ("altitudeMsl", "equivalentAirspeed", "angleOfAttack", "angleOfSideslip", "eulerAngle_Roll",
+                      "eulerAngle_Pitch", "eulerAngle_Yaw", "bodyAngularRate_Roll", "bodyAngularRate_Pitch",
+                      "bodyAngularRate_Yaw")
 
 
 class DaveController:
@@ -196,10 +200,12 @@ class DaveController:
         self.law = read_daveml(law) if not isinstance(law, DaveModel) else law
         self.plant = plant
         self.uses_alpha_dot = getattr(plant, "uses_alpha_dot", False)
+        self.signals = _Signals(self.law, _CONTROLLER_STATES, ())
+        self.command_names = [(k, self.law.variables[k].name) for k in self.law.outputs]
         self.warnings = LimitLog()
 
     def commands(self, air, controls: dict) -> dict:
-        m = self.law
+        """The law's outputs (its units) by name, for this state and these commands."""
         yaw, pitch, roll = air.euler
         states = {"altitudeMsl": air.place.altitude,
                   "equivalentAirspeed": air.speed * np.sqrt(air.density / SEA_LEVEL_DENSITY),
@@ -207,13 +213,8 @@ class DaveController:
                   "eulerAngle_Pitch": pitch, "eulerAngle_Yaw": yaw % (2 * np.pi),
                   "bodyAngularRate_Roll": air.rates_b[0], "bodyAngularRate_Pitch": air.rates_b[1],
                   "bodyAngularRate_Yaw": air.rates_b[2]}
-        inputs = {k: v for k, v in controls.items() if m.accepts(k)}
-        for name, value in states.items():
-            if name in m.by_name:
-                key = m.var_id(name)
-                inputs[key] = from_si(value, m.variables[key].units)
-        values = m.evaluate(inputs, self.warnings)
-        return {m.variables[k].name: values[k] for k in m.outputs}
+        values = self.signals.values(states, controls, self.warnings)
+        return {name: values[key] for key, name in self.command_names}
 
     def __call__(self, air, controls: dict):
         return self.plant(air, {**controls, **self.commands(air, controls)})
