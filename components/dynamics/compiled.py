@@ -18,6 +18,7 @@ later run, in any process, loads it in well under a second.
 """
 from __future__ import annotations
 
+import functools
 import hashlib
 import importlib.util
 import os
@@ -30,6 +31,7 @@ from numba import njit
 
 from .daveml import UngriddedTable, array_program_source
 from .earth import FlatEarth, RotatingEarth
+from .simulate import rk4_steps
 from .models import _AERO_OUTPUTS, AIR_INPUTS, Combined, DaveAero, DavePropulsion
 
 _LOOP = Path(__file__).with_name("_loop.py")
@@ -89,7 +91,7 @@ def sample_controls(schedule, times: np.ndarray, h: float):
     """The control names the schedule ever gives and their values at every Runge-Kutta stage time
     (steps x 3 stages (start, middle, end) x names; NaN where a name is not given, so the model's
     initial value applies, as in the Python path)."""
-    start, size, _ = steps(times, h)
+    start, size, _ = rk4_steps(times, h)
     samples = [[schedule(t), schedule(t + 0.5 * dt), schedule(t + dt)] for t, dt in zip(start, size)]
     names = sorted({name for stages in samples for values in stages for name in values})
     controls = np.full((start.size, 3, len(names)), np.nan)
@@ -126,22 +128,6 @@ def plan(vehicle, earth, wind, control_names: list[str]):
     return names, built
 
 
-def steps(times: np.ndarray, h: float):
-    """The fixed steps (start, size) that land exactly on every output time, as simulate._rk4 takes
-    them, and which step ends at an output time."""
-    start, size, record = [], [], []
-    t = 0.0
-    for t_next in times[1:]:
-        while t < t_next - 1e-12:
-            dt = min(h, t_next - t)
-            start.append(t)
-            size.append(dt)
-            record.append(False)
-            t += dt
-        record[-1] = True
-    return np.array(start), np.array(size), np.array(record)
-
-
 def cache_dir() -> Path:
     """$MDAO_AERO_COMPILED, else $XDG_CACHE_HOME/mdao-aero/compiled, else ~/.cache/mdao-aero/compiled."""
     if os.environ.get("MDAO_AERO_COMPILED"):
@@ -149,6 +135,7 @@ def cache_dir() -> Path:
     return Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "mdao-aero" / "compiled"
 
 
+@functools.lru_cache(maxsize=1)
 def _kernel_digest() -> str:
     """Hash of the sources the compiled loop is built from: numba's disk cache checks only the
     generated file, so a change to any of these must give that file a new name."""
@@ -201,7 +188,7 @@ def fly(vehicle, earth, x0: np.ndarray, times: np.ndarray, h: float, controls: n
     """Run the compiled RK4: planned = plan(...), controls from sample_controls. Returns (states,
     status, time of the status)."""
     _, built = planned
-    start, size, record = steps(times, h)
+    start, size, record = rk4_steps(times, h)
     empty_i, empty_f = np.full(0, -1, dtype=np.int64), np.zeros(0)
     args = [isinstance(earth, RotatingEarth), float(getattr(earth, "g", 0.0)), vehicle.mass.mass,
             vehicle.mass.inertia, vehicle.mass.inverse]

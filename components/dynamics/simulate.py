@@ -248,27 +248,41 @@ def _leaving_tables(vehicle, earth, schedule, wind):
 
 
 def _rk4(rhs, x0, times, h, leaving=None):
-    """Classical fixed-step Runge-Kutta, landing exactly on every output time; with `leaving`, the run
-    ends after the first step that ends outside a model's range (the result keeps the output times
-    before it, as solve_ivp's terminal events do)."""
+    """Classical fixed-step Runge-Kutta over rk4_steps; with `leaving`, the run ends after the first
+    step that ends outside a model's range (the result keeps the output times before it, as
+    solve_ivp's terminal events do)."""
     states = [x0]
-    x, t = x0.copy(), 0.0
+    x = x0.copy()
+    for t, dt, at_output in zip(*rk4_steps(times, h)):
+        k1 = rhs(t, x)
+        k2 = rhs(t + 0.5 * dt, x + 0.5 * dt * k1)
+        k3 = rhs(t + 0.5 * dt, x + 0.5 * dt * k2)
+        k4 = rhs(t + dt, x + dt * k3)
+        x = x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        outside = leaving(t + dt, x) if leaving is not None else ""
+        if outside:
+            return np.array(states), f"left a model's range at t = {t + dt:.3f} s: {outside}"
+        if at_output:
+            if not np.all(np.isfinite(x)):
+                raise SimulationError(f"the state became non-finite at t = {t + dt:.3f} s")
+            states.append(x.copy())
+    return np.array(states), ""
+
+
+def rk4_steps(times: np.ndarray, h: float):
+    """The fixed steps (start, size) of at most h that land exactly on every output time, and which
+    step ends at an output time: the one stepping rule of the Python and the compiled RK4."""
+    start, size, record = [], [], []
+    t = 0.0
     for t_next in times[1:]:
         while t < t_next - 1e-12:
             dt = min(h, t_next - t)
-            k1 = rhs(t, x)
-            k2 = rhs(t + 0.5 * dt, x + 0.5 * dt * k1)
-            k3 = rhs(t + 0.5 * dt, x + 0.5 * dt * k2)
-            k4 = rhs(t + dt, x + dt * k3)
-            x = x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+            start.append(t)
+            size.append(dt)
+            record.append(False)
             t += dt
-            outside = leaving(t, x) if leaving is not None else ""
-            if outside:
-                return np.array(states), f"left a model's range at t = {t:.3f} s: {outside}"
-        if not np.all(np.isfinite(x)):
-            raise SimulationError(f"the state became non-finite at t = {t:.3f} s")
-        states.append(x.copy())
-    return np.array(states), ""
+        record[-1] = True
+    return np.array(start), np.array(size), np.array(record)
 
 
 def outputs(vehicle: Vehicle, earth, times: np.ndarray, states: np.ndarray, schedule, wind=None) -> dict:

@@ -8,7 +8,7 @@ import pytest
 from components.dynamics import compiled
 from components.dynamics.inputs import Gust, wind_field
 from components.dynamics.models import model_warnings
-from components.dynamics.simulate import simulate
+from components.dynamics.simulate import rk4_steps, simulate
 from mdao.config import load_simulation
 from mdao.studies.simulate import earth_of, run_trim, vehicle_of
 
@@ -60,9 +60,9 @@ def test_compiled_path_taken_only_where_it_applies(f16):
 
 
 def test_fixed_steps_land_on_output_times():
-    """The steps the compiled loop takes are the Python RK4's: a 0.3 s step over outputs every 0.5 s
+    """The one stepping rule of both RK4 paths: a 0.3 s step over outputs every 0.5 s
     gives steps 0.3, 0.2, then 0.3, 0.2 ..., each output time ending a step."""
-    start, size, record = compiled.steps(np.array([0.0, 0.5, 1.0]), 0.3)
+    start, size, record = rk4_steps(np.array([0.0, 0.5, 1.0]), 0.3)
     assert size == pytest.approx([0.3, 0.2, 0.3, 0.2])
     assert start == pytest.approx([0.0, 0.3, 0.5, 0.8])
     assert record.tolist() == [False, True, False, True]
