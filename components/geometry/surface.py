@@ -497,6 +497,8 @@ class Stations:
     width: np.ndarray
     section_index: np.ndarray
     section_weight: np.ndarray
+    eta: np.ndarray = None  # (n,) fraction of the half-span arclength at the station (controls' eta)
+    mirrored: np.ndarray = None  # (n,) station on the mirrored (left) half of a symmetric surface
 
 
 def lifting_line_stations(surf: SurfaceGeometry, dist: SpanDistribution | None = None) -> Stations:
@@ -508,6 +510,7 @@ def lifting_line_stations(surf: SurfaceGeometry, dist: SpanDistribution | None =
     chord = _interp_sections(surf.chord, dist.cp_segment, dist.cp_u)
     twist = _interp_sections(surf.twist, dist.cp_segment, dist.cp_u)
     index, weight = dist.cp_segment, dist.cp_u
+    eta, mirrored = dist.cp_t, np.zeros(len(dist.cp_t), dtype=bool)
     left_edge, right_edge = edges[:-1], edges[1:]
     if surf.symmetric:
         mirror = np.array([1.0, -1.0, 1.0])
@@ -515,7 +518,8 @@ def lifting_line_stations(surf: SurfaceGeometry, dist: SpanDistribution | None =
                                  np.concatenate([(left_edge * mirror)[::-1], right_edge]))
         points = np.concatenate([(points * mirror)[::-1], points])
         chord, twist = (np.concatenate([a[::-1], a]) for a in (chord, twist))
-        index, weight = (np.concatenate([a[::-1], a]) for a in (index, weight))
+        index, weight, eta = (np.concatenate([a[::-1], a]) for a in (index, weight, eta))
+        mirrored = np.concatenate([np.ones(len(mirrored), dtype=bool), mirrored])
     d = (right_edge - left_edge)[:, 1:]
     width = np.sqrt(np.sum(d * d, axis=1))
-    return Stations(surf.name, points, left_edge, right_edge, chord, twist, width, index, weight)
+    return Stations(surf.name, points, left_edge, right_edge, chord, twist, width, index, weight, eta, mirrored)

@@ -66,6 +66,9 @@ class StationSet:
     base_axes: tuple  # (u_a0, u_n0, u_s): untwisted chordwise and normal axes, span axis
     section_index: np.ndarray = None  # (n,) each station lies between sections i and i+1 of its surface
     section_weight: np.ndarray = None  # (n,) ... at this fraction (station twist = (1-w) t_i + w t_i+1)
+    control_names: tuple = ()
+    control_alpha: np.ndarray = None  # (n_controls, n) section angle shift per degree of each control, deg/deg
+    control_cm: np.ndarray = None  # (n_controls, n) section cm change per degree of each control
 
     @property
     def n(self) -> int:
@@ -89,6 +92,41 @@ def section_axes(span_dir: np.ndarray, twist_deg: np.ndarray):
     return u_a, u_n, u_a0, u_n0
 
 
+@dataclass(frozen=True)
+class Flow:
+    """The onset flow of one condition at every station, unit free-stream speed, geometry axes.
+
+    free: (3,) free stream; at_force / at_angle: onset velocity (free stream minus the rotation's
+    omega x r about the reference point) at the bound vortex and at the section's angle point, (n, 3),
+    or (3,) when uniform; offset: deg added to each section's angle (controls); dcm: section cm change;
+    q: each section's local dynamic pressure over the free stream's, |at_force|^2 (1 without rates)."""
+
+    alpha: object
+    beta: object
+    free: np.ndarray
+    at_force: np.ndarray
+    at_angle: np.ndarray
+    offset: object = 0.0
+    dcm: object = 0.0
+    q: object = 1.0
+
+    @property
+    def symmetric_rates(self) -> bool:
+        return self.at_force.ndim == 1 or not np.any(self.at_force[:, 1] != self.free[1])
+
+    def restrict(self, rows: np.ndarray) -> "Flow":
+        """The flow at some stations only (the folded half problem)."""
+        def take(a):  # (n, 3) per station, or (3,) uniform
+            return a[rows] if np.ndim(a) == 2 else a
+        return Flow(self.alpha, self.beta, self.free, take(self.at_force), take(self.at_angle),
+                    self.offset[rows] if np.ndim(self.offset) else self.offset,
+                    self.dcm[rows] if np.ndim(self.dcm) else self.dcm, self.q[rows] if np.ndim(self.q) else self.q)
+
+
+def _as_flow(v) -> Flow:
+    return v if isinstance(v, Flow) else Flow(None, None, v, v, v)
+
+
 @dataclass
 class LLResult:
     alpha: float
@@ -107,6 +145,7 @@ class LLResult:
     reynolds_clipped: bool
     continued_from: float | None = None
     surface_CL: dict = field(default_factory=dict)
+    flow: Flow | None = None
 
 
 class LiftingLine:
@@ -120,8 +159,11 @@ class LiftingLine:
         self._res_scale = max(float(np.max(np.abs(stations.area))), 1e-12)  # residuals relative to this
         core = CORE_FRACTION * stations.chord
         self.V = horseshoe_velocity(stations.cp, stations.left, stations.right, core)  # (n, n, 3), at c/4
+        three_quarter = stations.cp + 0.5 * stations.chord[:, None] * stations.base_axes[0]
+        # A rotating section's lift follows the angle at its 3/4-chord point (thin-airfoil theory of a
+        # pitching plate, as the lattice's control points see it), whichever point the wake's angle uses.
+        self._rotation_points = three_quarter
         if control_point == "three_quarter":
-            three_quarter = stations.cp + 0.5 * stations.chord[:, None] * stations.base_axes[0]
             self.V_angle = horseshoe_velocity(three_quarter, stations.left, stations.right, core)
             # Pistolesi: a section's own bound vortex seen from 3/4 chord cancels its 2D lift slope; the
             # polar already holds it, so the 2D self-induced angle G / (pi c V) is added back.
@@ -210,17 +252,46 @@ class LiftingLine:
             dcl[idx] += wt * d / DEG
         return cl, dcl
 
+    def flow(self, alpha, beta=0.0, p_hat=0.0, q_hat=0.0, r_hat=0.0, deflections: dict | None = None) -> Flow:
+        """The onset flow of a condition (components.aero.interface conventions: rates p b/2V, q c/2V,
+        r b/2V about the reference point, body axes; controls in deg, trailing edge down on the right);
+        complex-step safe in every argument."""
+        v = freestream(alpha, beta)
+        ref, st = self.reference, self.st
+        omega = np.array([-p_hat * 2 / ref.span, q_hat * 2 / ref.chord, -r_hat * 2 / ref.span])  # geometry axes
+        at_force = at_angle = v
+        q = 1.0
+        if np.any(omega != 0):
+            at_force = v - np.cross(omega, st.cp - ref.point)
+            at_angle = v - np.cross(omega, self._rotation_points - ref.point)
+            q = np.sum(at_force * at_force, axis=1)
+        offset, dcm = 0.0, 0.0
+        names = st.control_names
+        for name, delta in (deflections or {}).items():
+            if name not in names:
+                raise LiftingLineError(f"unknown control '{name}'; the lifting line has {', '.join(names) or 'none'}")
+            if delta != 0:
+                k = names.index(name)
+                offset = offset + st.control_alpha[k] * delta
+                dcm = dcm + st.control_cm[k] * delta
+        return Flow(alpha, beta, v, at_force, at_angle, offset, dcm, q)
+
     def _state(self, G, v, u_a, u_n):
         """Velocity at the bound vortex W (for the force), the section-axis components wa, wn of the
-        velocity at the control point, the local angle (deg), W x dl and its norm."""
-        W = v[None, :] + self._V2 @ G
-        Wc = W if self.control_point == "quarter" else v[None, :] + self._Vang2 @ G
+        velocity at the control point, the local angle (deg, with the controls' shift), W x dl and its
+        norm. v: a Flow, or a uniform free-stream vector."""
+        flow = _as_flow(v)
+        W = flow.at_force + self._V2 @ G
+        if self.control_point == "quarter":
+            Wc = W if flow.at_angle is flow.at_force else W + (flow.at_angle - flow.at_force)
+        else:
+            Wc = flow.at_angle + self._Vang2 @ G
         wa, wn = np.einsum("ij,ij->i", Wc, u_a), np.einsum("ij,ij->i", Wc, u_n)
         if np.iscomplexobj(W):  # complex step: arctan (sections see the flow from ahead, wa > 0)
             alpha = np.arctan(wn / wa) / DEG + 180.0 * (np.real(wa) < 0) * np.sign(np.real(wn))
         else:
             alpha = np.degrees(np.arctan2(wn, wa))
-        alpha = alpha + (self._self_angle * G) / DEG
+        alpha = alpha + (self._self_angle * G) / DEG + flow.offset
         dl = self.dl
         cross = np.empty_like(W)
         cross[:, 0] = W[:, 1] * dl[:, 2] - W[:, 2] * dl[:, 1]
@@ -233,12 +304,14 @@ class LiftingLine:
         """Residual R, its max norm relative to the largest station area, and the Jacobian's state."""
         W, wa, wn, alpha, cross, norm = self._state(G, v, u_a, u_n)
         cl, dcl = self.lift(alpha)
-        R = 2 * norm * G - cl * self.st.area
-        return R, float(np.max(np.abs(np.real(R)))) / self._res_scale, (wa, wn, cross, norm, dcl)
+        q = _as_flow(v).q  # section lift on the local onset dynamic pressure
+        R = 2 * norm * G - cl * q * self.st.area
+        return R, float(np.max(np.abs(np.real(R)))) / self._res_scale, (wa, wn, cross, norm, dcl * q)
 
     def _newton(self, G, v, u_a, u_n):
         R, res, state = self._evaluate(G, v, u_a, u_n)
-        extra = 1 if np.iscomplexobj(G) or np.iscomplexobj(v) or np.iscomplexobj(u_a) else 0
+        flow = _as_flow(v)
+        extra = 1 if any(np.iscomplexobj(a) for a in (G, flow.at_force, flow.at_angle, flow.offset, u_a)) else 0
         for it in range(1, MAX_NEWTON + 1):
             if res < TOLERANCE:
                 if extra == 0:
@@ -262,7 +335,7 @@ class LiftingLine:
         return G, res < TOLERANCE, MAX_NEWTON, res
 
     def _jacobian(self, G, wa, wn, cross, norm, dcl):
-        """dR_i/dG_j: dW_i/dG_j = V_ij, d|W x dl|/dG_j = cross_i . (V_ij x dl_i) / |.|, dalpha_i/dG_j."""
+        """dcl: dcl/dalpha times the local dynamic pressure. dR_i/dG_j: dW_i/dG_j = V_ij, d|W x dl|/dG_j = cross_i . (V_ij x dl_i) / |.|, dalpha_i/dG_j."""
         area = self.st.area
         d = self._dcross
         dnorm = (cross[:, 0:1] * d[0] + cross[:, 1:2] * d[1] + cross[:, 2:3] * d[2]) / np.maximum(norm, 1e-300)[:, None]
@@ -302,6 +375,7 @@ class LiftingLine:
         for it in range(1, max_iterations + 1):
             W, wa, wn, alpha, cross, norm = self._state(G, v, u_a, u_n)
             cl, _ = self.lift(alpha)
+            cl = cl * _as_flow(v).q
             target = cl * area / (2 * np.maximum(norm, 1e-300))
             res = float(np.max(np.abs(2 * norm * G - cl * area))) / scale
             if res < TOLERANCE * 10:
@@ -314,6 +388,8 @@ class LiftingLine:
         G0 = np.zeros(self.st.n)
         W, wa, wn, alpha, cross, norm = self._state(G0, v, u_a, u_n)
         cl, dcl = self.lift(alpha)
+        q = _as_flow(v).q
+        cl, dcl = cl * q, dcl * q
         area = self.st.area
         dalpha = (wa[:, None] * self._Vn - wn[:, None] * self._Va) / (wa * wa + wn * wn)[:, None]
         dalpha[np.diag_indices_from(dalpha)] += self._self_angle
@@ -324,21 +400,31 @@ class LiftingLine:
         except np.linalg.LinAlgError:
             return 0.5 * cl * self.st.chord
 
+    def _symmetric(self, flow: Flow) -> bool:
+        """The condition mirrors about y = 0: no sideslip, roll or yaw rate, controls deflected alike."""
+        if self._mirror is None or flow.beta != 0 or not flow.symmetric_rates:
+            return False
+        partner = self._mirror[0]
+        return all(not np.ndim(a) or np.array_equal(a, a[partner]) for a in (flow.offset, flow.dcm))
+
     def solve(self, alpha: float, beta: float = 0.0, guess: np.ndarray | None = None, method: str = "newton",
-              continued_from: float | None = None) -> LLResult:
-        v = freestream(alpha, beta)
+              continued_from: float | None = None, p_hat: float = 0.0, q_hat: float = 0.0, r_hat: float = 0.0,
+              deflections: dict | None = None) -> LLResult:
+        """The converged circulation of a condition (rates and controls as in `flow`)."""
+        v = self.flow(alpha, beta, p_hat, q_hat, r_hat, deflections)
         u_a, u_n = self.u_a, self.u_n
-        half = self._half_problem() if beta == 0 and not np.iscomplexobj(self.u_a) else None
+        half = self._half_problem() if self._symmetric(v) and not np.iscomplexobj(self.u_a) else None
         if half is not None and method in ("newton", "newton_only"):
             right, partner = half.right, self._mirror[0][half.right]
-            g0 = half.initial_guess(v, half.u_a, half.u_n) if guess is None else 0.5 * (guess[right] + guess[partner])
-            g, ok, its, res = half._newton(g0, v, half.u_a, half.u_n)
+            hv = v.restrict(right)
+            g0 = half.initial_guess(hv, half.u_a, half.u_n) if guess is None else 0.5 * (guess[right] + guess[partner])
+            g, ok, its, res = half._newton(g0, hv, half.u_a, half.u_n)
             used = "newton (symmetric half)"
             if not ok and method == "newton":
-                g, ok, its, res = half._pseudo_transient(g0, v, half.u_a, half.u_n)
+                g, ok, its, res = half._pseudo_transient(g0, hv, half.u_a, half.u_n)
                 used = "pseudo-transient Newton (symmetric half, fallback)"
             if ok:
-                return self._result(alpha, beta, half.expand(g), ok, its, res, used, continued_from)
+                return self._result(v, half.expand(g), ok, its, res, used, continued_from)
         G0 = self.initial_guess(v, u_a, u_n) if guess is None else guess
         if method in ("newton", "newton_only"):
             G, ok, its, res = self._newton(G0, v, u_a, u_n)
@@ -356,10 +442,11 @@ class LiftingLine:
             used = "relaxed"
         else:
             raise LiftingLineError(f"method '{method}' is not newton or relaxed")
-        return self._result(alpha, beta, G, ok, its, res, used, continued_from)
+        return self._result(v, G, ok, its, res, used, continued_from)
 
-    def _result(self, alpha, beta, G, ok, its, res, method, continued_from):
-        coefficients, loads = self._loads(alpha, beta, G)
+    def _result(self, flow, G, ok, its, res, method, continued_from):
+        alpha, beta = flow.alpha, flow.beta
+        coefficients, loads = self._loads(flow, G)
         force_total, local_alpha, cl, cd, clipped = loads
         st = self.st
         lift_dir = np.array([-np.sin(alpha * DEG), 0.0, np.cos(alpha * DEG)])
@@ -368,29 +455,30 @@ class LiftingLine:
         stalled = local_alpha > self.alpha_stall
         return LLResult(alpha, beta, bool(ok), int(its), float(res), method,
                         {k: float(v_) for k, v_ in coefficients.items()},
-                        G, local_alpha, cl, cd, self.reynolds, stalled, clipped, continued_from, surface_CL)
+                        G, local_alpha, cl, cd, self.reynolds, stalled, clipped, continued_from, surface_CL, flow)
 
-    def coefficient_dict(self, alpha, beta, G) -> dict:
+    def coefficient_dict(self, alpha, beta, G, flow: Flow | None = None) -> dict:
         """Every coefficient of a solved circulation (components.aero.interface names: stability and
-        body axes, CD = CDi + CDp); complex-step safe."""
-        return self._loads(alpha, beta, G)[0]
+        body axes, CD = CDi + CDp); complex-step safe. flow: the condition's rates and controls, if any."""
+        return self._loads(flow if flow is not None else self.flow(alpha, beta), G)[0]
 
-    def _loads(self, alpha, beta, G):
+    def _loads(self, flow: Flow, G):
         """(coefficients, (station forces incl. profile drag, local alpha, cl, cd, Re-clipped flag)).
 
         Forces with rho = 1 and |V| = 1: Kutta-Joukowski on each bound vortex with its local velocity,
         plus the section drag along the local flow; moments about the reference point with the
         section pitching moments. CDi is the vortex system's force along the free stream, CDp the
         section drag's."""
-        v = freestream(alpha, beta)
-        W, wa, wn, local_alpha, cross, norm = self._state(G, v, self.u_a, self.u_n)
+        alpha, v = flow.alpha, flow.free
+        W, wa, wn, local_alpha, cross, norm = self._state(G, flow, self.u_a, self.u_n)
         cl, cd, cm, _, clipped = self.polar(local_alpha)
+        cm = cm + flow.dcm
         st, ref = self.st, self.reference
         force = G[:, None] * cross
         w_hat = W / np.sqrt(np.sum(W * W, axis=1, keepdims=True))
-        profile = (0.5 * cd * st.area)[:, None] * w_hat
+        profile = (0.5 * cd * flow.q * st.area)[:, None] * w_hat
         r = st.cp - ref.point
-        moment = np.cross(r, force + profile) + (0.5 * cm * st.area * st.chord)[:, None] * st.base_axes[2]
+        moment = np.cross(r, force + profile) + (0.5 * cm * flow.q * st.area * st.chord)[:, None] * st.base_axes[2]
         f_dir, m_dir = output_directions(ref, alpha)
         y = dict(zip(OUTPUTS, f_dir @ (force + profile).sum(axis=0) + m_dir @ moment.sum(axis=0)))
         qS = 0.5 * ref.area

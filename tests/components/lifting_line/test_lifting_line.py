@@ -228,3 +228,71 @@ def test_symmetric_half_equals_the_full_solve():
     G, ok, _, _ = line._newton(line.initial_guess(v, line.u_a, line.u_n), v, line.u_a, line.u_n)
     assert ok and np.allclose(G, half.gamma, rtol=0, atol=1e-12 * np.max(np.abs(G)))
     assert line.solve(8.0, beta=3.0).method == "newton"  # sideslip: the full system
+
+
+def _elliptic_wing(AR=8.0, n=60, controls=()):
+    b = AR * np.pi / 4
+    theta = np.linspace(0.0, np.pi / 2, n)
+    y = b / 2 * np.sin(theta)
+    y[-1] = b / 2 * 0.9995
+    c = np.sqrt(1 - (2 * y / b) ** 2)
+    wing = SurfaceGeometry("wing", "wing", True, np.column_stack([-0.25 * c, y, 0 * y]), c, np.zeros(n), (), 1, 40,
+                           "cosine", controls)
+    return wing, b
+
+
+def test_roll_damping_of_the_elliptic_wing():
+    """Lifting-line roll damping of an elliptic wing with section slope a0 (the antisymmetric sin 2theta
+    mode of Prandtl's equation; e.g. Phillips, Mechanics of Flight, 2nd ed., eq. 9.3.x / Etkin & Reid):
+    Cl_p = -(a0 / 8) / (1 + 2 a0 / (pi AR)); a0 = 2 pi, AR 8: -0.5236. Within 1 % (discrete stations)."""
+    from components.lifting_line.model import LiftingLineModel
+    from components.stability import stability_derivatives
+
+    AR = 8.0
+    wing, b = _elliptic_wing(AR)
+    line = line_for(wing, LinearPolar(), area=np.pi * b / 4, span=b)
+    result = stability_derivatives(lambda m: LiftingLineModel(line), Condition(alpha=2.0), 0.0).as_dict()
+    a0 = 2 * np.pi
+    assert result["Clp"] == pytest.approx(-(a0 / 8) / (1 + 2 * a0 / (np.pi * AR)), rel=0.01)
+    # Symmetric wing: no roll from pitch rate, no lift from roll rate.
+    assert abs(result["CLp"]) < 1e-9 and abs(result["Clq"]) < 1e-9
+
+
+def test_full_span_flap_shifts_the_lift_curve_by_thin_airfoil_effectiveness():
+    """A full-span plain flap hinged at 75 % chord on an elliptic wing: the lift curve moves by
+    tau = 1 - (theta_h - sin theta_h)/pi = 0.609 of the deflection (Abbott & von Doenhoff sec. 5.4), so
+    CL_delta / CL_alpha = tau within 0.1 % on a linear polar (the free-stream angle reaches the sections
+    through the velocity components, the shift directly: they differ at second order in alpha); and the section moment change is
+    dcm/ddelta = -sin(theta_h)(1 - cos theta_h)/2 = -0.650 per rad."""
+    from components.geometry.surface import ControlSpec
+    from components.lifting_line.model import LiftingLineModel
+    from components.lifting_line.stations import flap_effectiveness
+    from components.stability import stability_derivatives
+
+    tau, dcm = flap_effectiveness(0.75)
+    assert tau == pytest.approx(1 - (2 * np.pi / 3 - np.sqrt(3) / 2) / np.pi, rel=1e-12)
+    assert tau == pytest.approx(0.609, abs=5e-4) and dcm == pytest.approx(-0.6495, abs=5e-4)
+    wing, b = _elliptic_wing(8.0, controls=(ControlSpec("flap", 0.0, 1.0, 0.75, 1.0, 1),))
+    line = line_for(wing, LinearPolar(), area=np.pi * b / 4, span=b)
+    d = stability_derivatives(lambda m: LiftingLineModel(line), Condition(alpha=2.0), 0.0).as_dict()
+    assert d["CLd_flap"] / np.radians(1.0) / d["CLa"] == pytest.approx(tau, rel=1e-3)
+    # An aileron (sign_dup -1) rolls the wing and leaves the lift alone.
+    wing, b = _elliptic_wing(8.0, controls=(ControlSpec("aileron", 0.5, 1.0, 0.75, 1.0, -1),))
+    line = line_for(wing, LinearPolar(), area=np.pi * b / 4, span=b)
+    d = stability_derivatives(lambda m: LiftingLineModel(line), Condition(alpha=2.0), 0.0).as_dict()
+    assert abs(d["CLd_aileron"]) < 1e-9 and d["Cld_aileron"] < -1e-4
+
+
+def test_rate_and_control_derivatives_agree_with_the_vlm_on_the_sailplane():
+    """The two branches on the ASW-24 (configs/asw24) at alpha 2 deg: the lattice's rate derivatives are
+    checked against AVL in the VLM tests; the lifting line (section polars, quarter-chord angle points,
+    rotation seen at 3/4 chord) gives the same within the tolerances below. Measured: CL_q 11.10 vs
+    10.92, Cm_q -31.96 vs -30.86, Cl_p -0.690 vs -0.676, Cl_r 0.108 vs 0.118, Cn_r -0.045 vs -0.035.
+    Cn_r differs most: it is mostly the fin's profile drag and lift, which the lattice does not hold."""
+    from mdao.studies.stability import run_stability
+
+    ac = load_aircraft(CONFIGS / "asw24" / "aircraft.yaml")
+    ll = run_stability(ac, 2.0, 0.082, fidelity="lifting_line").result.as_dict()
+    vlm = run_stability(ac, 2.0, 0.082, fidelity="vlm").result.as_dict()
+    for name, rel in (("CLq", 0.05), ("Cmq", 0.06), ("Clp", 0.04), ("Clr", 0.15), ("Cnr", 0.35), ("CYr", 0.45)):
+        assert ll[name] == pytest.approx(vlm[name], rel=rel), name
