@@ -7,7 +7,7 @@ that the stability stage, trim and the simulator take any model.
 Axes and signs (AVL's): stability axes CL, CD, CY, Cl, Cm, Cn (Cl, Cn about the stability x and z
 axes); body axes (x forward, y right, z down) CX, CY, CZ, Cl_b, Cm_b, Cn_b; moments about the
 reference point; reference area, chord (Cm) and span (Cl, Cn). alpha, beta in degrees, beta positive
-with the wind from the right; rates non-dimensional p b/2V, q c/2V, r b/2V; controls in degrees,
+with the wind from the right; rates non-dimensional p b/2V, q c/2V, r b/2V, alpha-dot c/2V; controls in degrees,
 trailing edge down on the right-hand side.
 
 Drag: `CDi` is the induced (lifting-surface vortex) drag, `CDp` the sections' profile drag, and `CD`
@@ -53,6 +53,7 @@ class Condition:
     p_hat: float = 0.0  # p b / 2V
     q_hat: float = 0.0  # q c / 2V
     r_hat: float = 0.0  # r b / 2V
+    alphadot_hat: float = 0.0  # (d alpha/dt) c / 2V, rad: the lag of the wing's downwash at the tail
     deflections: dict = field(default_factory=dict)  # control name -> deg
 
 
@@ -90,8 +91,9 @@ def neutral_point(reference, cl_alpha, cm_alpha):
 def refuse_unmodelled(model: AeroModel, condition: Condition) -> None:
     """Raise if the condition asks for a rate or control the model does not represent: a model must not
     answer a question it ignores."""
-    rates = {"p_hat": condition.p_hat, "q_hat": condition.q_hat, "r_hat": condition.r_hat}
-    ignored = [k for k, v in rates.items() if k not in model.variables and np.real(v) != 0]
+    rates = {"p_hat": condition.p_hat, "q_hat": condition.q_hat, "r_hat": condition.r_hat,
+             "alphadot_hat": condition.alphadot_hat}
+    ignored = [k for k, v in rates.items() if k not in model.variables and v != 0]
     ignored += [f"control:{c}" for c, v in condition.deflections.items() if c not in model.controls and np.real(v) != 0]
     if ignored:
         raise AeroModelError(f"{model.description}: does not model {', '.join(ignored)}")

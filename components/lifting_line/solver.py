@@ -69,6 +69,7 @@ class StationSet:
     control_names: tuple = ()
     control_alpha: np.ndarray = None  # (n_controls, n) section angle shift per degree of each control, deg/deg
     control_cm: np.ndarray = None  # (n_controls, n) section cm change per degree of each control
+    roles: tuple = ()  # role of each surface in names (wing, htail, ...)
 
     @property
     def n(self) -> int:
@@ -179,6 +180,7 @@ class LiftingLine:
         self._V2 = self.V.transpose(0, 2, 1).copy()  # (n, 3, n) for W = V2 @ G
         self._mirror = _station_mirror(stations)
         self._half = None
+        self.dynamic_pressure_ratio = 1.0  # or (n,): each section's q over the free stream's (a tail in a wake)
         self.station_polars = stations.polars
         self.set_flight(speed, kinematic_viscosity)
 
@@ -260,11 +262,11 @@ class LiftingLine:
         ref, st = self.reference, self.st
         omega = np.array([-p_hat * 2 / ref.span, q_hat * 2 / ref.chord, -r_hat * 2 / ref.span])  # geometry axes
         at_force = at_angle = v
-        q = 1.0
+        q = self.dynamic_pressure_ratio
         if np.any(omega != 0):
             at_force = v - np.cross(omega, st.cp - ref.point)
             at_angle = v - np.cross(omega, self._rotation_points - ref.point)
-            q = np.sum(at_force * at_force, axis=1)
+            q = q * np.sum(at_force * at_force, axis=1)
         offset, dcm = 0.0, 0.0
         names = st.control_names
         for name, delta in (deflections or {}).items():
@@ -405,7 +407,7 @@ class LiftingLine:
         if self._mirror is None or flow.beta != 0 or not flow.symmetric_rates:
             return False
         partner = self._mirror[0]
-        return all(not np.ndim(a) or np.array_equal(a, a[partner]) for a in (flow.offset, flow.dcm))
+        return all(not np.ndim(a) or np.array_equal(a, a[partner]) for a in (flow.offset, flow.dcm, flow.q))
 
     def solve(self, alpha: float, beta: float = 0.0, guess: np.ndarray | None = None, method: str = "newton",
               continued_from: float | None = None, p_hat: float = 0.0, q_hat: float = 0.0, r_hat: float = 0.0,

@@ -122,7 +122,7 @@ def build_stations(surfaces: dict[str, SurfaceGeometry], polar_override=None,
     control_names, control_alpha, control_cm = control_arrays(controls, len(cat["chord"]))
     stations = StationSet(tuple(names), cat["left"], cat["right"], cat["cp"], cat["chord"], cat["width"],
                           cat["twist"], cat["surface"], (), (u_a0, u_n0, cat["span"]), cat["index"], cat["weight"],
-                          control_names, control_alpha, control_cm)
+                          control_names, control_alpha, control_cm, tuple(surfaces[n].role for n in names))
     if polar_override is not None:
         polars = {name: [polar_override] * surfaces[name].n_sections for name in names}
     else:

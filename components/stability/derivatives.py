@@ -29,11 +29,12 @@ import numpy as np
 from components.aero.interface import DEG, AeroModel, Condition, neutral_point, side_force_CS
 
 COEFFICIENTS = ("CL", "CD", "CS", "CY", "Cl", "Cm", "Cn", "CFx", "CFy", "CFz", "CMx", "CMy", "CMz")
-VARIABLES = ("alpha", "beta", "p", "q", "r", "mach", "u")
-SUFFIX = {"alpha": "a", "beta": "b", "p": "p", "q": "q", "r": "r", "mach": "M", "u": "u"}
+VARIABLES = ("alpha", "beta", "p", "q", "r", "alphadot", "mach", "u")
+SUFFIX = {"alpha": "a", "beta": "b", "p": "p", "q": "q", "r": "r", "alphadot": "ad", "mach": "M", "u": "u"}
 UNITS = {"alpha": "per rad", "beta": "per rad", "p": "per pb/2V", "q": "per qc/2V", "r": "per rb/2V",
-         "mach": "per Mach", "u": "per u/V"}
-_CONDITION_NAME = {"alpha": "alpha", "beta": "beta", "p": "p_hat", "q": "q_hat", "r": "r_hat"}
+         "alphadot": "per alphadot c/2V", "mach": "per Mach", "u": "per u/V"}
+_CONDITION_NAME = {"alpha": "alpha", "beta": "beta", "p": "p_hat", "q": "q_hat", "r": "r_hat",
+                   "alphadot": "alphadot_hat"}
 MACH_STEP = 1e-3
 H = 1e-30
 FD_STEP = 1e-4  # deg or rate units, central differences for models that are not complex-step safe
@@ -107,7 +108,7 @@ def stability_derivatives(model_at: Callable[[float], AeroModel], cond: Conditio
     model = as_model(model_at(mach))
     base = coefficient_vector(model, cond)
     columns = {}
-    for variable in ("alpha", "beta", "p", "q", "r"):
+    for variable in ("alpha", "beta", "p", "q", "r", "alphadot"):
         name = _CONDITION_NAME[variable]
         if name in model.variables:
             column = _column(model, cond, name)

@@ -212,6 +212,36 @@ class StabilityFidelity(StrictModel):
         "a study that names a stab:* variable switches it on).")
 
 
+class DragFidelity(StrictModel):
+    """The drag build-up of the parts the aerodynamic model does not hold (components.semi_empirical.drag)."""
+
+    method: Literal["none", "buildup"] = Field(
+        "buildup", description="none | buildup (Raymer's component build-up: friction, form factor and "
+        "interference of bodies and of surfaces without section polars).")
+    laminar_fraction: dict[str, Annotated[float, Field(ge=0.0, le=1.0)]] = Field(
+        default_factory=dict, description="Laminar run as a fraction of length (bodies) or chord (surfaces), by "
+        "part name; parts not named are fully turbulent.")
+    interference: dict[str, Annotated[float, Field(ge=1.0, le=3.0)]] = Field(
+        default_factory=dict, description="Interference factor Q by part name (default Raymer 12.5.5 by role).")
+    wave: Literal["none", "korn"] = Field(
+        "korn", description="none | korn (Korn's equation with simple sweep and Lock's fourth-power law, per strip).")
+    korn_kappa: float = Field(
+        0.87, ge=0.7, le=1.0, description="Korn's technology factor: 0.87 conventional, 0.95 supercritical sections "
+        "(Mason, Configuration Aerodynamics, ch. 7).")
+
+
+class SemiEmpiricalFidelity(StrictModel):
+    """Terms no lifting-surface solve gives: body moments, the tail's dynamic pressure."""
+
+    method: Literal["none", "standard"] = Field(
+        "standard", description="none | standard (Multhopp body pitch on the model's own upwash, Raymer body "
+        "yaw, DATCOM body side force, where the lattice has no body plates; the lifting line's alpha-dot "
+        "lag is always on).")
+    tail_dynamic_pressure_ratio: float = Field(
+        1.0, gt=0.0, le=1.2, description="q at the horizontal tail over the free stream's (lifting line): 1 for "
+        "a T-tail out of the wake; SUAVE and Nelson use 0.9 for a conventional tail.")
+
+
 # fidelity keys of the flat block before fidelity became per discipline -> where they went
 _MOVED_FIDELITY_KEYS = {
     "compressibility": "fidelity.aero.compressibility",
@@ -228,6 +258,8 @@ class Fidelity(StrictModel):
     aero: AeroFidelity = Field(default_factory=AeroFidelity)
     airfoil: AirfoilFidelity = Field(default_factory=AirfoilFidelity)
     stability: StabilityFidelity = Field(default_factory=StabilityFidelity)
+    drag: DragFidelity = Field(default_factory=DragFidelity)
+    semi_empirical: SemiEmpiricalFidelity = Field(default_factory=SemiEmpiricalFidelity)
 
     @model_validator(mode="before")
     @classmethod
