@@ -313,6 +313,40 @@ def cmd_sweep(args) -> int:
     return 0
 
 
+def cmd_performance(args) -> int:
+    from .studies.performance import PerformanceError, performance_text, run_performance, summary
+
+    import numpy as np
+
+    ac = _load(args.config)
+    L = length_factor_of(ac)
+    speeds = None
+    if args.speeds:
+        start, stop, n = args.speeds
+        if not (0 < start < stop) or n < 3 or n > 400:
+            raise CliError("mdao performance: --speeds START STOP N needs 0 < START < STOP (km/h) and 3 <= N <= 400")
+        speeds = np.linspace(start, stop, int(n)) / 3.6
+    try:
+        study = run_performance(ac, mass=args.mass, altitude=None if args.altitude is None else args.altitude * L,
+                                speeds=speeds, method=args.fidelity)
+    except PerformanceError as err:
+        raise CliError(f"mdao performance: {err}") from err
+    out = summary(study)
+    if args.csv:
+        from .io.performance_csv import write_performance_csv
+
+        for path in write_performance_csv(out, Path(args.csv)):
+            print(f"wrote {path}", file=sys.stderr)
+    if args.plot:
+        from .report.plots import performance_plot
+
+        Path(args.plot).parent.mkdir(parents=True, exist_ok=True)
+        performance_plot(out, args.plot)
+        print(f"wrote {args.plot}", file=sys.stderr)
+    print(json.dumps(out) if args.json else performance_text(out))
+    return 0
+
+
 def cmd_trim(args) -> int:
     from .config import load_simulation
     from .studies.simulate import run_trim, trim_summary
@@ -529,6 +563,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true")
     p.add_argument("--plot", metavar="FILE", help="CL-alpha and drag-polar PNG")
     p.set_defaults(func=cmd_sweep)
+
+    p = sub.add_parser("performance", help="trimmed polars, speed polar, best glide, minimum sink, stall speed")
+    p.add_argument("config")
+    p.add_argument("--mass", type=float, help="kg (default: mass.mass)")
+    p.add_argument("--altitude", type=float, help="ISA altitude in the config's length unit (default: config)")
+    p.add_argument("--speeds", type=float, nargs=3, metavar=("START", "STOP", "N"), help="km/h, true airspeed")
+    p.add_argument("--fidelity", choices=["vlm", "lifting_line"], help="override fidelity.aero.method")
+    p.add_argument("--json", action="store_true")
+    p.add_argument("--csv", metavar="DIR", help="write trimmed_polar.csv and speed_polar.csv there")
+    p.add_argument("--plot", metavar="FILE", help="PNG: trimmed lift curve, drag polar, speed polar, L/D")
+    p.set_defaults(func=cmd_performance)
 
     p = sub.add_parser("stability", help="stability derivatives at one condition")
     p.add_argument("config")

@@ -198,3 +198,49 @@ def modes_plot(modes: list[dict], path: Path, title: str) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     return path
+
+
+def performance_plot(out: dict, path, reference_polar: list | None = None) -> Path:
+    """Four panels: trimmed CL-alpha with the fixed-deflection family, trimmed drag polar split into its
+    parts, speed polar (sink against speed, with an optional reference [(km/h, m/s), ...]) and L/D
+    against speed. Untrimmed points are left out of the trimmed curves."""
+    fig, ((ax_cl, ax_cd), (ax_sink, ax_ld)) = _figure(2, 2, figsize=(12, 9))
+    trimmed = [r for r in out["trimmed_polar"] if r["trimmed"]]
+    for d, rows in out["fixed_deflections"].items():
+        ok = [r for r in rows if "CL" in r]
+        ax_cl.plot([r["alpha"] for r in ok], [r["CL"] for r in ok], lw=0.8, ls="--",
+                   label=f"{out['control']} {float(d):+g} deg")
+    ax_cl.plot([r["alpha"] for r in trimmed], [r["CL"] for r in trimmed], "k-o", ms=3, label="trimmed")
+    ax_cl.set(xlabel="alpha (deg)", ylabel="CL", title="lift: trimmed and at fixed deflections")
+    ax_cl.legend(fontsize=8)
+    CL = np.array([r["CL"] for r in trimmed])
+    bottom = np.zeros(len(trimmed))
+    for key in ("CDi", "CDp", "CD_friction", "CD_form", "CD_interference", "CD_wave"):
+        part = np.array([r.get(key, 0.0) for r in trimmed])
+        if np.any(part > 0):
+            ax_cd.fill_betweenx(CL, bottom, bottom + part, alpha=0.5, label=key.replace("CD_", "CD "))
+            bottom = bottom + part
+    ax_cd.plot([r["CD"] for r in trimmed], CL, "k-", lw=1.2, label="CD trimmed")
+    ax_cd.set(xlabel="CD", ylabel="CL", title="trimmed drag polar by part")
+    ax_cd.legend(fontsize=8, loc="lower right")
+    glide = [g for g in out["speed_polar"] if g["trimmed"]]
+    v = [g["speed_kmh"] for g in glide]
+    ax_sink.plot(v, [g["sink"] for g in glide], "b-", label="computed")
+    if reference_polar:
+        ax_sink.plot(*zip(*reference_polar), "rs", ms=5, label="reference")
+    o = out["optima"]
+    if "min_sink" in o:
+        ax_sink.plot(o["min_sink"]["speed_kmh"], o["min_sink"]["sink"], "go", label="minimum sink")
+        ax_sink.plot(o["best_glide"]["speed_kmh"], o["best_glide"]["sink"], "mo", label="best glide")
+    ax_sink.invert_yaxis()
+    ax_sink.set(xlabel="true airspeed (km/h)", ylabel="sink rate (m/s)",
+                title=f"speed polar, {out['mass']:g} kg, rho {out['density']:.3f} kg/m^3")
+    ax_sink.legend(fontsize=8)
+    ax_ld.plot(v, [g["glide_ratio"] for g in glide], "b-")
+    ax_ld.set(xlabel="true airspeed (km/h)", ylabel="L/D", title="glide ratio")
+    for ax in (ax_cl, ax_cd, ax_sink, ax_ld):
+        ax.grid(True, alpha=0.3)
+    fig.suptitle(f"{out['aircraft']}: {out['model']}", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    return Path(path)

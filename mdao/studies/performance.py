@@ -84,7 +84,7 @@ def run_performance(ac: LoadedAircraft, mass: float | None = None, altitude: flo
             full.base.line.set_flight(speed, st.kinematic_viscosity)
         return AircraftModel(full.base, drag_parts(ac, st, covered), area, full.mach, full.bodies, full.wave)
 
-    alphas = np.linspace(-4.0, 14.0, 30) if alphas is None else np.asarray(alphas, float)
+    alphas = np.linspace(-4.0, 20.0, 30) if alphas is None else np.asarray(alphas, float)
     model = model_at(f.speed)
     trimmed = [trim_at_alpha(model, float(a), control, limits) for a in alphas]
     families = {}
@@ -104,8 +104,11 @@ def run_performance(ac: LoadedAircraft, mass: float | None = None, altitude: flo
     if ok:
         k = int(np.argmax([p.coefficients["CL"] for p in ok]))
         cl_max = ok[k].coefficients["CL"]
+        after = [p for p in trimmed if p.alpha > ok[k].alpha]
+        limited_by = ("the alpha range" if not after else "stall" if after[0].trimmed
+                      else f"trim ({after[0].reason})")
         stall = {"CL_max_trimmed": cl_max, "alpha": ok[k].alpha, "deflection": ok[k].deflection,
-                 "at_alpha_range_end": k == len(ok) - 1 and ok[k].alpha == float(alphas[-1]),
+                 "limited_by": limited_by,
                  "speed": float(np.sqrt(2 * weight / (density * area * cl_max)))}
     if speeds is None:
         v_low = stall.get("speed", 0.6 * f.speed) * 1.05
@@ -182,5 +185,5 @@ def performance_text(out: dict) -> str:
     if s:
         lines.append(f"stall (trimmed CL_max {s['CL_max_trimmed']:.3f} at alpha {s['alpha']:.1f} deg): "
                      f"{s['speed_kmh']:.1f} km/h, {s['speed_kt']:.1f} kt"
-                     + (" (CL still rising at the last alpha)" if s.get("at_alpha_range_end") else ""))
+                     + f"; CL_max set by {s['limited_by']}")
     return "\n".join(lines)

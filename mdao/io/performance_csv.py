@@ -1,0 +1,26 @@
+"""CSV files of the performance stage: the trimmed polar and the speed polar, one row per point,
+untrimmed points kept with their reason."""
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+TRIMMED_COLUMNS = ("alpha", "trimmed", "deflection", "CL", "CD", "Cm", "L_over_D", "CDi", "CDp", "CD_friction",
+                   "CD_form", "CD_interference", "CD_wave", "reason")
+SPEED_COLUMNS = ("speed_kmh", "trimmed", "sink", "glide_ratio", "alpha", "deflection", "CL", "CD", "reason")
+
+
+def _write(path: Path, columns, rows) -> Path:
+    with path.open("w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(columns)
+        for row in rows:
+            writer.writerow(["" if row.get(c) is None else row.get(c, "") for c in columns])
+    return path
+
+
+def write_performance_csv(out: dict, folder: Path) -> list[Path]:
+    """trimmed_polar.csv and speed_polar.csv in folder (created); angles deg, speeds km/h, sink m/s."""
+    folder.mkdir(parents=True, exist_ok=True)
+    return [_write(folder / "trimmed_polar.csv", TRIMMED_COLUMNS, out["trimmed_polar"]),
+            _write(folder / "speed_polar.csv", SPEED_COLUMNS, out["speed_polar"])]
