@@ -127,8 +127,8 @@ def test_lifting_line_derivatives_through_the_same_interface():
     """The stability stage takes any model: on the ASW-24 (lifting line, its default), the group's
     stab:* equal `mdao stability`'s kernel to 1e-9, CL_alpha and Cm_alpha equal central differences
     of the lifting line's own CL and Cm over +/-0.1 deg (1e-4 relative: the complex step is exact, the
-    differences are second order), and only alpha and beta derivatives are reported (the lifting line
-    models no rates or controls yet; none is returned as a zero)."""
+    differences are second order), and the lifting line reports rates, alpha-dot and its controls but
+    no Mach derivatives (its sections' polars are at one Mach number; none is returned as a zero)."""
     import openmdao.api as om
 
     from components.aero.interface import Condition
@@ -141,8 +141,10 @@ def test_lifting_line_derivatives_through_the_same_interface():
     ac = load_aircraft(CONFIGS / "asw24")
     f = ac.si.flight
     st = run_stability(ac, f.alpha, f.mach)
-    assert st.fidelity == "lifting_line" and st.result.computed == ("alpha", "beta")
-    assert not any(key[1] in ("p", "q", "r", "mach") for key in st.result.derivatives)
+    assert st.fidelity == "lifting_line"
+    assert st.result.computed == ("alpha", "beta", "p", "q", "r", "alphadot")
+    assert st.result.controls == ("aileron", "elevator", "rudder")
+    assert not any(key[1] in ("mach", "u") for key in st.result.derivatives)
     model = LiftingLineModel(lifting_line_of(ac, flight_state_of(ac, f.mach))[0])
     up, down = (model.coefficients(Condition(alpha=f.alpha + d)) for d in (0.1, -0.1))
     for coefficient in ("CL", "Cm"):
