@@ -337,7 +337,9 @@ class LiftingLine:
         return G, res < TOLERANCE, MAX_NEWTON, res
 
     def _jacobian(self, G, wa, wn, cross, norm, dcl):
-        """dcl: dcl/dalpha times the local dynamic pressure. dR_i/dG_j: dW_i/dG_j = V_ij, d|W x dl|/dG_j = cross_i . (V_ij x dl_i) / |.|, dalpha_i/dG_j."""
+        """dcl: dcl/dalpha times the local dynamic pressure.
+
+        dR_i/dG_j: dW_i/dG_j = V_ij, d|W x dl|/dG_j = cross_i . (V_ij x dl_i) / |.|, dalpha_i/dG_j."""
         area = self.st.area
         d = self._dcross
         dnorm = (cross[:, 0:1] * d[0] + cross[:, 1:2] * d[1] + cross[:, 2:3] * d[2]) / np.maximum(norm, 1e-300)[:, None]

@@ -176,7 +176,7 @@ def polar_optima(model_at_speed, points: list[GlidePoint], weight, density, area
         lo, hi = speeds[max(k - 1, 0)], speeds[min(k + 1, len(speeds) - 1)]
         guess = (good[k].trim.alpha, good[k].trim.deflection)
 
-        def f(v):
+        def f(v, guess=guess, key=key, sign=sign):
             g = glide(model_at_speed, v, weight, density, area, control, limits, guess)
             return sign * getattr(g, key) if g.trim.trimmed else np.inf
 

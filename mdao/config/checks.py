@@ -43,6 +43,11 @@ def check_aircraft(ac: Aircraft, surfaces: dict[str, SurfaceGeometry], line: Cal
     for j, body in enumerate(ac.bodies):
         if names.index(body.name) != len(ac.surfaces) + j:
             add(("bodies", j, "name"), f"name '{body.name}' is used twice; surface and body names must be unique")
+    for key in ("laminar_fraction", "interference"):
+        for part in getattr(ac.fidelity.drag, key):
+            if part not in names:
+                add(("fidelity", "drag", key, part), f"'{part}' is not a surface or body of this aircraft "
+                    f"({', '.join(names)})")
     if not surfaces or problems:
         return problems  # attachments and overlaps are only meaningful on well-formed surfaces
     _check_coincident(ac, surfaces, b_ref, add)

@@ -17,7 +17,7 @@ import numpy as np
 
 from components.aero.interface import Condition
 from components.performance.trim import (
-    TrimError, polar_optima, speed_polar, trim_at_alpha, trim_for_lift)
+    TrimError, polar_optima, speed_polar, trim_at_alpha)
 from components.semi_empirical.model import AircraftModel
 
 from ..config.loader import LoadedAircraft
@@ -63,6 +63,7 @@ class PerformanceStudy:
     optima: dict
     stall: dict
     model: str
+    parts: list  # DragPart of each built-up part at the configured speed
 
 
 def run_performance(ac: LoadedAircraft, mass: float | None = None, altitude: float | None = None,
@@ -118,7 +119,8 @@ def run_performance(ac: LoadedAircraft, mass: float | None = None, altitude: flo
         optima = polar_optima(model_at, glide, weight, density, area, control, limits)
     except TrimError as err:
         optima = {"error": str(err)}
-    return PerformanceStudy(ac, control, mass, density, trimmed, families, glide, optima, stall, full.description)
+    return PerformanceStudy(ac, control, mass, density, trimmed, families, glide, optima, stall, full.description,
+                            model.parts)
 
 
 def _with_mach(ac: LoadedAircraft, state):
@@ -153,13 +155,21 @@ def summary(st: PerformanceStudy) -> dict:
         stall["speed_kt"] = stall["speed"] / 0.514444
     return {"aircraft": st.aircraft.name, "model": st.model, "control": st.control, "mass": st.mass,
             "density": st.density, "trimmed_polar": trimmed, "fixed_deflections": st.families,
-            "speed_polar": glide, "optima": optima, "stall": stall}
+            "speed_polar": glide, "optima": optima, "stall": stall,
+            "parts": [{"name": p.name, "kind": p.kind, "friction": p.friction, "form": p.form,
+                       "interference": p.interference, "wetted_area": p.wetted_area, "reynolds": p.reynolds,
+                       "source": p.source} for p in st.parts]}
 
 
 def performance_text(out: dict) -> str:
     lines = [f"{out['aircraft']}: {out['model']}", f"trim with {out['control']}, mass {out['mass']:g} kg, "
              f"density {out['density']:.4f} kg/m^3", "",
-             f"{'alpha':>7} {out['control'][:10]:>10} {'CL':>8} {'CD':>9} {'L/D':>7}  drag parts"]
+             "parasite drag build-up at the configured speed (coefficients on the reference area):",
+             f"  {'part':<14}{'S_wet m^2':>10}{'Re':>10}{'friction':>10}{'form':>9}{'interf.':>9}  method"]
+    for p in out["parts"]:
+        lines.append(f"  {p['name']:<14}{p['wetted_area']:10.2f}{p['reynolds']:10.2e}{p['friction']:10.5f}"
+                     f"{p['form']:9.5f}{p['interference']:9.5f}  {p['source']}")
+    lines += ["", f"{'alpha':>7} {out['control'][:10]:>10} {'CL':>8} {'CD':>9} {'L/D':>7}  drag parts"]
     for r in out["trimmed_polar"]:
         if not r["trimmed"]:
             lines.append(f"{r['alpha']:7.2f}  untrimmed: {r['reason']}")

@@ -85,3 +85,6 @@ zero_length_segment:
 old_fidelity_keys:
   message: "'compressibility' is now fidelity.aero.compressibility"
   path: fidelity
+drag_part_unknown:
+  message: '''fuselag'' is not a surface or body of this aircraft'
+  path: fidelity.drag.laminar_fraction.fuselag

@@ -1,0 +1,53 @@
+"""Performance-stage speed (issue 17): a 30-point trimmed polar and a 40-speed glide polar of the ASW-24
+(configs/asw24: lifting line, 82 stations, section tables loaded once), minimum of 3 runs.
+Run on demand: .venv/bin/python benchmarks/performance_speed.py    Target: both together under 2 s.
+"""
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+from components.performance.trim import speed_polar, trim_at_alpha  # noqa: E402
+from mdao.config import load_aircraft  # noqa: E402
+from mdao.studies.aircraft import LIFTING_LINE_ROLES, aircraft_model, drag_parts  # noqa: E402
+from mdao.studies.performance import G0, _state, _with_mach, pitch_control  # noqa: E402
+from components.semi_empirical.model import AircraftModel  # noqa: E402
+
+
+def main():
+    ac = load_aircraft(ROOT / "configs" / "asw24" / "aircraft.yaml")
+    control, area = pitch_control(ac), ac.si.reference.area
+    full = aircraft_model(ac, _with_mach(ac, _state(ac, ac.si.flight.speed, None)), "lifting_line")
+    covered = {n for n, s in ac.surfaces.items() if s.role in LIFTING_LINE_ROLES}
+
+    def model_at(v):
+        st = _with_mach(ac, _state(ac, v, None))
+        full.base.line.set_flight(v, st.kinematic_viscosity)
+        return AircraftModel(full.base, drag_parts(ac, st, covered), area, full.mach, full.bodies, full.wave)
+
+    rows = []
+    for name, work in (
+        ("trimmed polar, 30 alphas", lambda: [trim_at_alpha(model_at(ac.si.flight.speed), a, control, (-25, 25))
+                                              for a in np.linspace(-4, 14, 30)]),
+        ("speed polar, 40 speeds", lambda: speed_polar(model_at, np.linspace(75, 200, 40) / 3.6, 350 * G0, 1.225,
+                                                        area, control, (-25, 25)))):
+        best = np.inf
+        for _ in range(3):
+            t = time.perf_counter()
+            work()
+            best = min(best, time.perf_counter() - t)
+        rows.append((name, best))
+    total = sum(t for _, t in rows)
+    print(f"{'work':<28}{'time s':>8}")
+    for name, t in rows:
+        print(f"{name:<28}{t:8.3f}")
+    print(f"{'together (target < 2 s)':<28}{total:8.3f}")
+
+
+if __name__ == "__main__":
+    main()
