@@ -160,7 +160,9 @@ class LiftingLine:
         self._res_scale = max(float(np.max(np.abs(stations.area))), 1e-12)  # residuals relative to this
         core = CORE_FRACTION * stations.chord
         self.V = horseshoe_velocity(stations.cp, stations.left, stations.right, core)  # (n, n, 3), at c/4
-        three_quarter = stations.cp + 0.5 * stations.chord[:, None] * stations.base_axes[0]
+        # Along the chord (geometry x, as the sections are laid out), not normal to a swept span line: on a
+        # swept fin the normal would carry the root station's point below the fin's own root vortex.
+        three_quarter = stations.cp + 0.5 * stations.chord[:, None] * np.array([1.0, 0.0, 0.0])
         # A rotating section's lift follows the angle at its 3/4-chord point (thin-airfoil theory of a
         # pitching plate, as the lattice's control points see it), whichever point the wake's angle uses.
         self._rotation_points = three_quarter

@@ -296,3 +296,23 @@ def test_rate_and_control_derivatives_agree_with_the_vlm_on_the_sailplane():
     vlm = run_stability(ac, 2.0, 0.082, fidelity="vlm").result.as_dict()
     for name, rel in (("CLq", 0.05), ("Cmq", 0.06), ("Clp", 0.04), ("Clr", 0.15), ("Cnr", 0.35), ("CYr", 0.45)):
         assert ll[name] == pytest.approx(vlm[name], rel=rel), name
+
+
+def test_three_quarter_chord_points_on_a_swept_fin_agree_with_the_lattice():
+    """The Navion's fin alone (AR 1.9, LE sweep 20 deg; tests/data/navion_lifting_line.yaml): with 3/4-chord
+    control points along the chord, the lifting line on a 2 pi polar gives the lattice's CY_beta within
+    2 % (measured -0.002928 against -0.002917 per deg; the classical quarter-chord line over-predicts this
+    low aspect ratio by 30 %). The points were once laid normal to the swept span line, which put the
+    root station's point below the fin's own root vortex and reversed the sign of CY_beta."""
+    from mdao.dsm import reference_of
+    from mdao.studies.analyze import vlm_system
+
+    from tests.conftest import ROOT
+
+    ac = load_aircraft(ROOT / "tests" / "data" / "navion_lifting_line.yaml")
+    system = vlm_system(ac, 0.0, "none", bodies="none", surfaces=["vtail"])
+    vlm = [system.solve(Condition(alpha=0.0, beta=b)).coefficients["CY"] for b in (-1, 1)]
+    stations, _ = build_stations({"vtail": ac.surfaces["vtail"]}, polar_override=LinearPolar())
+    line = LiftingLine(stations, reference_of(ac), 1.5e-5, 53.6, "three_quarter")
+    ll = [line.solve(0.0, b).coefficients["CY"] for b in (-1.0, 1.0)]
+    assert (ll[1] - ll[0]) / 2 == pytest.approx((vlm[1] - vlm[0]) / 2, rel=0.02)
