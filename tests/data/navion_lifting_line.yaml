@@ -46,5 +46,5 @@ mass:
   inertia: {Ixx: 1420.9, Iyy: 4067.5, Izz: 4786.0, Ixz: 0.0}   # [S40b]
 flight: {mach: 0.158, speed: 53.645, density: 1.2250, alpha: 0.0, beta: 0.0}   # [S40a] 176 ft/s, sea level
 fidelity:
-  aero: {method: lifting_line}
+  aero: {method: lifting_line, control_point: three_quarter}   # AR 6: Weissinger-type points
   semi_empirical: {tail_dynamic_pressure_ratio: 0.9}   # [S42] SUAVE htail dynamic_pressure_ratio

@@ -3,21 +3,21 @@ trimmed at CL 0.41, sea level, cg 0.295 MAC, against the two published sets in
 ../shared/reference/aircraft/navion.yaml: Nelson / Teper (published) and Seckel & Morris (FAA-RD-71-6, as
 transcribed, third-party). The issue's band: the interval the two sets span, widened by 10 %.
 
-Measured here (ours; band):
-- Cm_q -13.32 (-14.73 .. -8.96): held.
-- Cm_alphadot -6.62 (-5.40 .. -3.92): 23 % beyond the band. The wing's downwash at the tail comes from
-  the lifting line's flat wake (no roll-up, no displacement above the tail); its dCL/dalpha, 5.31, is
-  itself 20 % above Nelson's 4.44, which carries most of the excess.
-- Cn_beta 0.056 (0.064 .. 0.095), Cn_p -0.028 (-0.063 .. -0.034), CY_beta -0.368 against -0.564
-  +-15 %: the fin is an isolated surface on the lifting line (the fuselage's end-plate effect on it is
-  not modelled), and Raymer's body Cn_beta (-0.051) is large for this body.
-- Cm_delta_e -1.75 /rad (-1.56 .. -0.83): thin-airfoil flap effectiveness with the estimated 30 % chord
-  elevator, no viscous loss of effectiveness.
-- CL_q 9.98 against 3.8 +-30 %: Nelson's value is a tail-only strip estimate; the lattice (checked
+Measured here (ours; band), 3/4-chord control points (CL_alpha 4.95, as the lattice's 4.95):
+- Cm_q -11.76 (-14.73 .. -8.96) and Cm_delta_e -1.54 /rad (-1.56 .. -0.83): held. The elevator is an
+  estimate (30 % chord, full span), with thin-airfoil effectiveness and no viscous loss.
+- Cm_alphadot -5.64 (-5.40 .. -3.92): 4 % beyond the band. The wing's downwash at the tail comes from
+  the lifting line's flat wake (no roll-up, no displacement above the tail).
+- Cn_beta 0.032 (0.064 .. 0.095), Cn_p -0.026 (-0.063 .. -0.034), CY_beta -0.317 against -0.564
+  +-15 %: the fin is an isolated surface on the lifting line (the fuselage's and the tailplane's
+  end-plate effect on it is not modelled; DATCOM raises a fin's effective aspect ratio by 1.5-1.7 for
+  it), and Raymer's body Cn_beta (-0.051) is large for this body.
+- CL_q 9.23 against 3.8 +-30 %: Nelson's value is a tail-only strip estimate; the lattice (checked
   against AVL) gives the same wing pitch-curvature share as this line.
 - Trimmed CD 0.022 at CL 0.41 against [0.037, 0.055]: the build-up has no cooling, gear-door,
   propeller or excrescence drag, and the section tables are smooth-surface NeuralFoil polars.
-Only Cm_q is asserted; the rest are recorded above and in the issue notes, not hidden in tolerances.
+Cm_q and Cm_delta_e are asserted; the rest are recorded here and in the issue notes, not hidden in
+tolerances.
 """
 import numpy as np
 import pytest
@@ -48,9 +48,11 @@ def navion():
     return stability_derivatives(lambda m: model, Condition(alpha=alpha), 0.158, ac.si.mass.cg[0]).as_dict()
 
 
-def test_navion_pitch_damping_within_the_published_band(navion):
-    lo, hi = band("Cmq")
-    assert lo <= navion["Cmq"] <= hi
+@pytest.mark.parametrize("name", ["Cmq", "Cmd_elevator"])
+def test_navion_derivative_within_the_published_band(navion, name):
+    lo, hi = band(name)
+    value = navion[name] * (180 / np.pi if name.startswith("Cmd") else 1.0)  # controls are per degree
+    assert lo <= value <= hi
 
 
 def test_navion_alpha_dot_and_elevator_terms_are_signed(navion):
