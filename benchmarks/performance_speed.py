@@ -28,7 +28,8 @@ def main():
     def model_at(v):
         st = _with_mach(ac, _state(ac, v, None))
         full.base.line.set_flight(v, st.kinematic_viscosity)
-        return AircraftModel(full.base, drag_parts(ac, st, covered), area, full.mach, full.bodies, full.wave)
+        return AircraftModel(full.base, drag_parts(ac, st, covered), area, full.mach, full.bodies, full.buildup,
+                             full.areas)
 
     rows = []
     for name, work in (

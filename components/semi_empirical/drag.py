@@ -16,8 +16,9 @@ interference (Q - 1 of the rest):
 Wave drag: Korn's equation extended with simple sweep theory (Mason, "Configuration Aerodynamics",
 Virginia Tech, ch. 7; Malone & Mason, J. Aircraft 32(2), 1995): M_dd = kappa_A / cos L - (t/c) / cos^2 L
 - cl / (10 cos^3 L), M_crit = M_dd - (0.1/80)^(1/3), cd_wave = 20 (M - M_crit)^4 above M_crit (Lock),
-strip by strip with each strip's cl, summed on the strip areas. kappa_A: 0.87 for conventional
-sections, 0.95 for supercritical ones (Mason).
+applied as Mason does in conceptual design: to each lifting surface with its mean t/c and mid-chord
+sweep, the wing at the aircraft's CL, the other surfaces at zero lift, on their exposed areas.
+kappa_A: 0.87 for conventional sections, 0.95 for supercritical ones (Mason).
 """
 from __future__ import annotations
 
@@ -41,13 +42,13 @@ def friction_laminar(reynolds):
 
 def skin_friction(reynolds, mach=0.0, laminar_fraction=0.0):
     """Mean friction of a plate with laminar flow over its first `laminar_fraction` of length."""
-    reynolds = np.asarray(reynolds, float)
-    if np.any(reynolds <= 1.0):
-        raise ValueError(f"skin friction: Reynolds number {np.min(reynolds):g} is not a flow past an aircraft part")
+    if np.any(np.real(reynolds) <= 1.0):
+        raise ValueError(f"skin friction: Reynolds number {np.min(np.real(reynolds)):g} is not a flow past an "
+                         "aircraft part")
     cf = friction_turbulent(reynolds, mach)
-    f = np.clip(laminar_fraction, 0.0, 1.0)
-    if np.any(f > 0):
-        re_tr = np.maximum(f * reynolds, 2.0)
+    f = float(np.clip(laminar_fraction, 0.0, 1.0))
+    if f > 0:
+        re_tr = f * reynolds
         cf = cf - f * (friction_turbulent(re_tr, mach) - friction_laminar(re_tr))
     return cf
 
@@ -69,10 +70,13 @@ def body_shape(length: float, diameter: float, nose: float, tail: float) -> tupl
 
 
 def korn_wave_drag(cl, thickness, sweep, mach, kappa_a):
-    """Section wave drag of each strip (Korn-Mason-Lock, above); sweep of the mid-chord line, rad."""
+    """Wave drag coefficient (on the section's or surface's own area) and M_dd (Korn-Mason-Lock, above);
+    sweep of the mid-chord line, rad. Complex-step safe."""
     cos = np.cos(sweep)
-    m_dd = kappa_a / cos - thickness / cos**2 - np.abs(cl) / (10.0 * cos**3)
-    excess = np.maximum(mach - (m_dd - KORN_MCRIT_OFFSET), 0.0)
+    lift = np.where(np.real(cl) < 0, -cl, cl)  # |cl|, complex-step safe
+    m_dd = kappa_a / cos - thickness / cos**2 - lift / (10.0 * cos**3)
+    excess = mach - (m_dd - KORN_MCRIT_OFFSET)
+    excess = np.where(np.real(excess) > 0, excess, 0.0)
     return 20.0 * excess**4, m_dd
 
 
@@ -115,32 +119,30 @@ def body_drag(body, reference_area, speed, kinematic_viscosity, mach, laminar_fr
     wetted, _ = body_shape(body.length, body.max_diameter, body.nose_length, body.tail_length)
     wetted *= 2 if body.symmetric else 1
     re = speed * body.length / kinematic_viscosity
-    cf = float(skin_friction(re, mach, laminar_fraction))
+    cf = skin_friction(re, mach, laminar_fraction)
     ff = body_form_factor(body.length / body.max_diameter, body.role)
     q, why = (interference, "configured") if interference is not None else DEFAULT_INTERFERENCE[body.role]
     base = cf * wetted / reference_area
     return DragPart(body.name, "body", wetted, re, base, (ff - 1) * base, (q - 1) * ff * base,
-                    f"Cf {cf:.5f} (laminar fraction {laminar_fraction:g}), FF {ff:.3f} (Raymer eq. "
+                    f"Cf {np.real(cf):.5f} (laminar fraction {laminar_fraction:g}), FF {ff:.3f} (Raymer eq. "
                     f"{'12.32' if body.role == 'nacelle' else '12.31'}), Q {q:g} ({why})")
 
 
-def surface_drag(name, role, chord, width, thickness, sweep, exposed, reference_area, speed, kinematic_viscosity,
+def surface_drag(name, role, exposed_area, mac, thickness, sweep, reference_area, speed, kinematic_viscosity,
                  mach, laminar_fraction=0.0, interference: float | None = None) -> DragPart:
-    """Parasite drag of one surface from its strips: chord, width (m), thickness t/c, sweep (rad) per
-    strip; `exposed` masks the strips outside the bodies."""
-    chord, width, thickness = (np.asarray(a, float)[exposed] for a in (chord, width, thickness))
-    sweep = np.asarray(sweep, float)[exposed]
-    wetted = chord * width * (1.977 + 0.52 * thickness)
-    re = speed * chord / kinematic_viscosity
+    """Parasite drag of one surface (Raymer's component form): exposed planform area (m^2, both halves),
+    its mean aerodynamic chord (m, the friction's length), mean t/c and sweep of the maximum-thickness
+    line (rad). Complex-step safe in the area, chord, speed, viscosity and Mach."""
+    wetted = exposed_area * (1.977 + 0.52 * thickness)
+    re = speed * mac / kinematic_viscosity
     cf = skin_friction(re, mach, laminar_fraction)
     # Eq. 12.30's Mach factor falls below 1 under M ~ 0.2, where it was not fitted: held at >= 1 there.
-    mach_factor = np.maximum(1.34 * max(mach, 1e-12) ** 0.18 * np.cos(sweep) ** 0.28, 1.0)
+    mach_factor = 1.34 * (mach if np.real(mach) > 1e-12 else 1e-12) ** 0.18 * np.cos(sweep) ** 0.28
+    mach_factor = mach_factor if np.real(mach_factor) > 1.0 else 1.0
     ff = (1.0 + 0.6 / X_MAX_THICKNESS * thickness + 100.0 * thickness**4) * mach_factor
     q, why = (interference, "configured") if interference is not None else DEFAULT_INTERFERENCE[role]
-    friction = float(np.sum(cf * wetted)) / reference_area
-    form = float(np.sum((ff - 1) * cf * wetted)) / reference_area
-    total_area = float(np.sum(wetted))
-    mean_re = float(np.sum(re * wetted) / max(total_area, 1e-300))
-    return DragPart(name, "surface", total_area, mean_re, friction, form, (q - 1) * (friction + form),
-                    f"Cf on each strip's chord (laminar fraction {laminar_fraction:g}), FF Raymer eq. 12.30, "
-                    f"Q {q:g} ({why})")
+    friction = cf * wetted / reference_area
+    form = (ff - 1) * friction
+    return DragPart(name, "surface", wetted, re, friction, form, (q - 1) * (friction + form),
+                    f"Cf {np.real(cf):.5f} on the MAC (laminar fraction {laminar_fraction:g}), FF {np.real(ff):.3f} "
+                    f"(Raymer eq. 12.30), Q {q:g} ({why})")

@@ -6,7 +6,7 @@ Added to the base model's coefficients (components.aero.interface names):
   `CD_form`, `CD_interference`; the lifting line's surfaces carry their own section drag (CDp), so
   only bodies and the VLM-only surfaces (struts, juries) are built up there; the lattice gets every
   surface and body.
-- wave drag `CD_wave` (Korn-Mason-Lock) on each lifting strip's own cl.
+- wave drag `CD_wave` (Korn-Mason-Lock, components.semi_empirical.buildup), the wing at the CL.
 - body pitch, yaw and side force (components.semi_empirical.bodies) when the base has no bodies.
 The added drag acts along the free stream (CX, CZ follow); its moments about the reference are not
 modelled (the parts' drag lines are taken through the reference point).
@@ -32,63 +32,31 @@ class BodyTerms:
     sources: list = field(default_factory=list)
 
 
-@dataclass
-class WaveStrips:
-    """What the Korn equation needs per lifting strip of the base model: thickness, mid-chord sweep
-    (rad), area (m^2); `cl(condition)` gives each strip's cl in the same order."""
-
-    thickness: np.ndarray
-    sweep: np.ndarray
-    area: np.ndarray
-    cl: object
-    kappa_a: float
-
-    @property
-    def mach_floor(self) -> float:
-        """A Mach number below every strip's critical Mach at |cl| = 3 (no section lifts more): under it
-        the wave drag is zero without solving for the strips' cl."""
-        from .drag import korn_wave_drag
-
-        _, m_dd = korn_wave_drag(np.full(len(self.thickness), 3.0), self.thickness, self.sweep, 0.0, self.kappa_a)
-        from .drag import KORN_MCRIT_OFFSET
-
-        return float(np.min(m_dd) - KORN_MCRIT_OFFSET) if len(m_dd) else np.inf
-
-
 class AircraftModel:
     """base + parts' parasite drag + wave drag + body terms, one AeroModel."""
 
     def __init__(self, base, parts: list, reference_area: float, mach: float, bodies: BodyTerms | None = None,
-                 wave: WaveStrips | None = None):
+                 buildup=None, areas: dict | None = None):
         self.base, self.parts, self.mach = base, list(parts), mach
-        self.bodies, self.wave = bodies, wave
+        self.bodies, self.buildup, self.areas = bodies, buildup, areas or {}
+        wave = buildup is not None and buildup.wave
         self.reference = base.reference
         self.variables, self.controls = base.variables, base.controls
         self.complex_step = base.complex_step
         self.mach_dependent = False
         self.drag_parts = tuple(base.drag_parts) + ADDED_DRAG
-        extra = ", build-up" + (", Korn wave drag" if wave is not None else "") + (
+        extra = ", build-up" + (", Korn wave drag" if wave else "") + (
             ", body terms" if bodies is not None else "")
         self.description = base.description + extra
         self.friction = sum(p.friction for p in self.parts)
         self.form = sum(p.form for p in self.parts)
         self.interference = sum(p.interference for p in self.parts)
 
-    def wave_drag(self, condition: Condition) -> float:
-        if self.wave is None:
-            return 0.0
-        from .drag import korn_wave_drag
-
-        w = self.wave
-        if self.mach < w.mach_floor:
-            return 0.0
-        cd, _ = korn_wave_drag(np.real(w.cl(condition)), w.thickness, w.sweep, self.mach, w.kappa_a)
-        return float(np.sum(cd * w.area) / self.reference.area)
-
     def coefficients(self, condition: Condition) -> dict:
         y = dict(self.base.coefficients(condition))
         y["CD_friction"], y["CD_form"], y["CD_interference"] = self.friction, self.form, self.interference
-        y["CD_wave"] = self.wave_drag(condition)
+        y["CD_wave"] = (self.buildup.wave_drag(y["CL"], self.mach, self.areas) if self.buildup is not None
+                        else 0.0)
         added = self.friction + self.form + self.interference + y["CD_wave"]
         a, b = condition.alpha * DEG, condition.beta * DEG
         y["CD"] = y["CD"] + added

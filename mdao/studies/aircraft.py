@@ -10,8 +10,10 @@ from components.geometry.airfoils import Airfoil
 from components.geometry.surface import lifting_line_stations
 from components.semi_empirical.bodies import (
     body_axis_points, datcom_cy_beta, multhopp_cm_alpha, radius_along, raymer_cn_beta)
-from components.semi_empirical.drag import body_drag, body_shape, surface_drag
-from components.semi_empirical.model import AircraftModel, BodyTerms, WaveStrips
+from components.geometry.surface import planform_properties
+from components.semi_empirical.buildup import Buildup, SurfaceSpec, exposed_fraction
+from components.semi_empirical.drag import body_shape
+from components.semi_empirical.model import AircraftModel, BodyTerms
 
 from ..config.loader import LoadedAircraft
 from ..dsm import reference_of
@@ -38,32 +40,53 @@ def _inside_bodies(points: np.ndarray, bodies) -> np.ndarray:
     return inside
 
 
-def surface_strips(ac: LoadedAircraft):
-    """Per surface: (stations, thickness, c/4 sweep in rad, exposed mask)."""
-    out = {}
+def _area_weighted(values: np.ndarray, st, mask: np.ndarray) -> float:
+    w = st.chord * st.width * mask
+    return float(np.sum(values * w) / np.sum(w))
+
+
+def buildup_of(ac: LoadedAircraft, covered: set[str]) -> Buildup | None:
+    """The configuration's drag build-up (fidelity.drag): friction, form and interference of its bodies
+    and of the surfaces not in `covered` (those whose section polars give their own drag), wave drag of
+    every surface; None when fidelity.drag is none."""
+    drag = ac.config.fidelity.drag
+    if drag.method == "none":
+        return None
+    bodies = tuple((b, drag.laminar_fraction.get(b.name, 0.0), drag.interference.get(b.name)) for b in ac.si.bodies)
+    specs = []
     for name, surf in ac.surfaces.items():
         st = lifting_line_stations(surf)
+        outside = ~_inside_bodies(st.quarter_chord, ac.si.bodies)
+        if not np.any(outside):
+            continue
+        tc = _station_thickness(surf, st)
         d = st.right_edge - st.left_edge
-        sweep = np.arctan2(np.abs(d[:, 0]), np.hypot(d[:, 1], d[:, 2]))
-        out[name] = (st, _station_thickness(surf, st), sweep, ~_inside_bodies(st.quarter_chord, ac.si.bodies))
-    return out
+        dyz = np.hypot(d[:, 1], d[:, 2])
+        # the c/4 line's sweep moved to x/c 0.3 (maximum thickness) and 0.5 (mid-chord) by the strip's taper
+        dc = np.gradient(st.chord) if len(st.chord) > 1 else np.zeros(1)
+        sweep = {f: np.arctan2(np.abs(d[:, 0] + (f - 0.25) * dc), dyz) for f in (0.3, 0.5)}
+        specs.append(SurfaceSpec(name, surf.role, exposed_fraction(st.chord, st.width, ~outside),
+                                 _area_weighted(tc, st, outside), _area_weighted(sweep[0.3], st, outside),
+                                 _area_weighted(sweep[0.5], st, outside), drag.laminar_fraction.get(name, 0.0),
+                                 drag.interference.get(name)))
+    dragging = tuple(s for s in specs if s.name not in covered)
+    wings = tuple(n for n, s in ac.surfaces.items() if s.role == "wing")
+    return Buildup(ac.si.reference.area, bodies, dragging, tuple(specs), drag.wave == "korn", drag.korn_kappa, wings)
+
+
+def surface_planforms(ac: LoadedAircraft) -> tuple[dict, dict]:
+    """Areas (m^2, both halves) and MACs (m) of the surfaces, as the geometry stage gives them."""
+    props = {n: planform_properties(s.le, s.chord, s.symmetric) for n, s in ac.surfaces.items()}
+    return {n: p.area for n, p in props.items()}, {n: p.mac for n, p in props.items()}
 
 
 def drag_parts(ac: LoadedAircraft, state, covered: set[str]) -> list:
-    """Build-up of the bodies and of the surfaces not in `covered` (those with their own section drag)."""
-    drag = ac.config.fidelity.drag
-    if drag.method == "none":
+    """Build-up of the bodies and of the surfaces not in `covered` at a flight state."""
+    built = buildup_of(ac, covered)
+    if built is None:
         return []
-    area = ac.si.reference.area
-    speed, nu, mach = state.speed, state.kinematic_viscosity, state.mach
-    parts = [body_drag(b, area, speed, nu, mach, drag.laminar_fraction.get(b.name, 0.0),
-                       drag.interference.get(b.name)) for b in ac.si.bodies]
-    for name, (st, tc, sweep, exposed) in surface_strips(ac).items():
-        if name in covered or not np.any(exposed):
-            continue
-        parts.append(surface_drag(name, ac.surfaces[name].role, st.chord, st.width, tc, sweep, exposed, area, speed,
-                                  nu, mach, drag.laminar_fraction.get(name, 0.0), drag.interference.get(name)))
-    return parts
+    areas, macs = surface_planforms(ac)
+    return built.parts(state.speed, state.kinematic_viscosity, state.mach, areas, macs)
 
 
 def body_terms(ac: LoadedAircraft, base, condition: Condition) -> BodyTerms | None:
@@ -90,38 +113,6 @@ def body_terms(ac: LoadedAircraft, base, condition: Condition) -> BodyTerms | No
     return terms
 
 
-def wave_strips(ac: LoadedAircraft, base, method: str) -> WaveStrips | None:
-    """Korn's wave drag on each lifting strip of the base (the lattice's strips, the line's stations)."""
-    drag = ac.config.fidelity.drag
-    if drag.method == "none" or drag.wave == "none":
-        return None
-    strips = surface_strips(ac)
-    if method == "lifting_line":
-        st = base.line.st
-        tc = np.zeros(st.n)
-        sweep = np.zeros(st.n)
-        for k, name in enumerate(st.names):
-            tc[st.surface == k] = strips[name][1]
-            sweep[st.surface == k] = strips[name][2]
-
-        def cl(condition):
-            return base.solve(condition).cl
-        return WaveStrips(tc, sweep, st.area, cl, drag.korn_kappa)
-    lat = base.system.lattice
-    mean = {name: (float(np.sum(t * s.chord * s.width) / np.sum(s.chord * s.width)),
-                   float(np.sum(w * s.chord * s.width) / np.sum(s.chord * s.width)))
-            for name, (s, t, w, _) in strips.items()}
-    names = lat.surfaces
-    lifting = np.array([names[k] in mean for k in lat.strip_surface])
-    tc = np.array([mean[names[k]][0] if names[k] in mean else 0.0 for k in lat.strip_surface])
-    sweep = np.array([mean[names[k]][1] if names[k] in mean else 0.0 for k in lat.strip_surface])
-    area = np.where(lifting, lat.strip_chord * lat.strip_width, 0.0)
-
-    def cl(condition):
-        return np.nan_to_num(base.system.solve(condition).strips["cl"])
-    return WaveStrips(tc, sweep, area, cl, drag.korn_kappa)
-
-
 def aircraft_model(ac: LoadedAircraft, state, method: str | None = None, compressibility: str | None = None,
                    condition: Condition | None = None, base=None) -> AircraftModel:
     """The complete model at a flight state (components.atmosphere FlightState); `condition` is where
@@ -144,11 +135,13 @@ def aircraft_model(ac: LoadedAircraft, state, method: str | None = None, compres
             from components.vlm.model import VLMModel
 
             base = VLMModel(vlm_system(ac, state.mach, compressibility or fidelity.aero.compressibility))
-    if method == "lifting_line":
-        covered = {n for n, s in ac.surfaces.items() if s.role in LIFTING_LINE_ROLES}
-        bodies = body_terms(ac, base, condition)
-    else:
-        covered = set()
-        bodies = body_terms(ac, base, condition) if fidelity.aero.bodies == "none" else None
+    covered = covered_surfaces(ac, method)
+    bodies = body_terms(ac, base, condition) if method == "lifting_line" or fidelity.aero.bodies == "none" else None
+    areas, _ = surface_planforms(ac)
     return AircraftModel(base, drag_parts(ac, state, covered), ac.si.reference.area, state.mach, bodies,
-                         wave_strips(ac, base, method))
+                         buildup_of(ac, covered), areas)
+
+
+def covered_surfaces(ac: LoadedAircraft, method: str) -> set[str]:
+    """Surfaces whose drag the aero model gives itself: the lifting line's, from their section polars."""
+    return {n for n, s in ac.surfaces.items() if s.role in LIFTING_LINE_ROLES} if method == "lifting_line" else set()

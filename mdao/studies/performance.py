@@ -83,7 +83,8 @@ def run_performance(ac: LoadedAircraft, mass: float | None = None, altitude: flo
         st = _with_mach(ac, _state(ac, speed, altitude))
         if method == "lifting_line":
             full.base.line.set_flight(speed, st.kinematic_viscosity)
-        return AircraftModel(full.base, drag_parts(ac, st, covered), area, full.mach, full.bodies, full.wave)
+        return AircraftModel(full.base, drag_parts(ac, st, covered), area, full.mach, full.bodies, full.buildup,
+                             full.areas)
 
     alphas = np.linspace(-4.0, 20.0, 30) if alphas is None else np.asarray(alphas, float)
     model = model_at(f.speed)
