@@ -79,6 +79,11 @@ VARIABLES: tuple[Variable, ...] = (
     Variable("aero:Cn_b", None, _COEFFICIENT, "body-axis yawing-moment coefficient"),
     Variable("aero:CL_<surface>", None, _COEFFICIENT, "this surface's share of CL"),
     Variable("aero:L_over_D", None, _COEFFICIENT, "CL / CD (0 where CD is 0)"),
+    # drag build-up (components.semi_empirical)
+    Variable("aero:CD_friction", None, _COEFFICIENT, "flat-plate skin friction of the built-up parts"),
+    Variable("aero:CD_form", None, _COEFFICIENT, "form-factor drag of the built-up parts (Raymer FF - 1)"),
+    Variable("aero:CD_interference", None, _COEFFICIENT, "interference drag of the built-up parts (Raymer Q - 1)"),
+    Variable("aero:CD_wave", None, _COEFFICIENT, "wave drag (Korn-Mason-Lock)"),
     # stability
     Variable("stab:CLa", "1/rad", "1", "lift-curve slope dCL/dalpha"),
     Variable("stab:Cma", "1/rad", "1", "pitch stiffness dCm/dalpha about the reference point"),

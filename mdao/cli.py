@@ -148,6 +148,9 @@ def analysis_text(out: dict) -> str:
     lines = [(f"{out['aircraft']}: {out['fidelity']} ({out['compressibility']}), alpha {out['alpha']:g} deg, "
              f"beta {out['beta']:g} deg, Mach {out['mach']:g}, {size}")]
     lines.append("  " + "  ".join(f"{k} {out[k]: .5f}" for k in ("CL", "CD", "CDi", "CY", "Cl", "Cm", "Cn")))
+    parts = [k for k in ("CDp", "CD_friction", "CD_form", "CD_interference", "CD_wave") if k in out]
+    if parts:
+        lines.append("  drag parts: " + ", ".join(f"{k} {out[k]:.5f}" for k in ["CDi", *parts]))
     lines.append("  share of CL: " + ", ".join(f"{k} {v:.4f}" for k, v in out["surface_CL"].items()))
     if out["fidelity"] == "lifting_line":
         lines.append(f"  {out['stations']} stations, {out['method']}, converged {out['converged']} in "

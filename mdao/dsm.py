@@ -178,7 +178,31 @@ def _build_lifting_line(ctx: PointContext) -> om.System:
 
 def drag_parts(ctx: PointContext) -> tuple[str, ...]:
     """The drag parts the point's built stages produce, summed into aero:CD."""
-    return ("aero:CDi",) if ctx.aero == "vlm" else ("aero:CDi", "aero:CDp")
+    parts = ("aero:CDi",) if ctx.aero == "vlm" else ("aero:CDi", "aero:CDp")
+    if buildup_of_point(ctx) is not None:
+        from components.semi_empirical.component import OUTPUTS
+
+        parts += tuple(f"aero:{k}" for k in OUTPUTS)
+    return parts
+
+
+def buildup_of_point(ctx: PointContext):
+    """The point's drag build-up kernel (fidelity.drag), or None."""
+    if "buildup" not in ctx.shared:
+        from .studies.aircraft import buildup_of, covered_surfaces
+
+        ctx.shared["buildup"] = (buildup_of(ctx.aircraft, covered_surfaces(ctx.aircraft, ctx.aero))
+                                 if ctx.fidelity.drag.method == "buildup" else None)
+    return ctx.shared["buildup"]
+
+
+def _build_buildup(ctx: PointContext) -> om.System:
+    from components.semi_empirical.component import DragBuildupComp
+
+    from .studies.aircraft import surface_planforms
+
+    areas, macs = surface_planforms(ctx.aircraft)
+    return DragBuildupComp(buildup=buildup_of_point(ctx), areas=areas, macs=macs)
 
 
 def _build_drag_total(ctx: PointContext) -> om.System:
@@ -236,6 +260,16 @@ def _aero_io(ctx):
     return _aero_inputs(ctx), outputs
 
 
+def _buildup_io(ctx):
+    from components.semi_empirical.component import OUTPUTS
+
+    b = buildup_of_point(ctx)
+    names = sorted({s.name for s in (*b.surfaces, *b.wave_surfaces)})
+    inputs = {"flight:speed", "flight:kinematic_viscosity", "flight:mach", "aero:CL"}
+    inputs |= {f"{n}:{v}" for n in names for v in ("area", "mac")}
+    return inputs, {f"aero:{k}" for k in OUTPUTS}
+
+
 def _drag_io(ctx):
     return {"aero:CL"} | set(drag_parts(ctx)), {"aero:CD", "aero:L_over_D"}
 
@@ -265,6 +299,11 @@ DISCIPLINES: tuple[Discipline, ...] = (
                {"vlm": Method(_build_vlm, "vortex lattice, Prandtl-Glauert-Goethert, adjoint partials"),
                 "lifting_line": Method(_build_lifting_line, "nonlinear lifting line (NLWING), complex-step partials")},
                _aero_io, fidelity_key="aero"),
+    Discipline("drag_buildup", "parasite drag of bodies and of surfaces without section polars, and wave drag",
+               {"none": Method(None, "not in the model: CD is the lifting surfaces' own drag"),
+                "buildup": Method(_build_buildup, "Raymer friction (Prandtl-Schlichting transition), form factors, "
+                                                  "interference; Korn-Mason-Lock wave drag; complex-step partials")},
+               _buildup_io, fidelity_key="drag"),
     Discipline("drag", "total drag: the sum of the drag parts the built stages give, and L/D",
                {"sum": Method(_build_drag_total, "analytic partials")}, _drag_io),
     Discipline("stability", "static stability derivatives, neutral point, static margin",

@@ -54,6 +54,9 @@ def lifting_line_of(ac: LoadedAircraft, state):
                        fidelity.aero.control_point), skipped
 
 
+BUILDUP_PARTS = ("CD_friction", "CD_form", "CD_interference", "CD_wave")
+
+
 def analyze(ac: LoadedAircraft, alpha: float | None = None, beta: float | None = None, mach: float | None = None,
             fidelity: str | None = None, compressibility: str | None = None, deflections=None) -> Analysis:
     f = ac.si.flight
@@ -67,11 +70,27 @@ def analyze(ac: LoadedAircraft, alpha: float | None = None, beta: float | None =
                          density=None if f.altitude is not None else f.density)
     if fidelity == "lifting_line":
         line, skipped = lifting_line_of(ac, state)
-        result = line.solve(alpha, beta)
+        result = line.solve(alpha, beta, deflections=deflections)
+        add_buildup(ac, result.coefficients, state, fidelity)
         return Analysis(ac, line, result, "lifting_line", state, skipped)
     system = vlm_system(ac, mach, compressibility)
     result = system.solve(Condition(alpha=alpha, beta=beta, deflections=deflections or {}))
+    add_buildup(ac, result.coefficients, state, fidelity)
     return Analysis(ac, system, result, "vlm", state)
+
+
+def add_buildup(ac: LoadedAircraft, coefficients: dict, state, method: str) -> None:
+    """The drag build-up's parts (fidelity.drag) added to a solve's coefficients and to its CD, as the
+    group's drag-total stage sums them (the lifting-surface forces and moments are unchanged)."""
+    from .aircraft import buildup_of, covered_surfaces, surface_planforms
+
+    built = buildup_of(ac, covered_surfaces(ac, method))
+    if built is None:
+        return
+    areas, macs = surface_planforms(ac)
+    parts = built.coefficients(state.speed, state.kinematic_viscosity, state.mach, coefficients["CL"], areas, macs)
+    coefficients.update(parts)
+    coefficients["CD"] = coefficients["CD"] + sum(parts.values())
 
 
 def summary(an: Analysis) -> dict:
@@ -80,6 +99,7 @@ def summary(an: Analysis) -> dict:
         return lifting_line_summary(an)
     r, ac = an.result, an.aircraft
     out = {k: r.coefficients[k] for k in ("CL", "CD", "CDi", "CY", "Cl", "Cm", "Cn")}
+    out.update({k: r.coefficients[k] for k in BUILDUP_PARTS if k in r.coefficients})
     out.update(
         aircraft=ac.name, fidelity=an.fidelity, compressibility=r.compressibility, mach=r.mach,
         alpha=r.condition.alpha, beta=r.condition.beta,
@@ -97,6 +117,7 @@ def lifting_line_summary(an: Analysis) -> dict:
     r, ac = an.result, an.aircraft
     line = an.system
     out = {k: r.coefficients[k] for k in ("CL", "CD", "CDi", "CY", "Cl", "Cm", "Cn")}
+    out.update({k: r.coefficients[k] for k in BUILDUP_PARTS if k in r.coefficients})
     out.update(
         aircraft=ac.name, fidelity="lifting_line", compressibility="none", mach=an.flight.mach,
         alpha=r.alpha, beta=r.beta, CDp=r.coefficients["CDp"], converged=r.converged, iterations=r.iterations,

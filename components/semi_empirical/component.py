@@ -1,0 +1,49 @@
+"""OpenMDAO component of the drag build-up (components.semi_empirical.buildup).
+
+Inputs: flight:speed (m/s), flight:kinematic_viscosity (m**2/s), flight:mach, aero:CL (the wave drag's
+lift), and <surface>:area (m**2) and <surface>:mac (m) of every built-up surface, from the geometry
+stage, so planform design variables reach the friction and wave drag. Outputs: aero:CD_friction,
+aero:CD_form, aero:CD_interference, aero:CD_wave, on the reference area; the drag-total stage adds them
+to aero:CD. Partials: complex step through the kernel (exact; it is complex-step safe in every input).
+"""
+from __future__ import annotations
+
+import openmdao.api as om
+
+from components.vocabulary import add_input, add_output
+
+from .buildup import Buildup
+
+OUTPUTS = ("CD_friction", "CD_form", "CD_interference", "CD_wave")
+
+
+class DragBuildupComp(om.ExplicitComponent):
+    def initialize(self):
+        self.options.declare("buildup", types=Buildup)
+        self.options.declare("areas", types=dict, desc="baseline area (m^2) of each surface the build-up reads")
+        self.options.declare("macs", types=dict, desc="baseline MAC (m) of each surface the build-up reads")
+
+    @property
+    def surfaces(self) -> list[str]:
+        b = self.options["buildup"]
+        return sorted({s.name for s in (*b.surfaces, *b.wave_surfaces)})
+
+    def setup(self):
+        add_input(self, "flight:speed", val=100.0)
+        add_input(self, "flight:kinematic_viscosity", val=1.5e-5)
+        add_input(self, "flight:mach", val=0.0)
+        add_input(self, "aero:CL", val=0.0)
+        for name in self.surfaces:
+            add_input(self, f"{name}:area", val=self.options["areas"][name])
+            add_input(self, f"{name}:mac", val=self.options["macs"][name])
+        for out in OUTPUTS:
+            add_output(self, f"aero:{out}", val=0.0)
+        self.declare_partials("*", "*", method="cs")
+
+    def compute(self, inputs, outputs):
+        areas = {n: inputs[f"{n}:area"][0] for n in self.surfaces}
+        macs = {n: inputs[f"{n}:mac"][0] for n in self.surfaces}
+        y = self.options["buildup"].coefficients(inputs["flight:speed"][0], inputs["flight:kinematic_viscosity"][0],
+                                                 inputs["flight:mach"][0], inputs["aero:CL"][0], areas, macs)
+        for out in OUTPUTS:
+            outputs[f"aero:{out}"] = y[out]
