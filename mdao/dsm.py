@@ -246,8 +246,9 @@ def _aero_inputs(ctx) -> set:
         names |= {f"flight:{k}" for k in ("alpha", "beta", "mach", "p_hat", "q_hat", "r_hat")}
         return names | {f"control:{c}" for c in ctx.controls()}
     names = {f"{s}:twist" for s in ctx.lifting_line_surfaces()}
+    names |= {f"control:{c.name}" for s in ctx.lifting_line_surfaces() for c in ctx.surfaces[s].controls}
     return names | {"flight:alpha", "flight:beta", "flight:speed", "flight:kinematic_viscosity",
-                    "airfoil:section_polars"}
+                    "airfoil:section_polars", "flight:p_hat", "flight:q_hat", "flight:r_hat"}
 
 
 def _aero_io(ctx):

@@ -1,12 +1,13 @@
 """OpenMDAO component of the nonlinear lifting line.
 
-Inputs: flight:alpha, flight:beta (deg); flight:speed (m/s) and flight:kinematic_viscosity (m**2/s),
+Inputs: flight:alpha, flight:beta (deg); flight:p_hat, q_hat, r_hat (body rates, p b/2V, q c/2V, r b/2V);
+control:<control> (deg) of every control on a lifting-line surface; flight:speed (m/s) and flight:kinematic_viscosity (m**2/s),
 which set the stations' Reynolds numbers; <s>:twist (deg, per section) of every lifting-line surface
 (the same promoted name the geometry group takes, so one design variable drives both); and, when the
 airfoil stage is in the model, the discrete airfoil:section_polars it produces.
 Outputs: aero:CL, aero:CDi (induced), aero:CDp (profile), aero:CY, aero:Cl, aero:Cm, aero:Cn; the
 total aero:CD is the drag-total stage's sum of the parts.
-Partials: complex step through the Newton solve for twist, alpha and beta (the kernel is complex-step
+Partials: complex step through the Newton solve for twist, alpha, beta, rates and controls (the kernel is complex-step
 safe; one extra exact Newton step converges the perturbation); finite differences for the speed and
 viscosity, which enter through the Reynolds-number blending of the tables. Every solve starts from
 the linear lifting line, so a result never depends on the previous call. A solve that does not
@@ -18,7 +19,6 @@ import numpy as np
 import openmdao.api as om
 
 from components.aero.interface import Condition
-from components.vlm.solver import freestream
 from components.vocabulary import add_input, add_output
 
 from .model import LiftingLineModel
@@ -26,6 +26,7 @@ from .solver import LiftingLine
 from .stations import station_polars
 
 LL_OUTPUTS = ("CL", "CDi", "CDp", "CY", "Cl", "Cm", "Cn")
+RATES = ("flight:p_hat", "flight:q_hat", "flight:r_hat")
 
 
 class LineSource:
@@ -41,8 +42,10 @@ class LineSource:
     def declare_inputs(self, comp: om.ExplicitComponent):
         for name, twist in self.section_twist.items():
             add_input(comp, f"{name}:twist", val=np.asarray(twist, float))
-        for name in ("flight:alpha", "flight:beta"):
+        for name in ("flight:alpha", "flight:beta", *RATES):
             add_input(comp, name, val=0.0)
+        for name in self.line.st.control_names:
+            add_input(comp, f"control:{name}", val=0.0)
         add_input(comp, "flight:speed", val=100.0)
         add_input(comp, "flight:kinematic_viscosity", val=1.5e-5)
         if self.airfoil_stage:
@@ -50,7 +53,14 @@ class LineSource:
 
     @property
     def cs_wrt(self) -> list[str]:
-        return [f"{n}:twist" for n in self.section_twist] + ["flight:alpha", "flight:beta"]
+        return ([f"{n}:twist" for n in self.section_twist] + ["flight:alpha", "flight:beta", *RATES]
+                + [f"control:{c}" for c in self.line.st.control_names])
+
+    def flow(self, inputs):
+        """The onset flow of the inputs' condition (rates and controls included); complex-step safe."""
+        rates = (inputs[k][0] for k in RATES)
+        deflections = {c: inputs[f"control:{c}"][0] for c in self.line.st.control_names}
+        return self.line.flow(inputs["flight:alpha"][0], inputs["flight:beta"][0], *rates, deflections)
 
     def _station_twist(self, inputs):
         st = self.line.st
@@ -79,7 +89,9 @@ class LineSource:
         return LiftingLineModel(self.prepare(inputs, discrete_inputs))
 
     def condition(self, inputs) -> Condition:
-        return Condition(alpha=float(inputs["flight:alpha"][0]), beta=float(inputs["flight:beta"][0]))
+        return Condition(alpha=float(inputs["flight:alpha"][0]), beta=float(inputs["flight:beta"][0]),
+                         **{k.split(":")[1]: float(inputs[k][0]) for k in RATES},
+                         deflections={c: float(inputs[f"control:{c}"][0]) for c in self.line.st.control_names})
 
     def declare_slope_partials(self, comp, outputs):
         """Finite differences: the slopes are themselves complex-step derivatives of the Newton solve."""
@@ -103,12 +115,12 @@ class LiftingLineComp(om.ExplicitComponent):
     def compute(self, inputs, outputs, discrete_inputs=None, discrete_outputs=None):
         line = self.options["source"].prepare(inputs, discrete_inputs)
         alpha, beta = inputs["flight:alpha"][0], inputs["flight:beta"][0]
-        v = freestream(alpha, beta)
+        v = self.options["source"].flow(inputs)
         G0 = line.initial_guess(v, line.u_a, line.u_n)
         G, ok, its, res = line._newton(G0, v, line.u_a, line.u_n)
         if not ok:
             raise om.AnalysisError(f"{self.pathname}: lifting line did not converge at alpha {np.real(alpha):g} deg "
                                    f"(residual {res:.2e} after {its} Newton iterations)")
-        y = line.coefficient_dict(alpha, beta, G)
+        y = line.coefficient_dict(alpha, beta, G, v)
         for out in LL_OUTPUTS:
             outputs[f"aero:{out}"] = y[out]

@@ -184,8 +184,8 @@ def test_missing_polar_is_a_clear_error():
 
 
 def test_component_partials_through_the_newton_solve():
-    """Complex-step partials of the lifting-line component (alpha, beta, section twists) against central
-    differences, on the ASW-24 built by the design structure matrix."""
+    """Complex-step partials of the lifting-line component (alpha, beta, rates, controls, section twists)
+    against central differences, on the ASW-24 built by the design structure matrix."""
     import openmdao.api as om
     from openmdao.utils.assert_utils import assert_check_partials
 
@@ -196,6 +196,10 @@ def test_component_partials_through_the_newton_solve():
     prob.set_val("flight:alpha", 6.0)
     prob.set_val("flight:beta", 2.0)
     prob.set_val("wing:twist", [0.5, -3.0])
+    prob.set_val("flight:p_hat", 0.02)
+    prob.set_val("flight:r_hat", -0.01)
+    prob.set_val("control:elevator", -3.0)
+    prob.set_val("control:aileron", 2.0)
     prob.run_model()
     assert prob.get_val("aero:CD")[0] > prob.get_val("aero:CDi")[0] > 0
     data = prob.check_partials(out_stream=None, form="central", step=1e-5, includes=["aero"])
