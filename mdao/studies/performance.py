@@ -107,8 +107,14 @@ def run_performance(ac: LoadedAircraft, mass: float | None = None, altitude: flo
         k = int(np.argmax([p.coefficients["CL"] for p in ok]))
         cl_max = ok[k].coefficients["CL"]
         after = [p for p in trimmed if p.alpha > ok[k].alpha]
-        limited_by = ("the alpha range" if not after else "stall" if after[0].trimmed
-                      else f"trim ({after[0].reason})")
+        if not after:
+            limited_by = "the alpha range"
+        elif after[0].trimmed:
+            limited_by = "stall"
+        elif "authority" in after[0].reason:
+            limited_by = f"the pitch control's authority ({after[0].reason})"
+        else:
+            limited_by = f"stall: no solution past it ({after[0].reason})"
         stall = {"CL_max_trimmed": cl_max, "alpha": ok[k].alpha, "deflection": ok[k].deflection,
                  "limited_by": limited_by,
                  "speed": float(np.sqrt(2 * weight / (density * area * cl_max)))}

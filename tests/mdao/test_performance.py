@@ -67,7 +67,7 @@ def test_every_trimmed_point_has_zero_pitching_moment_and_untrimmed_ones_say_why
     assert all(abs(r["Cm"]) <= 1e-6 for r in rows if r["trimmed"])
     untrimmed = [r for r in rows if not r["trimmed"]]
     assert untrimmed and all("elevator" in r["reason"] and "authority" in r["reason"] for r in untrimmed)
-    assert asw24[2]["stall"]["limited_by"].startswith("trim")
+    assert asw24[2]["stall"]["limited_by"].startswith("the pitch control's authority")
     assert all(abs(g["CL"] * 0.5 * 1.225 * (g["speed_kmh"] * KMH) ** 2 * 10.0 - 350 * 9.80665
                    * np.cos(np.arctan(1 / g["glide_ratio"]))) < 1e-3 for g in asw24[2]["speed_polar"] if g["trimmed"])
 
@@ -102,3 +102,16 @@ def test_performance_without_a_pitch_control_is_exit_2(tmp_path, capsys):
     (tmp_path / "aircraft.yaml").write_text(text)
     assert main(["performance", str(tmp_path)]) == 2
     assert "no control on a horizontal tail" in capsys.readouterr().err
+
+
+def test_tbw_drag_breakdown_by_part_and_kind(capsys):
+    """`mdao performance configs/tbw`: every body and surface has its build-up row, and each trimmed point's
+    CD is the sum of its kinds (induced, friction, form, interference, wave) to 1e-12."""
+    assert main(["performance", str(CONFIGS / "tbw"), "--speeds", "700", "900", "3", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    ac = load_aircraft(CONFIGS / "tbw")
+    assert {p["name"] for p in out["parts"]} == set(ac.surfaces) | {b.name for b in ac.si.bodies}
+    for row in (r for r in out["trimmed_polar"] if r["trimmed"]):
+        kinds = sum(row[k] for k in ("CDi", "CD_friction", "CD_form", "CD_interference", "CD_wave"))
+        assert row["CD"] == pytest.approx(kinds, rel=1e-12)
+        assert abs(row["Cm"]) <= 1e-6
