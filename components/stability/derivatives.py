@@ -7,12 +7,13 @@ Sign conventions (AVL's):
 - controls: per degree of deflection, positive = trailing edge down on the right-hand side (mirrored
   side x sign_dup).
 - Mach: per unit Mach at fixed alpha, beta and rates (the lattice is re-factorised at M -/+ dM).
+- alphadot: per unit alpha-dot c/2V (written per a'c/2V), the lag of the wing's downwash at the tail.
 - u: per unit u/V at fixed altitude, C_u = M dC/dM (the dynamic-pressure change does not alter the
   coefficients of a linear model).
 Coefficients: stability axes CL, CD, CS (wind-axis side force), CY, Cl, Cm, Cn (roll and yaw about the
 stability x and z axes); body axes (x fwd, z down) CFx, CFy, CFz, CMx, CMy, CMz.
 Each model gives the derivatives of the variables it models (`model.variables`, `model.controls`):
-the VLM all of them, the lifting line alpha and beta. They are exact where the model is complex-step
+the VLM all of them, the lifting line all but Mach and u. They are exact where the model is complex-step
 safe (the VLM: complex step through the post-solve of the unit solutions, the factorised matrix does
 not depend on them; the lifting line: one complex Newton step from the converged circulation), else
 central differences. Mach and u (models whose `mach_dependent` is true) use central differences with
@@ -32,7 +33,7 @@ COEFFICIENTS = ("CL", "CD", "CS", "CY", "Cl", "Cm", "Cn", "CFx", "CFy", "CFz", "
 VARIABLES = ("alpha", "beta", "p", "q", "r", "alphadot", "mach", "u")
 SUFFIX = {"alpha": "a", "beta": "b", "p": "p", "q": "q", "r": "r", "alphadot": "ad", "mach": "M", "u": "u"}
 UNITS = {"alpha": "per rad", "beta": "per rad", "p": "per pb/2V", "q": "per qc/2V", "r": "per rb/2V",
-         "alphadot": "per alphadot c/2V", "mach": "per Mach", "u": "per u/V"}
+         "alphadot": "per a'c/2V", "mach": "per Mach", "u": "per u/V"}
 _CONDITION_NAME = {"alpha": "alpha", "beta": "beta", "p": "p_hat", "q": "q_hat", "r": "r_hat",
                    "alphadot": "alphadot_hat"}
 MACH_STEP = 1e-3

@@ -223,6 +223,10 @@ class DragFidelity(StrictModel):
         "part name; parts not named are fully turbulent.")
     interference: dict[str, Annotated[float, Field(ge=1.0, le=3.0)]] = Field(
         default_factory=dict, description="Interference factor Q by part name (default Raymer 12.5.5 by role).")
+    profile: Literal["buildup", "section_polars"] = Field(
+        "buildup", description="VLM: the lifting surfaces' profile drag from the build-up, or from their section "
+        "polars at each strip's cl and Reynolds number (AVL's CDp; needs polar tables or fidelity.airfoil "
+        "viscous_panel). The lifting line always uses its section polars.")
     wave: Literal["none", "korn"] = Field(
         "korn", description="none | korn (Korn's equation with simple sweep and Lock's fourth-power law, per strip).")
     korn_kappa: float = Field(

@@ -134,7 +134,9 @@ def aircraft_model(ac: LoadedAircraft, state, method: str | None = None, compres
         else:
             from components.vlm.model import VLMModel
 
-            base = VLMModel(vlm_system(ac, state.mach, compressibility or fidelity.aero.compressibility))
+            system = vlm_system(ac, state.mach, compressibility or fidelity.aero.compressibility)
+            profile = strip_profile_of(ac, system, state) if fidelity.drag.profile == "section_polars" else None
+            base = VLMModel(system, profile)
     covered = covered_surfaces(ac, method)
     bodies = body_terms(ac, base, condition) if method == "lifting_line" or fidelity.aero.bodies == "none" else None
     areas, _ = surface_planforms(ac)
@@ -143,5 +145,30 @@ def aircraft_model(ac: LoadedAircraft, state, method: str | None = None, compres
 
 
 def covered_surfaces(ac: LoadedAircraft, method: str) -> set[str]:
-    """Surfaces whose drag the aero model gives itself: the lifting line's, from their section polars."""
-    return {n for n, s in ac.surfaces.items() if s.role in LIFTING_LINE_ROLES} if method == "lifting_line" else set()
+    """Surfaces whose profile drag the aero model gives itself, from their section polars: the lifting
+    line's, and the lattice's with fidelity.drag.profile section_polars."""
+    own = method == "lifting_line" or ac.config.fidelity.drag.profile == "section_polars"
+    return {n for n, s in ac.surfaces.items() if s.role in LIFTING_LINE_ROLES} if own else set()
+
+
+def strip_profile_of(ac: LoadedAircraft, system, state):
+    """The lattice's strip profile drag (components.vlm.profile) from the lifting line's section polars of
+    the same surfaces (tables, or the airfoil stage's with fidelity.airfoil viscous_panel)."""
+    from components.airfoil.sections import viscous_panel_source
+    from components.lifting_line import build_stations
+    from components.vlm.profile import ProfileDragError, StripProfile
+
+    fidelity = ac.config.fidelity
+    source = None
+    if fidelity.airfoil.method == "viscous_panel":
+        source = viscous_panel_source(state.speed, state.kinematic_viscosity, state.mach, fidelity.airfoil.post_stall)
+    stations, _ = build_stations(ac.surfaces, polar_source=source)
+    lat = system.lattice
+    names = [n for n in lat.surfaces if n in stations.names]
+    order = np.concatenate([np.flatnonzero(stations.surface == stations.names.index(n)) for n in names])
+    strips = np.flatnonzero(np.isin(lat.strip_surface, [lat.surfaces.index(n) for n in names]))
+    if len(strips) != len(order) or not np.allclose(lat.strip_centre[strips, 1], stations.cp[order, 1], atol=1e-6):
+        raise ProfileDragError("the lattice's strips and the section stations do not line up (refined mesh?)")
+    polars = [stations.polars[i] for i in order]
+    reynolds = state.speed * stations.chord[order] / state.kinematic_viscosity
+    return StripProfile(lat, system.reference, polars, reynolds, names)

@@ -157,3 +157,40 @@ def test_lifting_line_derivatives_through_the_same_interface():
                       ("Clb", ("Cl", "beta"))):
         assert prob.get_val(f"stab:{name}")[0] == pytest.approx(st.result.derivatives[key], rel=1e-9, abs=1e-12)
     assert prob.get_val("stab:Xnp", units="m")[0] == pytest.approx(st.result.x_np, rel=1e-9)
+
+
+@pytest.mark.parametrize("branch", ["lifting_line", "vlm"])
+def test_alpha_dot_lag_gives_the_far_field_downwash_of_an_elliptic_wing(branch):
+    """CL_alphadot of a tiny tail 10 spans behind an elliptic wing (AR 8), both branches: the lag model
+    gives CL_alphadot = CL_delta_tail x (2 l / c) x deps/dalpha, and far behind an elliptic loading the
+    downwash is uniform, eps = 2 CL / (pi AR) (Prandtl; Anderson, Fundamentals of Aerodynamics, sec.
+    5.3.1), so deps/dalpha = 2 CL_alpha / (pi AR) within 2 % (the model's own CL_alpha; the tail's
+    incidence derivative from a full-chord 'stabilator', tau = 1)."""
+    from components.geometry.surface import ControlSpec, SurfaceGeometry, surface_mesh
+    from components.lifting_line import LiftingLine, LinearPolar, build_stations
+    from components.lifting_line.model import LiftingLineModel
+    from components.vlm import Reference, VLMSystem, build_lattice
+    from components.vlm.model import VLMModel
+
+    AR, n = 8.0, 60
+    b = AR * np.pi / 4
+    theta = np.linspace(0.0, np.pi / 2, n)
+    y = b / 2 * np.sin(theta)
+    y[-1] = b / 2 * 0.9995
+    c = np.sqrt(1 - (2 * y / b) ** 2)
+    wing = SurfaceGeometry("wing", "wing", True, np.column_stack([-0.25 * c, y, 0 * y]), c, np.zeros(n), (), 4, 30,
+                           "cosine")
+    x_tail = 10 * b
+    tail = SurfaceGeometry("tail", "htail", True, np.array([[x_tail, 0.0, 0.0], [x_tail, 0.3, 0.0]]),
+                           np.array([0.1, 0.1]), np.zeros(2), (), 2, 6, "cosine",
+                           (ControlSpec("stab", 0.0, 1.0, 0.0, 1.0, 1),))
+    ref = Reference(np.pi * b / 4, 1.0, b, np.zeros(3))
+    if branch == "lifting_line":
+        stations, _ = build_stations({"wing": wing, "tail": tail}, polar_override=LinearPolar())
+        model = LiftingLineModel(LiftingLine(stations, ref, 1.5e-5, 30.0, "quarter"))
+    else:
+        model = VLMModel(VLMSystem(build_lattice([surface_mesh(wing), surface_mesh(tail)]), ref, 0.0, "none"))
+    d = stability_derivatives(lambda m: model, Condition(alpha=2.0), 0.0).as_dict()
+    l_over_c = x_tail + 0.25 * 0.1  # tail quarter chord from the wing's (x = 0), reference chord 1
+    deps = d["CLad"] / (d["CLd_stab"] / np.radians(1.0) * 2 * l_over_c)
+    assert deps == pytest.approx(2 * d["CLa"] / (np.pi * AR), rel=0.02)
