@@ -16,8 +16,12 @@ Measured here (ours; band), 3/4-chord control points (CL_alpha 4.95, as the latt
   against AVL) gives the same wing pitch-curvature share as this line.
 - Trimmed CD 0.022 at CL 0.41 against [0.037, 0.055]: the build-up has no cooling, gear-door,
   propeller or excrescence drag, and the section tables are smooth-surface NeuralFoil polars.
-Cm_q and Cm_delta_e are asserted; the rest are recorded here and in the issue notes, not hidden in
-tolerances.
+On the lattice (the same file with `--fidelity vlm`: fuselage plates, build-up, its own alpha-dot lag):
+Cm_q -13.03 and Cn_beta 0.070 in the band (asserted); Cm_alphadot -6.23, CY_beta -0.470 (-16.7 %),
+Cn_p -0.030, Cm_delta_e -1.68 /rad outside it. The two branches' alpha-dot lags, written apart, agree
+within 10 %, and both give the elliptic wing's far-field downwash (tests/components/stability).
+The asserted derivatives are the ones inside the band; the rest are recorded here and in the issue
+notes, not hidden in tolerances.
 """
 import numpy as np
 import pytest
@@ -40,12 +44,27 @@ def band(name):
     return lo - 0.1 * abs(lo), hi + 0.1 * abs(hi)
 
 
-@pytest.fixture(scope="module")
-def navion():
+def _trimmed_derivatives(method: str) -> dict:
     ac = load_aircraft(ROOT / "tests" / "data" / "navion_lifting_line.yaml")
-    model = aircraft_model(ac, flight_state_of(ac, 0.158, 0.0), "lifting_line")
+    model = aircraft_model(ac, flight_state_of(ac, 0.158, 0.0), method)
     alpha = brentq(lambda a: model.coefficients(Condition(alpha=a))["CL"] - 0.41, -5.0, 10.0)
     return stability_derivatives(lambda m: model, Condition(alpha=alpha), 0.158, ac.si.mass.cg[0]).as_dict()
+
+
+@pytest.fixture(scope="module")
+def navion():
+    return _trimmed_derivatives("lifting_line")
+
+
+@pytest.fixture(scope="module")
+def navion_vlm():
+    return _trimmed_derivatives("vlm")
+
+
+@pytest.mark.parametrize("name", ["Cmq", "Cnb"])
+def test_navion_lattice_derivative_within_the_published_band(navion_vlm, name):
+    lo, hi = band(name)
+    assert lo <= navion_vlm[name] <= hi
 
 
 @pytest.mark.parametrize("name", ["Cmq", "Cmd_elevator"])
