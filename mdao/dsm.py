@@ -305,6 +305,12 @@ DISCIPLINES: tuple[Discipline, ...] = (
                 "buildup": Method(_build_buildup, "Raymer friction (Prandtl-Schlichting transition), form factors, "
                                                   "interference; Korn-Mason-Lock wave drag; complex-step partials")},
                _buildup_io, fidelity_key="drag"),
+    Discipline("semi_empirical", "body pitch (Multhopp), yaw (Raymer) and side force (DATCOM); tail dynamic pressure",
+               {"none": Method(None, "off"),
+                "standard": Method(None, "in the complete-aircraft model of `mdao performance` and trimmed polars "
+                                         "(mdao.studies.aircraft), not yet a stage of the group: aero:* are the "
+                                         "lifting surfaces' and the build-up's")},
+               _nothing, fidelity_key="semi_empirical", placement="outside"),
     Discipline("drag", "total drag: the sum of the drag parts the built stages give, and L/D",
                {"sum": Method(_build_drag_total, "analytic partials")}, _drag_io),
     Discipline("stability", "static stability derivatives, neutral point, static margin",

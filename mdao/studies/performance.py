@@ -64,6 +64,7 @@ class PerformanceStudy:
     stall: dict
     model: str
     parts: list  # DragPart of each built-up part at the configured speed
+    reynolds: dict  # lifting line: surface -> (lowest, highest station Re over the study, its tables' Re)
 
 
 def run_performance(ac: LoadedAircraft, mass: float | None = None, altitude: float | None = None,
@@ -79,10 +80,20 @@ def run_performance(ac: LoadedAircraft, mass: float | None = None, altitude: flo
     area = ac.si.reference.area
     covered = {n for n, s in ac.surfaces.items() if s.role in LIFTING_LINE_ROLES} if method == "lifting_line" else set()
 
+    reynolds = {}  # surface -> [lowest, highest station Re over the study, the tables' Re values]
+
     def model_at(speed: float) -> AircraftModel:
         st = _with_mach(ac, _state(ac, speed, altitude))
         if method == "lifting_line":
-            full.base.line.set_flight(speed, st.kinematic_viscosity)
+            line = full.base.line
+            line.set_flight(speed, st.kinematic_viscosity)
+            for k, name in enumerate(line.st.names):
+                sel = np.flatnonzero(line.st.surface == k)
+                re = line.reynolds[sel]
+                tables = sorted({p.reynolds for i in sel for polar in line.station_polars[i][:2]
+                                 for p in getattr(polar, "polars", ())})
+                entry = reynolds.setdefault(name, [np.inf, 0.0, tables])
+                entry[0], entry[1] = min(entry[0], float(re.min())), max(entry[1], float(re.max()))
         return AircraftModel(full.base, drag_parts(ac, st, covered), area, full.mach, full.bodies, full.buildup,
                              full.areas)
 
@@ -127,7 +138,7 @@ def run_performance(ac: LoadedAircraft, mass: float | None = None, altitude: flo
     except TrimError as err:
         optima = {"error": str(err)}
     return PerformanceStudy(ac, control, mass, density, trimmed, families, glide, optima, stall, full.description,
-                            model.parts)
+                            model.parts, reynolds)
 
 
 def _with_mach(ac: LoadedAircraft, state):
@@ -163,6 +174,9 @@ def summary(st: PerformanceStudy) -> dict:
     return {"aircraft": st.aircraft.name, "model": st.model, "control": st.control, "mass": st.mass,
             "density": st.density, "trimmed_polar": trimmed, "fixed_deflections": st.families,
             "speed_polar": glide, "optima": optima, "stall": stall,
+            "section_reynolds": {name: {"lowest": lo, "highest": hi, "tables": tables,
+                                        "outside_tables": bool(tables) and (lo < min(tables) or hi > max(tables))}
+                                 for name, (lo, hi, tables) in st.reynolds.items()},
             "parts": [{"name": p.name, "kind": p.kind, "friction": p.friction, "form": p.form,
                        "interference": p.interference, "wetted_area": p.wetted_area, "reynolds": p.reynolds,
                        "source": p.source} for p in st.parts]}
@@ -203,4 +217,8 @@ def performance_text(out: dict) -> str:
         lines.append(f"stall (trimmed CL_max {s['CL_max_trimmed']:.3f} at alpha {s['alpha']:.1f} deg): "
                      f"{s['speed_kmh']:.1f} km/h, {s['speed_kt']:.1f} kt"
                      + f"; CL_max set by {s['limited_by']}")
+    for name, r in out["section_reynolds"].items():
+        if r["outside_tables"]:
+            lines.append(f"warning: {name}: sections at Re {r['lowest']:.2e}-{r['highest']:.2e}, outside their polar "
+                         f"tables' Re {', '.join(f'{t:.2e}' for t in r['tables'])}: the nearest table is used")
     return "\n".join(lines)

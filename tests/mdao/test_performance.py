@@ -115,3 +115,11 @@ def test_tbw_drag_breakdown_by_part_and_kind(capsys):
         kinds = sum(row[k] for k in ("CDi", "CD_friction", "CD_form", "CD_interference", "CD_wave"))
         assert row["CD"] == pytest.approx(kinds, rel=1e-12)
         assert abs(row["Cm"]) <= 1e-6
+
+
+def test_reynolds_numbers_outside_the_section_tables_are_flagged(asw24):
+    """The ASW-24's wing table is at Re 1.5e6 only (configs/airfoils/polars): over the speed polar the
+    wing's stations run from about 0.6e6 to 2.8e6, and the report says so instead of extrapolating quietly."""
+    wing = asw24[2]["section_reynolds"]["wing"]
+    assert wing["tables"] == [1.5e6] and wing["outside_tables"]
+    assert wing["lowest"] < 1.5e6 < wing["highest"]
