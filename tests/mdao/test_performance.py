@@ -123,3 +123,18 @@ def test_reynolds_numbers_outside_the_section_tables_are_flagged(asw24):
     wing = asw24[2]["section_reynolds"]["wing"]
     assert wing["tables"] == [1.5e6] and wing["outside_tables"]
     assert wing["lowest"] < 1.5e6 < wing["highest"]
+
+
+def test_p92j_flaps_up_stall_speed():
+    """P92-J, 450 kg, flaps up, power off, ISA sea level (configs/p92j): the trimmed CL_max is within 10 % of
+    Raymer's estimate for an unswept wing of aspect ratio above 5, CL_max = 0.9 cl_max (Aircraft Design,
+    eq. 12.15), on the NACA 4415 table's cl_max 1.786 at Re 3e6. Measured: 1.573 (stall 67.4 km/h, 36.4 kt).
+    No published flaps-up figure of the P92-J was found (tecnam_p92j.yaml: a gap)."""
+    ac = load_aircraft(CONFIGS / "p92j")
+    study = run_performance(ac, alphas=np.arange(10.0, 21.0, 1.0), speeds=np.linspace(25.0, 40.0, 3),
+                            fixed_deflections=())
+    stall = summary(study)["stall"]
+    assert stall["CL_max_trimmed"] == pytest.approx(0.9 * 1.786, rel=0.10)
+    assert stall["limited_by"].startswith("stall")
+    lift = study.density * ac.si.reference.area * stall["CL_max_trimmed"]
+    assert stall["speed"] == pytest.approx(np.sqrt(2 * 450 * 9.80665 / lift), rel=1e-12)
