@@ -350,6 +350,27 @@ def cmd_performance(args) -> int:
     return 0
 
 
+def cmd_deck(args) -> int:
+    import shutil
+
+    from .studies.simulate import aircraft_files
+
+    ac = _load(args.config)
+    aero, inertia = aircraft_files(ac.path)
+    out = Path(args.out or Path("results") / ac.name)
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    for source, name in ((aero, f"{ac.name}_aero.dml"), (inertia, f"{ac.name}_inertia.dml")):
+        target = out / name
+        if target.exists() and not args.overwrite:
+            raise CliError(f"mdao deck: {target} exists; pass --overwrite to replace it")
+        shutil.copyfile(source, target)
+        written.append(str(target))
+    print(json.dumps({"aircraft": ac.name, "written": written, "cached": str(aero)}) if args.json
+          else "\n".join(f"wrote {w}" for w in written))
+    return 0
+
+
 def cmd_trim(args) -> int:
     from .config import load_simulation
     from .studies.simulate import run_trim, trim_summary
@@ -577,6 +598,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--csv", metavar="DIR", help="write trimmed_polar.csv and speed_polar.csv there")
     p.add_argument("--plot", metavar="FILE", help="PNG: trimmed lift curve, drag polar, speed polar, L/D")
     p.set_defaults(func=cmd_performance)
+
+    p = sub.add_parser("deck", help="DAVE-ML aerodynamic deck and inertia model of a configuration, for simulators")
+    p.add_argument("config")
+    p.add_argument("--out", help="folder (default results/<name>)")
+    p.add_argument("--overwrite", action="store_true")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_deck)
 
     p = sub.add_parser("stability", help="stability derivatives at one condition")
     p.add_argument("config")

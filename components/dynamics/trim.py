@@ -61,9 +61,10 @@ def _pitch(alpha, beta, phi, gamma):
 def trim(vehicle: Vehicle, controls: list[Control], speed: float, altitude: float, heading: float = 0.0,
          gamma: float = 0.0, turn_rate: float = 0.0, load_factor: float = 1.0, latitude: float = 0.0,
          longitude: float = 0.0, gravity: float | None = None, fixed: dict | None = None,
-         tolerance: float = 1e-8) -> Trim:
+         tolerance: float = 1e-8, free_gamma: bool = False) -> Trim:
     """Trim at true airspeed `speed` (m/s) and `altitude` (m). gravity: the local gravitation magnitude
-    (default: standard 9.80665). fixed: control values held (model units)."""
+    (default: standard 9.80665). fixed: control values held (model units). free_gamma: the flight-path
+    angle is an unknown too (a glider's steady glide: no thrust to hold a given angle); `gamma` starts it."""
     if speed <= 0:
         raise TrimError(f"trim needs a positive airspeed (got {speed})")
     if turn_rate and load_factor != 1.0:
@@ -76,15 +77,20 @@ def trim(vehicle: Vehicle, controls: list[Control], speed: float, altitude: floa
     turning = turn_rate != 0.0
     pull_rate = (load_factor - 1.0) * g / speed
 
+    n_controls = len(controls)
+
     def unpack(z):
         alpha, third = z[0], z[1]
         beta, phi = (0.0, third) if turning else (third, 0.0)
-        values = {c.name: v for c, v in zip(controls, z[2:])}
+        values = {c.name: v for c, v in zip(controls, z[2:2 + n_controls])}
         return alpha, beta, phi, values
+
+    def path_angle(z):
+        return z[2 + n_controls] if free_gamma else gamma
 
     def state(z):
         alpha, beta, phi, values = unpack(z)
-        theta = _pitch(alpha, beta, phi, gamma)
+        theta = _pitch(alpha, beta, phi, path_angle(z))
         c_bn = dcm_from_euler(heading, theta, phi)
         v_b = speed * np.array([np.cos(alpha) * np.cos(beta), np.sin(beta), np.sin(alpha) * np.cos(beta)])
         rates = turn_rate * np.array([-np.sin(theta), np.sin(phi) * np.cos(theta), np.cos(phi) * np.cos(theta)])
@@ -106,6 +112,9 @@ def trim(vehicle: Vehicle, controls: list[Control], speed: float, altitude: floa
     lower = [np.radians(-20.0), np.radians(-60.0 if turning else -20.0)] + [c.lower for c in controls]
     upper = [np.radians(45.0), np.radians(60.0 if turning else 20.0)] + [c.upper for c in controls]
     z0 = np.array([np.radians(2.0), 0.0] + [c.initial for c in controls])
+    if free_gamma:
+        lower, upper = lower + [np.radians(-45.0)], upper + [np.radians(45.0)]
+        z0 = np.append(z0, gamma)
     sol = least_squares(residual, z0, bounds=(lower, upper), xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=2000)
     r = residual(sol.x)
     names = dict(zip(RESIDUALS, np.concatenate([r[:3], r[3:] / size])))
@@ -113,7 +122,8 @@ def trim(vehicle: Vehicle, controls: list[Control], speed: float, altitude: floa
     x, theta, phi, rates, ctl = state(sol.x)
     if not np.all(np.abs(r) < tolerance * max(1.0, g)):
         detail = ", ".join(f"{k} {v:.3g}" for k, v in names.items())
-        limits = [c.name for c, v in zip(controls, sol.x[2:]) if np.isclose(v, c.lower) or np.isclose(v, c.upper)]
+        limits = [c.name for c, v in zip(controls, sol.x[2:2 + n_controls])
+                  if np.isclose(v, c.lower) or np.isclose(v, c.upper)]
         at_limit = f"; at a limit: {', '.join(limits)}" if limits else ""
         raise TrimError(f"no trim at {speed:.2f} m/s, {altitude:.1f} m: residuals {detail}{at_limit}")
     c_bn = dcm_from_euler(heading, theta, phi)

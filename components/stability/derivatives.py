@@ -87,6 +87,12 @@ class StabilityResult:
         return list(self.computed) + [f"d:{c}" for c in self.controls]
 
 
+def derivative_column(model: AeroModel, cond: Condition, variable: str) -> np.ndarray:
+    """COEFFICIENTS' derivatives with respect to a Condition field (alpha, beta in deg; p_hat, ...) or a
+    control ("d:<name>", per deg)."""
+    return _column(as_model(model), cond, variable)
+
+
 def _column(model: AeroModel, cond: Condition, variable: str) -> np.ndarray:
     """D COEFFICIENTS / d(one condition variable, or "d:<control>" per degree), exact by complex step
     where the model allows it."""

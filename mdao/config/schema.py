@@ -376,9 +376,14 @@ class Study(StrictModel):
 class SimVehicle(StrictModel):
     """A vehicle from DAVE-ML files (paths relative to the simulation file)."""
 
+    aircraft: Optional[str] = Field(
+        None, description="A configuration (aircraft.yaml or its folder): its aerodynamic deck (mdao deck, built from "
+        "its own stages and cached) and its mass block are the vehicle's aero and inertia models.")
     aero: Optional[str] = Field(None, description="DAVE-ML aerodynamic model (S-119 names); none: no aerodynamic loads.")
     propulsion: Optional[str] = Field(None, description="DAVE-ML propulsion model (thrustBodyForce_*, thrustBodyMoment_*).")
-    inertia: str = Field(description="DAVE-ML inertia model (totalMass, bodyMomentOfInertia_*, bodyProductOfInertia_*).")
+    inertia: Optional[str] = Field(
+        None, description="DAVE-ML inertia model (totalMass, bodyMomentOfInertia_*, bodyProductOfInertia_*); "
+        "required unless `aircraft` is given.")
     control: Optional[str] = Field(None, description="DAVE-ML control law in the loop (e.g. stability augmentation and "
                                    "autopilot): its commands come from the controls, its outputs drive the models.")
     inertia_inputs: dict[str, FiniteFloat] = Field(
@@ -386,6 +391,14 @@ class SimVehicle(StrictModel):
         "bodyPositionOfCmWrtMrc_* outputs, if any, move the loads from the moment reference to the centre of mass.")
     aero_forces: bool = Field(True, description="Apply the aerodynamic model's forces (false: its moments only).")
     aero_moments: bool = Field(True, description="Apply the aerodynamic model's moments.")
+
+    @model_validator(mode="after")
+    def _one_source(self):
+        if self.aircraft is not None and (self.aero is not None or self.inertia is not None):
+            raise ValueError("give either aircraft (its deck and mass) or aero and inertia files, not both")
+        if self.aircraft is None and self.inertia is None:
+            raise ValueError("an inertia model is required (or an aircraft configuration)")
+        return self
 
 
 class SimInitial(StrictModel):
@@ -416,11 +429,12 @@ class SimControl(StrictModel):
 class SimTrim(StrictModel):
     """Trim before the run; the trimmed attitude, rates and controls replace the initial ones."""
 
-    kind: Literal["level", "climb", "turn", "pullup"] = "level"
+    kind: Literal["level", "climb", "glide", "turn", "pullup"] = "level"
     speed: PositiveFloat = Field(description="True airspeed, length/s.")
     altitude: FiniteFloat
     heading: FiniteFloat = 0.0
-    flight_path: FiniteFloat = Field(0.0, description="Climb (+) or glide (-) angle, deg (kind climb).")
+    flight_path: FiniteFloat = Field(0.0, description="Climb (+) or glide (-) angle, deg (kind climb; kind glide: "
+                                     "the flight-path angle is found, this is its first guess).")
     turn_rate: FiniteFloat = Field(0.0, description="deg/s (kind turn).")
     load_factor: FiniteFloat = Field(1.0, description="Pull-up load factor (kind pullup).")
     controls: list[SimControl] = Field(min_length=1)

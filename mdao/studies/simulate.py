@@ -28,7 +28,10 @@ RECORD_VERSION = 1
 def vehicle_of(loaded: LoadedSimulation, with_control: bool = True) -> Vehicle:
     """The file's vehicle; with_control=False leaves its control law out (the plant, which trim solves)."""
     v = loaded.simulation.vehicle
-    inertia = read_daveml(loaded.file(v.inertia))
+    aero_file, inertia_file = (loaded.file(v.aero) if v.aero else None), (loaded.file(v.inertia) if v.inertia else None)
+    if v.aircraft is not None:
+        aero_file, inertia_file = aircraft_files(loaded.file(v.aircraft))
+    inertia = read_daveml(inertia_file)
     values = inertia.evaluate(v.inertia_inputs)
     offset = np.zeros(3)
     for k, axis in enumerate("XYZ"):
@@ -38,8 +41,8 @@ def vehicle_of(loaded: LoadedSimulation, with_control: bool = True) -> Vehicle:
             offset[k] = to_si(values[key], inertia.variables[key].units)
     reference = -offset  # the moment reference relative to the centre of mass, body axes
     parts = []
-    if v.aero:
-        parts.append(DaveAero(loaded.file(v.aero), forces=v.aero_forces, moments=v.aero_moments,
+    if aero_file is not None:
+        parts.append(DaveAero(aero_file, forces=v.aero_forces, moments=v.aero_moments,
                               moment_reference=reference))
     if v.propulsion:
         parts.append(DavePropulsion(loaded.file(v.propulsion), moment_reference=reference))
@@ -47,6 +50,22 @@ def vehicle_of(loaded: LoadedSimulation, with_control: bool = True) -> Vehicle:
     if v.control and with_control and forces is not None:
         forces = DaveController(loaded.file(v.control), forces)
     return Vehicle(mass_properties(inertia), forces, loaded.simulation.name)
+
+
+def aircraft_files(config: Path) -> tuple[Path, Path]:
+    """(aerodynamic deck, inertia model) of a configuration, both DAVE-ML, from the deck cache."""
+    from ..config import load_aircraft
+    from ..io.daveml_deck import write_inertia
+    from .deck import deck_file
+
+    ac = load_aircraft(config)
+    aero = deck_file(ac)
+    if ac.si.mass is None:
+        raise ValueError(f"{ac.path}: mass: the configuration has no mass block to fly with")
+    inertia = aero.with_name(aero.name.replace("_aero.dml", "_inertia.dml"))
+    if not inertia.is_file():
+        write_inertia(ac.name, ac.si.mass, inertia)
+    return aero, inertia
 
 
 def earth_of(loaded: LoadedSimulation):
@@ -77,7 +96,7 @@ def run_trim(loaded: LoadedSimulation, vehicle: Vehicle | None = None):
         return trim_level_rotating(vehicle, earth_of(loaded), controls, t.speed * L, t.altitude * L, t.heading * DEG,
                                    init.latitude, init.longitude, fixed=fixed)
     return trim(vehicle, controls, t.speed * L, t.altitude * L, heading=t.heading * DEG,
-                gamma=t.flight_path * DEG if t.kind == "climb" else 0.0,
+                gamma=t.flight_path * DEG if t.kind in ("climb", "glide") else 0.0, free_gamma=t.kind == "glide",
                 turn_rate=t.turn_rate * DEG if t.kind == "turn" else 0.0,
                 load_factor=t.load_factor if t.kind == "pullup" else 1.0,
                 latitude=init.latitude, longitude=init.longitude, fixed=fixed)
@@ -107,7 +126,9 @@ def run_simulation(loaded: LoadedSimulation, progress=None) -> dict:
 
 
 def trim_summary(t) -> dict:
+    vn, ve, vd = t.initial.velocity_ned if t.initial is not None else (1.0, 0.0, 0.0)
     return {"alpha_deg": float(np.degrees(t.alpha)), "beta_deg": float(np.degrees(t.beta)),
+            "flight_path_deg": float(np.degrees(np.arctan2(-vd, np.hypot(vn, ve)))),
             "euler_deg": [float(np.degrees(a)) for a in t.euler], "controls": {k: float(v) for k, v in t.controls.items()},
             "residuals": {k: float(v) for k, v in t.residuals.items()}}
 

@@ -1,0 +1,205 @@
+"""The aerodynamic deck of a configuration (the `mdao deck` verb, and the simulator's vehicle from an
+aircraft file): its complete-aircraft model (mdao.studies.aircraft, at the fidelity it selects)
+tabulated for the 6-DOF simulator and written as DAVE-ML (mdao.io.daveml_deck).
+
+Tables: lift and drag (wind axes), body-axis side force and moments (x forward, y right, z down),
+moments about the configured centre of mass:
+- C(alpha, beta) of the six coefficients, controls at zero, no rotation;
+- dC(alpha, delta) of each control: C(alpha, 0, delta) - C(alpha, 0, 0);
+- dC/dp_hat, dC/dq_hat, dC/dr_hat (alpha): the rate derivatives at beta 0 (exact, complex step).
+The simulator sums them: C = C(alpha, beta) + sum dC(alpha, delta) + C_p p b/2V + C_q q c/2V + C_r r b/2V.
+Alpha is asked from -20 to 90 deg on the lifting line, whose continuation sweep follows the polar past
+stall (every other solve at an alpha starts from that sweep's circulation, and beta and deflections are
+continued outwards from zero, so the tables stay on one branch); the lattice, linear, stops at 20 deg.
+An alpha where any solve fails is left out, with every alpha beyond it (the tables never interpolate
+across a gap), and listed in the deck's header. On the ASW-24 the line converges with sideslip up to
+about 20 deg alpha: past stall, asymmetric flow has no converged solution yet. The alpha-dot
+derivatives are not in the deck: the simulator gives its models no alpha-dot input yet.
+The deck is cached on disk (MDAO_AERO_CACHE/decks, default ~/.cache/mdao-aero/decks), keyed by the
+configuration's validated content, the files it reads and the deck settings.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from components.aero.interface import AeroModelError, Condition
+from components.stability.derivatives import COEFFICIENTS, derivative_column
+
+from ..config.loader import LoadedAircraft
+from ..dsm import flight_state_of
+
+# Lift and drag (wind axes) rather than body-axis X and Z: they are smooth in alpha (CL sin alpha in CX
+# is not), so the tables interpolate them linearly to a small error; the simulator turns them to body axes.
+BODY = ("CL", "CD", "CY", "Cl_b", "Cm_b", "Cn_b")
+S119 = {"CL": "totalCoefficientOfLift", "CD": "totalCoefficientOfDrag", "CY": "aeroBodyForceCoefficient_Y",
+        "Cl_b": "aeroBodyMomentCoefficient_Roll", "Cm_b": "aeroBodyMomentCoefficient_Pitch",
+        "Cn_b": "aeroBodyMomentCoefficient_Yaw"}
+_COLUMN = {"CL": "CL", "CD": "CD", "CY": "CFy", "Cl_b": "CMx", "Cm_b": "CMy", "Cn_b": "CMz"}
+# 1 deg where aircraft fly (linear interpolation of CD's curvature: ~4e-5 in CD), coarser beyond
+ALPHA_LIFTING_LINE = np.concatenate([np.arange(-20.0, -10.0, 2.0), np.arange(-10.0, 20.0, 1.0),
+                                     np.arange(20.0, 90.001, 5.0)])
+ALPHA_LATTICE = np.arange(-10.0, 20.001, 1.0)
+BETAS = np.array([-20.0, -10.0, -5.0, 0.0, 5.0, 10.0, 20.0])
+DEFLECTIONS = np.array([-20.0, -15.0, -10.0, -7.5, -5.0, -2.5, 0.0, 2.5, 5.0, 7.5, 10.0, 15.0, 20.0])
+RATES = ("p_hat", "q_hat", "r_hat")
+DECK_VERSION = 3
+
+
+class DeckError(ValueError):
+    """A deck that cannot be built (no converged alpha)."""
+
+
+@dataclass
+class Deck:
+    name: str
+    model: str  # the complete model's one-line description
+    alphas: np.ndarray
+    betas: np.ndarray
+    deflections: dict  # control -> breakpoints (deg)
+    base: dict  # coefficient -> (n_alpha, n_beta)
+    increments: dict  # control -> coefficient -> (n_alpha, n_delta)
+    rates: dict  # p_hat / q_hat / r_hat -> coefficient -> (n_alpha,)
+    reference: dict  # area m^2, span m, chord m
+    left_out: list = field(default_factory=list)  # (alpha, reason)
+    sources: dict = field(default_factory=dict)  # table -> the stage that produced it
+    key: str = ""
+
+
+def _content_key(ac: LoadedAircraft, settings: dict) -> str:
+    h = hashlib.sha256()
+    h.update(ac.si.model_dump_json().encode())
+    h.update(json.dumps(settings, sort_keys=True, default=float).encode())
+    base = ac.path.parent
+    for surf in ac.config.surfaces:
+        for sec in surf.sections:
+            files = [getattr(p, "file", None) for p in (sec.polars or [])] + [sec.airfoil]
+            for f in files:
+                if isinstance(f, str) and (base / f).is_file():
+                    h.update((base / f).read_bytes())
+    h.update(f"deck {DECK_VERSION}".encode())
+    return h.hexdigest()[:20]
+
+
+def _cache_dir() -> Path:
+    root = os.environ.get("MDAO_AERO_CACHE")
+    return (Path(root) if root else Path.home() / ".cache" / "mdao-aero") / "decks"
+
+
+def build_deck(ac: LoadedAircraft, method: str | None = None, alphas=None, betas=BETAS,
+               deflections=DEFLECTIONS) -> Deck:
+    """Tabulate the configuration's complete model at its configured flight state (see module docstring)."""
+    from .aircraft import aircraft_model
+
+    method = method or ac.config.fidelity.aero.method
+    f = ac.si.flight
+    state = flight_state_of(ac, f.mach)
+    model = aircraft_model(ac, state, method)
+    alphas = np.asarray(alphas if alphas is not None else
+                        (ALPHA_LIFTING_LINE if method == "lifting_line" else ALPHA_LATTICE), float)
+    left_out = []
+    if method == "lifting_line":
+        sweep = model.base.line.sweep(alphas)
+        model.base.branch = {round(float(r.alpha), 9): r.gamma for r in sweep if r.converged}
+        left_out += [(float(r.alpha), f"the continuation sweep did not converge (residual {r.residual:.1e})")
+                     for r in sweep if not r.converged]
+    controls = tuple(model.controls)
+    base, increments = {}, {c: {} for c in controls}
+    rates = {r: {} for r in RATES}
+    rows = {k: [] for k in ("base", "rates", *controls)}
+    kept = []
+    for alpha in alphas:
+        if any(abs(alpha - a) < 1e-9 for a, _ in left_out):
+            continue
+        try:
+            zero = model.coefficients(Condition(alpha=float(alpha)))
+            cond = Condition(alpha=float(alpha))
+            columns = {r: derivative_column(model, cond, r) for r in RATES}
+            a = float(alpha)
+            grid = _continued(model, a, betas, lambda b, a=a: Condition(alpha=a, beta=float(b)))
+            per_control = {c: _continued(model, a, deflections,
+                                         lambda d, c=c, a=a: Condition(alpha=a, deflections={c: float(d)}))
+                           for c in controls}
+        except AeroModelError as err:
+            left_out.append((float(alpha), str(err)))
+            continue
+        kept.append(float(alpha))
+        rows["base"].append([[float(np.real(y[k])) for y in grid] for k in BODY])
+        for c in controls:
+            rows[c].append([[float(np.real(y[k] - zero[k])) for y in per_control[c]] for k in BODY])
+        rows["rates"].append({r: [float(np.real(columns[r][COEFFICIENTS.index(_COLUMN[k])])) for k in BODY]
+                              for r in RATES})
+    # The tables are interpolated: keep the unbroken run of alphas around zero, never bridge a gap.
+    gaps = sorted(a for a, _ in left_out)
+    lo = max([a for a in gaps if a < 0.0], default=-np.inf)
+    hi = min([a for a in gaps if a >= 0.0], default=np.inf)
+    keep = [i for i, a in enumerate(kept) if lo < a < hi]
+    for i, a in enumerate(kept):
+        if i not in keep:
+            left_out.append((a, f"beyond alpha {lo if a < lo else hi:g} deg, which is left out (the tables never "
+                                "interpolate across a gap)"))
+    kept = [kept[i] for i in keep]
+    rows = {k: [v[i] for i in keep] for k, v in rows.items()}
+    if len(kept) < 2:
+        raise DeckError(f"{ac.path}: fewer than two alphas converged for the deck: "
+                        + "; ".join(f"{a:g} deg: {why}" for a, why in left_out))
+    for i, k in enumerate(BODY):
+        base[k] = np.array([r[i] for r in rows["base"]])
+        for c in controls:
+            increments[c][k] = np.array([r[i] for r in rows[c]])
+        for r in RATES:
+            rates[r][k] = np.array([row[r][i] for row in rows["rates"]])
+    ref = ac.si.reference
+    stage = model.description
+    sources = {"base": f"{stage}: coefficients at each (alpha, beta)",
+               "controls": f"{stage}: increments of each control at beta 0",
+               "rates": f"{stage}: complex-step derivatives at beta 0"}
+    return Deck(ac.name, stage, np.array(kept), np.asarray(betas, float), {c: np.asarray(deflections, float)
+                                                                           for c in controls},
+                base, increments, rates, {"area": ref.area, "span": ref.span, "chord": ref.chord},
+                sorted(left_out), sources)
+
+
+def _continued(model, alpha: float, values, condition_of) -> list:
+    """Coefficients over one more variable (beta or a deflection) at an alpha, each solve starting from
+    its neighbour's circulation outwards from zero on the lifting line (as the alpha sweep does)."""
+    base = getattr(model.base, "branch", None)
+    values = np.asarray(values, float)
+    out = [None] * len(values)
+    start = int(np.argmin(np.abs(values)))
+    key = round(alpha, 9)
+    saved = None if base is None else base.get(key)
+    for order in (range(start, len(values)), range(start, -1, -1)):
+        if base is not None and saved is not None:
+            base[key] = saved
+        for i in order:
+            if out[i] is not None:
+                continue
+            out[i] = model.coefficients(condition_of(values[i]))
+            if base is not None:
+                base[key] = model.base._last[1].gamma
+    if base is not None and saved is not None:
+        base[key] = saved
+    return out
+
+
+def deck_file(ac: LoadedAircraft, method: str | None = None) -> Path:
+    """The configuration's DAVE-ML deck, from the cache or built and cached now."""
+    from ..io.daveml_deck import write_deck
+
+    method = method or ac.config.fidelity.aero.method
+    key = _content_key(ac, {"method": method, "betas": BETAS.tolist(), "deflections": DEFLECTIONS.tolist()})
+    path = _cache_dir() / f"{ac.name}_{key}_aero.dml"
+    if not path.is_file():
+        deck = build_deck(ac, method)
+        deck.key = key
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(".tmp")
+        write_deck(deck, tmp)
+        tmp.replace(path)  # whole or absent: a killed build never leaves half a deck in the cache
+    return path

@@ -1,0 +1,92 @@
+"""The aerodynamic deck of a configuration (mdao.studies.deck, written as DAVE-ML) and the ASW-24 flown
+from its own YAML (configs/asw24/glide.yaml). The reference is the project's complete-aircraft model
+itself, the deck's source, and the performance stage's trim of it (a separate code path: Brent and
+Newton on the model, not least squares on the 6-DOF equations with the tabulated deck)."""
+import json
+
+import numpy as np
+import pytest
+
+from components.aero.interface import Condition
+from components.dynamics.daveml import read_daveml
+from mdao.cli import main
+from mdao.config import load_aircraft
+from mdao.dsm import flight_state_of
+from mdao.studies.aircraft import aircraft_model
+from mdao.studies.performance import run_performance, summary
+
+from tests.conftest import CONFIGS
+
+
+@pytest.fixture(scope="module")
+def deck(tmp_path_factory):
+    """The ASW-24 deck, built into an empty cache (the build itself is under test)."""
+    import os
+
+    cache = tmp_path_factory.mktemp("cache")
+    old = os.environ.get("MDAO_AERO_CACHE")
+    os.environ["MDAO_AERO_CACHE"] = str(cache)
+    from mdao.studies.simulate import aircraft_files
+
+    aero, inertia = aircraft_files(CONFIGS / "asw24" / "aircraft.yaml")
+    yield aero, inertia, cache
+    if old is None:
+        del os.environ["MDAO_AERO_CACHE"]
+    else:
+        os.environ["MDAO_AERO_CACHE"] = old
+
+
+def test_deck_reproduces_the_model_between_its_breakpoints(deck):
+    """At alpha 3.5 deg (between breakpoints) and elevator -6 deg, the DAVE-ML deck gives the model's CL,
+    Cm within 2e-3 and CD within 1e-4 (linear interpolation on 1 deg and 2.5 deg grids); at a
+    breakpoint, 1e-9."""
+    ac = load_aircraft(CONFIGS / "asw24")
+    model = aircraft_model(ac, flight_state_of(ac, ac.si.flight.mach))
+    dml = read_daveml(deck[0])
+    for alpha, delta, tol in ((3.5, -6.0, (2e-3, 1e-4, 2e-3)), (4.0, -5.0, (1e-9, 1e-9, 1e-9))):
+        y = model.coefficients(Condition(alpha=alpha, deflections={"elevator": delta}))
+        v = dml.evaluate({"vt": 28.0, "alpha": alpha, "beta": 0.0, "d_elevator": delta})
+        assert v["CL"] == pytest.approx(y["CL"], abs=tol[0])
+        assert v["CD"] == pytest.approx(y["CD"], abs=tol[1])
+        assert v["Cm_b"] == pytest.approx(y["Cm_b"], abs=tol[2])
+
+
+def test_deck_header_names_its_stage_and_what_it_left_out(deck):
+    text = deck[0].read_text()
+    assert "lifting line (82 stations" in text and "build-up" in text
+    assert "left out of every table" in text  # post-stall sideslip does not converge yet (module docstring)
+    import re
+
+    alphas = [float(v) for v in re.search(r'bpID="ALPHA" units="deg"><bpVals>([^<]*)<', text).group(1).split(",")]
+    assert alphas[0] == -20.0 and alphas[-1] >= 18.0 and np.all(np.diff(alphas) > 0)
+
+
+def test_asw24_glides_from_its_own_yaml(deck, capsys):
+    """configs/asw24/glide.yaml: the 6-DOF trim of the deck equals the performance stage's trim of the model
+    at 100 km/h, 300 m, within 0.01 deg in alpha and flight path and 0.02 deg of elevator (measured 0.003,
+    0.004, 0.007), and hands-off the glide holds for 30 s: sink within 0.5 % of the performance polar's."""
+    assert main(["trim", str(CONFIGS / "asw24" / "glide.yaml"), "--json"]) == 0
+    trimmed = json.loads(capsys.readouterr().out)
+    ac = load_aircraft(CONFIGS / "asw24")
+    g = summary(run_performance(ac, altitude=300.0, alphas=np.linspace(-2, 8, 5), speeds=[27.7778],
+                                fixed_deflections=()))["speed_polar"][0]
+    assert trimmed["alpha_deg"] == pytest.approx(g["alpha"], abs=0.01)
+    assert trimmed["controls"]["elevator"] == pytest.approx(g["deflection"], abs=0.02)
+    assert trimmed["flight_path_deg"] == pytest.approx(-np.degrees(np.arctan(1 / g["glide_ratio"])), abs=0.01)
+    assert max(abs(v) for v in trimmed["residuals"].values()) < 1e-7
+    from mdao.config import load_simulation
+    from mdao.studies.simulate import run_simulation
+
+    run = run_simulation(load_simulation(CONFIGS / "asw24" / "glide.yaml"))
+    out = run["result"].outputs
+    sink = np.asarray(out["feVelocity_ft_s_Z"]) * 0.3048  # local NED, down positive: the sink rate, m/s
+    assert sink[0] == pytest.approx(g["sink"], rel=0.005) and sink[-1] == pytest.approx(g["sink"], rel=0.005)
+    assert np.ptp(out["eulerAngle_deg_Pitch"]) < 0.05
+
+
+def test_deck_cli_writes_and_refuses_to_overwrite(deck, tmp_path, capsys):
+    assert main(["deck", str(CONFIGS / "asw24"), "--out", str(tmp_path), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert len(out["written"]) == 2 and (tmp_path / "asw24_aero.dml").is_file()
+    assert main(["deck", str(CONFIGS / "asw24"), "--out", str(tmp_path)]) == 2
+    assert "--overwrite" in capsys.readouterr().err
