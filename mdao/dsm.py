@@ -323,9 +323,9 @@ DISCIPLINES: tuple[Discipline, ...] = (
                {"balance": Method(None, "not built yet (issue: flying the project's own aircraft)")}, _nothing,
                block="trim"),
     Discipline("simulation", "6-DOF time simulation of the trimmed aircraft",
-               {"six_dof": Method(None, "the simulator flies DAVE-ML vehicles (mdao simulate, components/dynamics); "
-                                        "flying this configuration needs its aerodynamic deck (issue: flying the "
-                                        "project's own aircraft)")}, _nothing,
+               {"six_dof": Method(None, "mdao simulate flies DAVE-ML vehicles, this configuration among them: a "
+                                        "simulation file's `vehicle: {aircraft: aircraft.yaml}` builds its deck "
+                                        "(mdao deck) from these stages")}, _nothing,
                placement="outside"),
 )
 
