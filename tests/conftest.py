@@ -40,3 +40,21 @@ def minimal_study(path: Path, driver: str | None = None, **replace) -> Path:
         text = text.replace(old, new)
     path.write_text(text)
     return path
+
+
+def elliptic_wing(aspect_ratio: float = 8.0, sections: int = 60, chordwise: int = 1, spanwise: int = 40,
+                  controls=()):
+    """(SurfaceGeometry, span) of an elliptic wing of unit root chord with a straight quarter-chord line,
+    sections clustered at the tip (the analytic checks' planform)."""
+    import numpy as np
+
+    from components.geometry.surface import SurfaceGeometry
+
+    b = aspect_ratio * np.pi / 4
+    theta = np.linspace(0.0, np.pi / 2, sections)
+    y = b / 2 * np.sin(theta)
+    y[-1] = b / 2 * 0.9995
+    c = np.sqrt(1 - (2 * y / b) ** 2)
+    wing = SurfaceGeometry("wing", "wing", True, np.column_stack([-0.25 * c, y, 0 * y]), c, np.zeros(sections), (),
+                           chordwise, spanwise, "cosine", tuple(controls))
+    return wing, b

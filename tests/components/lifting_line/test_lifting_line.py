@@ -14,7 +14,7 @@ from mdao.cli import main
 from mdao.config import load_aircraft
 from mdao.studies.analyze import analyze
 
-from tests.conftest import CONFIGS
+from tests.conftest import CONFIGS, elliptic_wing
 
 POLARS = CONFIGS / "airfoils" / "polars"
 
@@ -41,12 +41,7 @@ def test_elliptic_wing_with_a_linear_polar():
     """Prandtl's elliptic wing (Anderson, Fundamentals of Aerodynamics, sec. 5.3.1): e = 1 and
     CL_alpha = a0 / (1 + a0/(pi AR)); within 0.5 % (discrete stations, near-field drag)."""
     AR = 8.0
-    b = AR * np.pi / 4
-    theta = np.linspace(0.0, np.pi / 2, 60)
-    y = b / 2 * np.sin(theta)
-    y[-1] = b / 2 * 0.9995
-    c = np.sqrt(1 - (2 * y / b) ** 2)
-    wing = SurfaceGeometry("wing", "wing", True, np.column_stack([-0.25 * c, y, 0 * y]), c, np.zeros(60), (), 1, 40, "cosine")
+    wing, b = elliptic_wing(AR)
     line = line_for(wing, LinearPolar(), area=np.pi * b / 4, span=b)
     r = line.solve(4.0)
     CL, CDi = r.coefficients["CL"], r.coefficients["CDi"]
@@ -234,18 +229,7 @@ def test_symmetric_half_equals_the_full_solve():
     assert line.solve(8.0, beta=3.0).method == "newton"  # sideslip: the full system
 
 
-def _elliptic_wing(AR=8.0, n=60, controls=()):
-    b = AR * np.pi / 4
-    theta = np.linspace(0.0, np.pi / 2, n)
-    y = b / 2 * np.sin(theta)
-    y[-1] = b / 2 * 0.9995
-    c = np.sqrt(1 - (2 * y / b) ** 2)
-    wing = SurfaceGeometry("wing", "wing", True, np.column_stack([-0.25 * c, y, 0 * y]), c, np.zeros(n), (), 1, 40,
-                           "cosine", controls)
-    return wing, b
-
-
-def test_roll_damping_of_the_elliptic_wing():
+def test_roll_damping_of_theelliptic_wing():
     """Lifting-line roll damping of an elliptic wing with section slope a0 (the antisymmetric sin 2theta
     mode of Prandtl's equation; e.g. Phillips, Mechanics of Flight, 2nd ed., eq. 9.3.x / Etkin & Reid):
     Cl_p = -(a0 / 8) / (1 + 2 a0 / (pi AR)); a0 = 2 pi, AR 8: -0.5236. Within 1 % (discrete stations)."""
@@ -253,7 +237,7 @@ def test_roll_damping_of_the_elliptic_wing():
     from components.stability import stability_derivatives
 
     AR = 8.0
-    wing, b = _elliptic_wing(AR)
+    wing, b = elliptic_wing(AR)
     line = line_for(wing, LinearPolar(), area=np.pi * b / 4, span=b)
     result = stability_derivatives(lambda m: LiftingLineModel(line), Condition(alpha=2.0), 0.0).as_dict()
     a0 = 2 * np.pi
@@ -276,12 +260,12 @@ def test_full_span_flap_shifts_the_lift_curve_by_thin_airfoil_effectiveness():
     tau, dcm = flap_effectiveness(0.75)
     assert tau == pytest.approx(1 - (2 * np.pi / 3 - np.sqrt(3) / 2) / np.pi, rel=1e-12)
     assert tau == pytest.approx(0.609, abs=5e-4) and dcm == pytest.approx(-0.6495, abs=5e-4)
-    wing, b = _elliptic_wing(8.0, controls=(ControlSpec("flap", 0.0, 1.0, 0.75, 1.0, 1),))
+    wing, b = elliptic_wing(8.0, controls=(ControlSpec("flap", 0.0, 1.0, 0.75, 1.0, 1),))
     line = line_for(wing, LinearPolar(), area=np.pi * b / 4, span=b)
     d = stability_derivatives(lambda m: LiftingLineModel(line), Condition(alpha=2.0), 0.0).as_dict()
     assert d["CLd_flap"] / np.radians(1.0) / d["CLa"] == pytest.approx(tau, rel=1e-3)
     # An aileron (sign_dup -1) rolls the wing and leaves the lift alone.
-    wing, b = _elliptic_wing(8.0, controls=(ControlSpec("aileron", 0.5, 1.0, 0.75, 1.0, -1),))
+    wing, b = elliptic_wing(8.0, controls=(ControlSpec("aileron", 0.5, 1.0, 0.75, 1.0, -1),))
     line = line_for(wing, LinearPolar(), area=np.pi * b / 4, span=b)
     d = stability_derivatives(lambda m: LiftingLineModel(line), Condition(alpha=2.0), 0.0).as_dict()
     assert abs(d["CLd_aileron"]) < 1e-9 and d["Cld_aileron"] < -1e-4

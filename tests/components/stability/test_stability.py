@@ -172,14 +172,10 @@ def test_alpha_dot_lag_gives_the_far_field_downwash_of_an_elliptic_wing(branch):
     from components.vlm import Reference, VLMSystem, build_lattice
     from components.vlm.model import VLMModel
 
-    AR, n = 8.0, 60
-    b = AR * np.pi / 4
-    theta = np.linspace(0.0, np.pi / 2, n)
-    y = b / 2 * np.sin(theta)
-    y[-1] = b / 2 * 0.9995
-    c = np.sqrt(1 - (2 * y / b) ** 2)
-    wing = SurfaceGeometry("wing", "wing", True, np.column_stack([-0.25 * c, y, 0 * y]), c, np.zeros(n), (), 4, 30,
-                           "cosine")
+    from tests.conftest import elliptic_wing
+
+    AR = 8.0
+    wing, b = elliptic_wing(AR, chordwise=4, spanwise=30)
     x_tail = 10 * b
     tail = SurfaceGeometry("tail", "htail", True, np.array([[x_tail, 0.0, 0.0], [x_tail, 0.3, 0.0]]),
                            np.array([0.1, 0.1]), np.zeros(2), (), 2, 6, "cosine",
