@@ -463,6 +463,13 @@ class LiftingLine:
                         {k: float(v_) for k, v_ in coefficients.items()},
                         G, local_alpha, cl, cd, self.reynolds, stalled, clipped, continued_from, surface_CL, flow)
 
+    def surface_lift(self, alpha, G, flow: Flow) -> dict:
+        """Each surface's share of CL (stability axes) for a solved circulation."""
+        force = self._loads(flow, G)[1][0]
+        lift_dir = np.array([-np.sin(alpha * DEG), 0.0, np.cos(alpha * DEG)])
+        return {name: float(np.real(force[self.st.surface == k].sum(axis=0) @ lift_dir)) / (0.5 * self.reference.area)
+                for k, name in enumerate(self.st.names)}
+
     def coefficient_dict(self, alpha, beta, G, flow: Flow | None = None) -> dict:
         """Every coefficient of a solved circulation (components.aero.interface names: stability and
         body axes, CD = CDi + CDp); complex-step safe. flow: the condition's rates and controls, if any."""

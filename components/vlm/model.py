@@ -33,7 +33,7 @@ class VLMModel:
                             f"{system.lattice.n_panels} panels{', section profile drag' if profile else ''})")
 
     def coefficients(self, condition: Condition) -> dict:
-        y = dict(zip(OUTPUTS, self.system.output_vector(condition)))
+        y = dict(zip(self.system.output_names, self.system.output_vector(condition)))  # with CL_<surface>
         if condition.alphadot_hat != 0:
             for key, value in zip(OUTPUTS, self.downwash_lag(condition)):
                 y[key] = y[key] + value * condition.alphadot_hat

@@ -158,6 +158,7 @@ def summary(st: PerformanceStudy) -> dict:
                                            "CD_wave") if k in y})
             if "CDp" in y:
                 row["CDp"] = y["CDp"]
+            row["lift_share"] = {k[3:]: v for k, v in y.items() if k.startswith("CL_")}
             row["L_over_D"] = y["CL"] / y["CD"]
         else:
             row["reason"] = p.reason

@@ -65,6 +65,10 @@ def test_asw24_polar_is_not_parabolic_at_low_lift(asw24):
 def test_every_trimmed_point_has_zero_pitching_moment_and_untrimmed_ones_say_why(asw24):
     rows = asw24[2]["trimmed_polar"]
     assert all(abs(r["Cm"]) <= 1e-6 for r in rows if r["trimmed"])
+    # each surface's share of the trimmed lift: they sum to CL, and the tail carries a download when stable
+    for r in (r for r in rows if r["trimmed"]):
+        assert sum(r["lift_share"].values()) == pytest.approx(r["CL"], rel=1e-9, abs=1e-12)
+    assert all(r["lift_share"]["htail"] < 0 for r in rows if r["trimmed"] and r["CL"] > 0.3)
     untrimmed = [r for r in rows if not r["trimmed"]]
     assert untrimmed and all("elevator" in r["reason"] and "authority" in r["reason"] for r in untrimmed)
     assert asw24[2]["stall"]["limited_by"].startswith("the pitch control's authority")
