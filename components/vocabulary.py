@@ -84,6 +84,10 @@ VARIABLES: tuple[Variable, ...] = (
     Variable("aero:CD_form", None, _COEFFICIENT, "form-factor drag of the built-up parts (Raymer FF - 1)"),
     Variable("aero:CD_interference", None, _COEFFICIENT, "interference drag of the built-up parts (Raymer Q - 1)"),
     Variable("aero:CD_wave", None, _COEFFICIENT, "wave drag (Korn-Mason-Lock)"),
+    # trim
+    Variable("mass:weight", "N", "1", "aircraft weight the trim balances (lift = weight)"),
+    Variable("trim:CL_required", None, "1", "lift coefficient of level flight, weight / (q S_ref)"),
+    Variable("trim:Cm_target", None, "1", "pitching moment the trim holds (0: trimmed)"),
     # stability
     Variable("stab:CLa", "1/rad", "1", "lift-curve slope dCL/dalpha"),
     Variable("stab:Cma", "1/rad", "1", "pitch stiffness dCm/dalpha about the reference point"),

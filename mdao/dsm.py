@@ -281,6 +281,24 @@ def _stability_io(ctx):
     return _aero_inputs(ctx), set(OUTPUTS)
 
 
+def _trim_io(ctx):
+    from .studies.performance import pitch_control
+
+    return ({"aero:CL", "aero:Cm", "flight:dynamic_pressure", "mass:weight", "trim:Cm_target"},
+            {"flight:alpha", f"control:{pitch_control(ctx.aircraft)}", "trim:CL_required"})
+
+
+def _build_trim(ctx: PointContext) -> om.System:
+    from components.performance.component import trim_group
+
+    from .studies.performance import G0, pitch_control
+
+    ac = ctx.aircraft
+    if ac.si.mass is None:
+        raise ValueError(f"{ac.path}: mass: fidelity.trim balance needs the configuration's mass")
+    return trim_group(pitch_control(ac), ac.si.reference.area, ac.si.mass.mass * G0, ac.si.flight.alpha)
+
+
 def _nothing(ctx):
     return set(), set()
 
@@ -320,8 +338,10 @@ DISCIPLINES: tuple[Discipline, ...] = (
                                                         "aero model; partials from its exact sensitivities")},
                _stability_io, fidelity_key="stability"),
     Discipline("trim", "alpha and pitch control for lift = weight and Cm = 0 (a coupled block with its solver)",
-               {"balance": Method(None, "not built yet (issue: flying the project's own aircraft)")}, _nothing,
-               block="trim"),
+               {"none": Method(None, "not in the model (flight:alpha and the controls are inputs; a study may trim "
+                                     "with constraints, or fidelity.trim.method balance adds it)"),
+                "balance": Method(_build_trim, "two balances around the aero stage, Newton solve of the group, "
+                                               "analytic partials")}, _trim_io, fidelity_key="trim", block="trim"),
     Discipline("simulation", "6-DOF time simulation of the trimmed aircraft",
                {"six_dof": Method(None, "mdao simulate flies DAVE-ML vehicles, this configuration among them: a "
                                         "simulation file's `vehicle: {aircraft: aircraft.yaml}` builds its deck "
@@ -385,11 +405,34 @@ def populate_group(group: om.Group, ac: LoadedAircraft, fidelity: Optional[dict]
     """Add the configuration's built disciplines to `group` (call from a Group's setup): one analysis
     point at the configuration's flight condition, every variable promoted."""
     ctx = context_of(ac, fidelity)
-    for row in rows_for(ctx):
-        if row.built and row.discipline.placement == "group":
-            _add(group, row, ctx)
-    set_flight_defaults(group, ac, ctx.mach)
+    rows = [r for r in rows_for(ctx) if r.built and r.discipline.placement == "group"]
+    _add_rows(group, rows, ctx)
+    set_flight_defaults(group, ac, ctx.mach, trimmed=any(r.discipline.block == "trim" for r in rows))
     return group
+
+
+BLOCK_SUFFIX = "_block"
+TRIM_LOOP = ("aero", "trim")  # the disciplines the trim block solves together
+
+
+def _add_rows(group: om.Group, rows: list[Row], ctx: PointContext) -> None:
+    """Add the rows in order; with the trim built, the aero stage and the trim balances go into one
+    subgroup `trim_block` with its own Newton solver (the loop alpha, control -> CL, Cm -> alpha, control;
+    the airfoil stage's discrete polars stay outside it, as Newton requires)."""
+    trimmed = any(r.discipline.block == "trim" for r in rows)
+    block = None
+    for row in rows:
+        if trimmed and row.name in TRIM_LOOP:
+            if block is None:
+                block = group.add_subsystem("trim" + BLOCK_SUFFIX, om.Group(), promotes=["*"])
+                newton = om.NewtonSolver(solve_subsystems=False, maxiter=30, atol=1e-10, rtol=1e-12, iprint=-1,
+                                         err_on_non_converge=True)
+                newton.linesearch = om.ArmijoGoldsteinLS(maxiter=5, iprint=-1)
+                block.nonlinear_solver = newton
+                block.linear_solver = om.DirectSolver()
+            _add(block, row, ctx)
+        else:
+            _add(group, row, ctx)
 
 
 def build_group(ac: LoadedAircraft, fidelity: Optional[dict] = None) -> om.Group:
@@ -401,18 +444,18 @@ def point_group(ac: LoadedAircraft, fidelity: Optional[dict], mach: float) -> om
     """The disciplines of one analysis point (all but the aircraft-level geometry), for multipoint studies."""
     ctx = context_of(ac, fidelity, mach)
     group = om.Group()
-    for row in rows_for(ctx):
-        if row.built and row.discipline.placement == "group" and row.name not in AIRCRAFT_LEVEL:
-            _add(group, row, ctx)
-    set_flight_defaults(group, ac, mach)
+    rows = [r for r in rows_for(ctx) if r.built and r.discipline.placement == "group" and r.name not in AIRCRAFT_LEVEL]
+    _add_rows(group, rows, ctx)
+    set_flight_defaults(group, ac, mach, trimmed=any(r.discipline.block == "trim" for r in rows))
     return group
 
 
-def set_flight_defaults(group: om.Group, ac: LoadedAircraft, mach: float):
-    """The flight condition of the YAML as the group's input defaults (SI)."""
+def set_flight_defaults(group: om.Group, ac: LoadedAircraft, mach: float, trimmed: bool = False):
+    """The flight condition of the YAML as the group's input defaults (SI); a trimmed group finds alpha."""
     f = ac.si.flight
     group.set_input_defaults("flight:mach", mach)
-    group.set_input_defaults("flight:alpha", f.alpha, units="deg")
+    if not trimmed:
+        group.set_input_defaults("flight:alpha", f.alpha, units="deg")
     group.set_input_defaults("flight:beta", f.beta, units="deg")
     if f.altitude is not None:
         group.set_input_defaults("flight:altitude", f.altitude, units="m")
@@ -466,11 +509,16 @@ def model_couplings(prob: om.Problem) -> tuple[dict, dict]:
     """From a set-up problem: (producer, consumer) -> promoted names connected between two top-level
     subsystems, and subsystem -> its promoted inputs fed by no subsystem (auto-IVC)."""
     model = prob.model
+
+    def discipline(abs_name: str) -> str:  # a coupled block's members are rows of their own
+        parts = abs_name.split(".")
+        return parts[1] if parts[0].endswith(BLOCK_SUFFIX) else parts[0]
+
     producer_of, consumers = {}, defaultdict(set)
     for abs_name, m in model.get_io_metadata(iotypes="output", return_rel_names=False).items():
-        producer_of[m["prom_name"]] = abs_name.split(".", 1)[0]
+        producer_of[m["prom_name"]] = discipline(abs_name)
     for abs_name, m in model.get_io_metadata(iotypes="input", return_rel_names=False).items():
-        consumers[m["prom_name"]].add(abs_name.split(".", 1)[0])
+        consumers[m["prom_name"]].add(discipline(abs_name))
     couplings, free = defaultdict(set), defaultdict(set)
     for name, users in consumers.items():
         for user in users:

@@ -204,6 +204,14 @@ class AirfoilFidelity(StrictModel):
         "lower-surface separation at negative incidence.")
 
 
+class TrimFidelity(StrictModel):
+    """Whether the OpenMDAO model trims itself at each point."""
+
+    method: Literal["none", "balance"] = Field(
+        "none", description="none | balance (flight:alpha and the pitch control become outputs: lift = weight, "
+        "Cm = 0, by a Newton solve around the aerodynamic stage).")
+
+
 class StabilityFidelity(StrictModel):
     """Whether the OpenMDAO model carries the stability stage (stab:* outputs)."""
 
@@ -262,6 +270,7 @@ class Fidelity(StrictModel):
     aero: AeroFidelity = Field(default_factory=AeroFidelity)
     airfoil: AirfoilFidelity = Field(default_factory=AirfoilFidelity)
     stability: StabilityFidelity = Field(default_factory=StabilityFidelity)
+    trim: TrimFidelity = Field(default_factory=TrimFidelity)
     drag: DragFidelity = Field(default_factory=DragFidelity)
     semi_empirical: SemiEmpiricalFidelity = Field(default_factory=SemiEmpiricalFidelity)
 

@@ -13,7 +13,8 @@ from tests.conftest import CONFIGS
 
 CASES = [(name, None) for name in ("cantilever", "sbw", "tbw", "tbw2", "p92j", "asw24")]
 CASES += [("tbw", {"stability": "derivatives"}), ("p92j", {"aero": "vlm"}),
-          ("asw24", {"stability": "derivatives"}), ("sbw", {"aero": "lifting_line"})]
+          ("asw24", {"stability": "derivatives"}), ("sbw", {"aero": "lifting_line"}),
+          ("asw24", {"trim": "balance"}), ("p92j", {"trim": "balance", "aero": "vlm"})]
 
 
 @pytest.mark.parametrize("name, override", CASES, ids=[f"{n}-{o}" if o else n for n, o in CASES])
@@ -35,15 +36,19 @@ def test_declared_couplings_are_the_model_connections(name, override):
 
 def test_absent_and_outside_stages_are_listed_not_built():
     """Trim (a coupled block) and the simulation (outside the group) appear as ABSENT until built; the
-    stability stage appears only when chosen."""
+    stability and trim stages appear only when chosen, the trim as a block with the aero stage."""
     ac = load_aircraft(CONFIGS / "tbw")
     matrix, _ = matrix_of(ac)
     text = matrix_text(matrix)
-    assert "trim: balance [ABSENT, coupled block 'trim']" in text
+    assert "trim: none [ABSENT, coupled block 'trim']" in text
     assert "simulation: six_dof [ABSENT]" in text
     assert [r.name for r in matrix.in_group] == ["flight", "geometry", "aero", "drag_buildup", "drag"]
     matrix, _ = matrix_of(ac, {"stability": "derivatives"})
     assert ("geometry", "stability") in matrix.couplings
+    matrix, prob = matrix_of(ac, {"trim": "balance"})
+    assert "trim: balance [built, coupled block 'trim']" in matrix_text(matrix)
+    assert ("trim", "aero") in matrix.couplings and ("aero", "trim") in matrix.couplings
+    assert prob.model.trim_block.nonlinear_solver.__class__.__name__ == "NewtonSolver"
 
 
 def test_kt_is_refused_in_the_group_not_replaced():
