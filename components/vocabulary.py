@@ -84,10 +84,14 @@ VARIABLES: tuple[Variable, ...] = (
     Variable("aero:CD_form", None, _COEFFICIENT, "form-factor drag of the built-up parts (Raymer FF - 1)"),
     Variable("aero:CD_interference", None, _COEFFICIENT, "interference drag of the built-up parts (Raymer Q - 1)"),
     Variable("aero:CD_wave", None, _COEFFICIENT, "wave drag (Korn-Mason-Lock)"),
+    Variable("aero:Cm_body", None, _COEFFICIENT, "bodies' pitching moment (Multhopp), about any point (a couple)"),
+    Variable("aero:Cn_body", None, _COEFFICIENT, "bodies' yawing moment (Raymer 16.50)"),
+    Variable("aero:CY_body", None, _COEFFICIENT, "bodies' side force (DATCOM 5.2.1.1)"),
     # trim
     Variable("mass:weight", "N", "1", "aircraft weight the trim balances (lift = weight)"),
     Variable("trim:CL_required", None, "1", "lift coefficient of level flight, weight / (q S_ref)"),
     Variable("trim:Cm_target", None, "1", "pitching moment the trim holds (0: trimmed)"),
+    Variable("trim:Cm", None, "1", "the aircraft's pitching moment the trim balances: aero:Cm (+ aero:Cm_body)"),
     # stability
     Variable("stab:CLa", "1/rad", "1", "lift-curve slope dCL/dalpha"),
     Variable("stab:Cma", "1/rad", "1", "pitch stiffness dCm/dalpha about the reference point"),

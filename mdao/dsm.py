@@ -281,11 +281,60 @@ def _stability_io(ctx):
     return _aero_inputs(ctx), set(OUTPUTS)
 
 
+def body_terms_of_point(ctx: PointContext):
+    """The point's body terms (fidelity.semi_empirical), or None where the aero model holds its bodies."""
+    if "body_terms" not in ctx.shared:
+        terms = None
+        ac = ctx.aircraft
+        if (ctx.fidelity.semi_empirical.method == "standard" and ac.si.bodies
+                and (ctx.aero == "lifting_line" or ctx.fidelity.aero.bodies == "none")):
+            from components.aero.interface import Condition
+
+            from .studies.aircraft import body_terms
+
+            base = None
+            if ctx.aero == "lifting_line":
+                from components.lifting_line import LiftingLine, LinearPolar, build_stations
+                from components.lifting_line.model import LiftingLineModel
+                from components.lifting_line.solver import LiftingLineError
+
+                from .studies.analyze import lifting_line_of
+
+                state = flight_state_of(ac, ctx.mach)
+                try:
+                    line = lifting_line_of(with_fidelity(ac, ctx.fidelity), state)[0]
+                except LiftingLineError:
+                    # sections whose polars only the airfoil stage computes, at run time: the body's
+                    # upwash from the line on 2 pi sections (attached flow) instead
+                    stations, _ = build_stations(ac.surfaces, polar_override=LinearPolar())
+                    line = LiftingLine(stations, reference_of(ac), state.kinematic_viscosity, state.speed,
+                                       ctx.fidelity.aero.control_point)
+                base = LiftingLineModel(line)
+            terms = body_terms(with_fidelity(ac, ctx.fidelity), base, Condition(alpha=ac.si.flight.alpha))
+        ctx.shared["body_terms"] = terms
+    return ctx.shared["body_terms"]
+
+
+def _build_body_terms(ctx: PointContext) -> om.System:
+    from components.semi_empirical.component import BodyTermsComp
+
+    return BodyTermsComp(terms=body_terms_of_point(ctx))
+
+
+def _body_io(ctx):
+    from components.semi_empirical.component import BODY_OUTPUTS
+
+    return {"flight:alpha", "flight:beta"}, {f"aero:{k}" for k in BODY_OUTPUTS}
+
+
 def _trim_io(ctx):
     from .studies.performance import pitch_control
 
-    return ({"aero:CL", "aero:Cm", "flight:dynamic_pressure", "mass:weight", "trim:Cm_target"},
-            {"flight:alpha", f"control:{pitch_control(ctx.aircraft)}", "trim:CL_required"})
+    inputs = {"aero:CL", "aero:Cm", "flight:dynamic_pressure", "mass:weight", "trim:Cm_target"}
+    if body_terms_of_point(ctx) is not None:
+        inputs.add("aero:Cm_body")
+    return (inputs,
+            {"flight:alpha", f"control:{pitch_control(ctx.aircraft)}", "trim:CL_required", "trim:Cm"})
 
 
 def _build_trim(ctx: PointContext) -> om.System:
@@ -296,7 +345,8 @@ def _build_trim(ctx: PointContext) -> om.System:
     ac = ctx.aircraft
     if ac.si.mass is None:
         raise ValueError(f"{ac.path}: mass: fidelity.trim balance needs the configuration's mass")
-    return trim_group(pitch_control(ac), ac.si.reference.area, ac.si.mass.mass * G0, ac.si.flight.alpha)
+    return trim_group(pitch_control(ac), ac.si.reference.area, ac.si.mass.mass * G0, ac.si.flight.alpha,
+                      bodies=body_terms_of_point(ctx) is not None)
 
 
 def _nothing(ctx):
@@ -323,12 +373,14 @@ DISCIPLINES: tuple[Discipline, ...] = (
                 "buildup": Method(_build_buildup, "Raymer friction (Prandtl-Schlichting transition), form factors, "
                                                   "interference; Korn-Mason-Lock wave drag; complex-step partials")},
                _buildup_io, fidelity_key="drag"),
-    Discipline("semi_empirical", "body pitch (Multhopp), yaw (Raymer) and side force (DATCOM); tail dynamic pressure",
+    Discipline("semi_empirical", "body pitch (Multhopp), yaw (Raymer) and side force (DATCOM) where the aero model "
+               "has no bodies",
                {"none": Method(None, "off"),
-                "standard": Method(None, "in the complete-aircraft model of `mdao performance` and trimmed polars "
-                                         "(mdao.studies.aircraft), not yet a stage of the group: aero:* are the "
-                                         "lifting surfaces' and the build-up's")},
-               _nothing, fidelity_key="semi_empirical", placement="outside"),
+                "standard": Method(_build_body_terms, "linear in alpha and beta, derivatives from the model's own "
+                                                      "upwash at the configured alpha; analytic partials. The trim "
+                                                      "balances aero:Cm + aero:Cm_body; the stability stage's "
+                                                      "stab:* are the lifting surfaces' alone")},
+               _body_io, fidelity_key="semi_empirical", applies=lambda ctx: body_terms_of_point(ctx) is not None),
     Discipline("drag", "total drag: the sum of the drag parts the built stages give, and L/D",
                {"sum": Method(_build_drag_total, "analytic partials")}, _drag_io),
     Discipline("stability", "static stability derivatives, neutral point, static margin",
@@ -412,7 +464,7 @@ def populate_group(group: om.Group, ac: LoadedAircraft, fidelity: Optional[dict]
 
 
 BLOCK_SUFFIX = "_block"
-TRIM_LOOP = ("aero", "trim")  # the disciplines the trim block solves together
+TRIM_LOOP = ("aero", "semi_empirical", "trim")  # the disciplines the trim block solves together
 
 
 def _add_rows(group: om.Group, rows: list[Row], ctx: PointContext) -> None:

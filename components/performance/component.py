@@ -35,17 +35,37 @@ class RequiredLiftComp(om.ExplicitComponent):
         partials["trim:CL_required", "flight:dynamic_pressure"] = -w / (q * q * s)
 
 
-def trim_group(control: str, area: float, weight: float, alpha0: float = 2.0, delta0: float = 0.0) -> om.Group:
-    """The trim stage: required lift and the two balances (alpha0, delta0: their starting values, deg)."""
+class MomentTotalComp(om.ExplicitComponent):
+    """trim:Cm = aero:Cm (+ aero:Cm_body where the bodies' moment is a stage of its own)."""
+
+    def initialize(self):
+        self.options.declare("bodies", types=bool, default=False)
+
+    def setup(self):
+        names = ["aero:Cm"] + (["aero:Cm_body"] if self.options["bodies"] else [])
+        for name in names:
+            add_input(self, name, val=0.0)
+        add_output(self, "trim:Cm", val=0.0)
+        self.declare_partials("trim:Cm", names, val=1.0)
+
+    def compute(self, inputs, outputs):
+        outputs["trim:Cm"] = sum(inputs[k] for k in inputs)
+
+
+def trim_group(control: str, area: float, weight: float, alpha0: float = 2.0, delta0: float = 0.0,
+               bodies: bool = False) -> om.Group:
+    """The trim stage: required lift, the aircraft's moment and the two balances (alpha0, delta0: their
+    starting values, deg; bodies: add the bodies' moment stage's aero:Cm_body)."""
     group = om.Group()
     group.add_subsystem("lift", RequiredLiftComp(area=float(area), weight=float(weight)), promotes=["*"])
+    group.add_subsystem("moment", MomentTotalComp(bodies=bodies), promotes=["*"])
     balance = om.BalanceComp()
     balance.add_balance("flight:alpha", units="deg", val=alpha0, lhs_name="aero:CL", rhs_name="trim:CL_required",
                         lower=-20.0, upper=30.0, desc="angle of attack for lift = weight")
-    balance.add_balance(f"control:{control}", units="deg", val=delta0, lhs_name="aero:Cm", rhs_val=0.0,
+    balance.add_balance(f"control:{control}", units="deg", val=delta0, lhs_name="trim:Cm", rhs_val=0.0,
                         rhs_name="trim:Cm_target", lower=-30.0, upper=30.0, desc="pitch control for Cm = 0")
     group.add_subsystem("balance", balance, promotes=["*"])
     return group
 
 
-__all__ = ["RequiredLiftComp", "trim_group"]
+__all__ = ["MomentTotalComp", "RequiredLiftComp", "trim_group"]

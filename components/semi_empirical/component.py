@@ -8,6 +8,7 @@ to aero:CD. Partials: complex step through the kernel (exact; it is complex-step
 """
 from __future__ import annotations
 
+import numpy as np
 import openmdao.api as om
 
 from components.vocabulary import add_input, add_output
@@ -15,6 +16,7 @@ from components.vocabulary import add_input, add_output
 from .buildup import Buildup
 
 OUTPUTS = ("CD_friction", "CD_form", "CD_interference", "CD_wave")
+BODY_OUTPUTS = ("Cm_body", "Cn_body", "CY_body")
 
 
 class DragBuildupComp(om.ExplicitComponent):
@@ -47,3 +49,31 @@ class DragBuildupComp(om.ExplicitComponent):
                                                  inputs["flight:mach"][0], inputs["aero:CL"][0], areas, macs)
         for out in OUTPUTS:
             outputs[f"aero:{out}"] = y[out]
+
+
+class BodyTermsComp(om.ExplicitComponent):
+    """The bodies' moments and side force (components.semi_empirical.bodies) as linear terms in alpha and
+    beta: aero:Cm_body = Cm_alpha alpha, aero:Cn_body = Cn_beta beta, aero:CY_body = CY_beta beta (per
+    rad, the derivatives fixed when the model is built: Multhopp's integral on the configured alpha's
+    upwash). Analytic partials."""
+
+    def initialize(self):
+        self.options.declare("terms", desc="components.semi_empirical.model.BodyTerms")
+
+    def setup(self):
+        add_input(self, "flight:alpha", val=0.0)
+        add_input(self, "flight:beta", val=0.0)
+        for name in BODY_OUTPUTS:
+            add_output(self, f"aero:{name}", val=0.0)
+        t = self.options["terms"]
+        rad = np.pi / 180.0
+        self.declare_partials("aero:Cm_body", "flight:alpha", val=t.cm_alpha * rad)
+        self.declare_partials("aero:Cn_body", "flight:beta", val=t.cn_beta * rad)
+        self.declare_partials("aero:CY_body", "flight:beta", val=t.cy_beta * rad)
+
+    def compute(self, inputs, outputs):
+        t = self.options["terms"]
+        a, b = np.radians(inputs["flight:alpha"][0]), np.radians(inputs["flight:beta"][0])
+        outputs["aero:Cm_body"] = t.cm_alpha * a
+        outputs["aero:Cn_body"] = t.cn_beta * b
+        outputs["aero:CY_body"] = t.cy_beta * b

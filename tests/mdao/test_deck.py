@@ -64,7 +64,7 @@ def test_deck_header_names_its_stage_and_what_it_left_out(deck):
 def test_asw24_glides_from_its_own_yaml(deck, capsys):
     """configs/asw24/glide.yaml: the 6-DOF trim of the deck equals the performance stage's trim of the model
     at 100 km/h, 300 m, within 0.01 deg in alpha and flight path and 0.02 deg of elevator (measured 0.003,
-    0.004, 0.007), and hands-off the glide holds for 30 s: sink within 0.5 % of the performance polar's."""
+    0.004, 0.007), and hands-off the glide holds for 60 s: sink within 0.5 % of the performance polar's."""
     assert main(["trim", str(CONFIGS / "asw24" / "glide.yaml"), "--json"]) == 0
     trimmed = json.loads(capsys.readouterr().out)
     ac = load_aircraft(CONFIGS / "asw24")
@@ -90,3 +90,25 @@ def test_deck_cli_writes_and_refuses_to_overwrite(deck, tmp_path, capsys):
     assert len(out["written"]) == 2 and (tmp_path / "asw24_aero.dml").is_file()
     assert main(["deck", str(CONFIGS / "asw24"), "--out", str(tmp_path)]) == 2
     assert "--overwrite" in capsys.readouterr().err
+
+
+def test_simulator_trim_equals_the_group_trim(deck, capsys):
+    """The 6-DOF glide trim of the deck (configs/asw24/glide.yaml) and the OpenMDAO model's trim stage
+    (fidelity.trim balance) at the same speed, density and lift (W cos gamma) agree within 0.01 deg in
+    alpha and elevator, as the issue asks."""
+    import openmdao.api as om
+
+    from components.atmosphere import isa
+    from mdao import build_group
+
+    assert main(["trim", str(CONFIGS / "asw24" / "glide.yaml"), "--json"]) == 0
+    sim = json.loads(capsys.readouterr().out)
+    ac = load_aircraft(CONFIGS / "asw24")
+    prob = om.Problem(build_group(ac, {"trim": "balance"}), reports=False)
+    prob.setup()
+    prob.set_val("flight:speed", 27.7778, units="m/s")
+    prob.set_val("flight:density", isa(300.0).density, units="kg/m**3")
+    prob.set_val("mass:weight", 350.0 * 9.80665 * np.cos(np.radians(sim["flight_path_deg"])), units="N")
+    prob.run_model()
+    assert prob.get_val("flight:alpha", units="deg")[0] == pytest.approx(sim["alpha_deg"], abs=0.01)
+    assert prob.get_val("control:elevator", units="deg")[0] == pytest.approx(sim["controls"]["elevator"], abs=0.01)

@@ -6,12 +6,11 @@ import openmdao.api as om
 import pytest
 
 from components.aero.interface import Condition
-from components.lifting_line.model import LiftingLineModel
 from components.performance.trim import trim_for_lift
 from mdao import build_group
 from mdao.config import load_aircraft
 from mdao.dsm import flight_state_of
-from mdao.studies.analyze import lifting_line_of
+from mdao.studies.aircraft import aircraft_model
 
 from tests.conftest import CONFIGS
 
@@ -26,18 +25,20 @@ def asw24_trimmed():
 
 
 def test_group_trim_balances_lift_and_moment(asw24_trimmed):
-    """CL = W / (q S) to 1e-10 and Cm = 0 to 1e-10 at the configured 27.94 m/s and 350 kg."""
+    """CL = W / (q S) to 1e-10 and the aircraft's Cm (lifting surfaces and the fuselage's Multhopp
+    moment) = 0 to 1e-10 at the configured 27.94 m/s and 350 kg."""
     ac, prob = asw24_trimmed
     q = prob.get_val("flight:dynamic_pressure", units="Pa")[0]
     assert prob.get_val("aero:CL")[0] == pytest.approx(350.0 * 9.80665 / (q * 10.0), rel=1e-10)
-    assert abs(prob.get_val("aero:Cm")[0]) < 1e-10
+    total = prob.get_val("aero:Cm")[0] + prob.get_val("aero:Cm_body")[0]
+    assert abs(total) < 1e-10 and prob.get_val("aero:Cm_body")[0] > 0  # the body destabilises
 
 
 def test_group_trim_equals_the_performance_kernel(asw24_trimmed):
-    """The kernel's trim_for_lift on the same lifting line (the group's aero stage: no body terms) finds
-    the same alpha and elevator to 1e-7 deg."""
+    """The kernel's trim_for_lift on the complete-aircraft model (mdao.studies.aircraft: the same line,
+    the same body terms, the build-up's drag) finds the same alpha and elevator to 1e-7 deg."""
     ac, prob = asw24_trimmed
-    model = LiftingLineModel(lifting_line_of(ac, flight_state_of(ac, ac.si.flight.mach))[0])
+    model = aircraft_model(ac, flight_state_of(ac, ac.si.flight.mach), "lifting_line")
     point = trim_for_lift(model, prob.get_val("trim:CL_required")[0], "elevator", (-25.0, 25.0))
     assert point.trimmed
     assert prob.get_val("flight:alpha", units="deg")[0] == pytest.approx(point.alpha, abs=1e-7)
