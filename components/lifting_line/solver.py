@@ -410,7 +410,14 @@ class LiftingLine:
         """The condition mirrors about y = 0: no sideslip, roll or yaw rate, controls deflected alike."""
         if self._mirror is None or flow.beta != 0 or not flow.symmetric_rates:
             return False
-        partner = self._mirror[0]
+        partner, right = self._mirror
+        # stations in the plane y = 0 (fins) carry no circulation in the folded problem: any control
+        # shift there (a rudder) makes the condition asymmetric
+        in_plane = np.ones(self.st.n, dtype=bool)
+        in_plane[right], in_plane[partner[right]] = False, False
+        for a in (flow.offset, flow.dcm):
+            if np.ndim(a) and np.any(a[in_plane] != 0):
+                return False
         return all(not np.ndim(a) or np.array_equal(a, a[partner]) for a in (flow.offset, flow.dcm, flow.q))
 
     def solve(self, alpha: float, beta: float = 0.0, guess: np.ndarray | None = None, method: str = "newton",

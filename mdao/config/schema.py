@@ -444,7 +444,7 @@ class SimTrim(StrictModel):
     heading: FiniteFloat = 0.0
     flight_path: FiniteFloat = Field(0.0, description="Climb (+) or glide (-) angle, deg (kind climb; kind glide: "
                                      "the flight-path angle is found, this is its first guess).")
-    turn_rate: FiniteFloat = Field(0.0, description="deg/s (kind turn).")
+    turn_rate: FiniteFloat = Field(0.0, description="deg/s (kind turn; kind glide: a gliding turn, bank found).")
     load_factor: FiniteFloat = Field(1.0, description="Pull-up load factor (kind pullup).")
     controls: list[SimControl] = Field(min_length=1)
     over_rotating_earth: bool = Field(

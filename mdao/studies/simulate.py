@@ -97,7 +97,7 @@ def run_trim(loaded: LoadedSimulation, vehicle: Vehicle | None = None):
                                    init.latitude, init.longitude, fixed=fixed)
     return trim(vehicle, controls, t.speed * L, t.altitude * L, heading=t.heading * DEG,
                 gamma=t.flight_path * DEG if t.kind in ("climb", "glide") else 0.0, free_gamma=t.kind == "glide",
-                turn_rate=t.turn_rate * DEG if t.kind == "turn" else 0.0,
+                turn_rate=t.turn_rate * DEG if t.kind in ("turn", "glide") else 0.0,
                 load_factor=t.load_factor if t.kind == "pullup" else 1.0,
                 latitude=init.latitude, longitude=init.longitude, fixed=fixed)
 

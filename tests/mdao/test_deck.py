@@ -112,3 +112,37 @@ def test_simulator_trim_equals_the_group_trim(deck, capsys):
     prob.run_model()
     assert prob.get_val("flight:alpha", units="deg")[0] == pytest.approx(sim["alpha_deg"], abs=0.01)
     assert prob.get_val("control:elevator", units="deg")[0] == pytest.approx(sim["controls"]["elevator"], abs=0.01)
+
+
+def test_asw24_gliding_turn_at_45_deg_bank(deck, capsys):
+    """configs/asw24/turn.yaml, 100 km/h at 20.228 deg/s: the coordinated gliding turn trims at 45 deg
+    bank (g tan(phi) = V psi_dot, within 0.1 deg); its sink equals the energy balance D V / W with the
+    drag of the performance kernel's trim at the turn's lift coefficient, CL = W cos(gamma) / (q S cos(phi)),
+    within 2 % (the rates' own drag is the difference; measured 1.083 against 1.089 m/s); flown one full
+    turn, it comes back within 1 m of its start on a circle of radius V cos(gamma) / psi_dot (1 %)."""
+    from components.atmosphere import isa
+    from components.performance.trim import trim_for_lift
+    from mdao.config import load_simulation
+    from mdao.studies.performance import _state, _with_mach
+    from mdao.studies.simulate import run_simulation
+
+    assert main(["trim", str(CONFIGS / "asw24" / "turn.yaml"), "--json"]) == 0
+    sim = json.loads(capsys.readouterr().out)
+    V, rate = 27.7778, np.radians(20.228)
+    phi, gamma = np.radians(sim["euler_deg"][2]), np.radians(sim["flight_path_deg"])
+    assert np.degrees(phi) == pytest.approx(np.degrees(np.arctan(V * rate / 9.80665)), abs=0.1)
+    ac = load_aircraft(CONFIGS / "asw24")
+    state = _with_mach(ac, _state(ac, V, 300.0))
+    model = aircraft_model(ac, state, "lifting_line")
+    model.base.line.set_flight(V, state.kinematic_viscosity)
+    q = 0.5 * isa(300.0).density * V**2
+    cl = 350 * 9.80665 * np.cos(gamma) / (q * 10.0 * np.cos(phi))
+    point = trim_for_lift(model, cl, "elevator", (-25.0, 25.0))
+    sink_energy = V * point.coefficients["CD"] / (cl * np.cos(phi))
+    assert -V * np.sin(gamma) == pytest.approx(sink_energy, rel=0.02)
+    out = run_simulation(load_simulation(CONFIGS / "asw24" / "turn.yaml"))["result"].outputs
+    t = np.asarray(out["time"])
+    x, y = (np.asarray(out[f"gePosition_ft_{k}"]) * 0.3048 for k in "XY")
+    period = 2 * np.pi / rate
+    assert np.hypot(np.interp(period, t, x), np.interp(period, t, y)) < 1.0
+    assert (y.max() - y.min()) / 2 == pytest.approx(V * np.cos(gamma) / rate, rel=0.01)

@@ -304,3 +304,18 @@ def test_three_quarter_chord_points_on_a_swept_fin_agree_with_the_lattice():
     line = LiftingLine(stations, reference_of(ac), 1.5e-5, 53.6, "three_quarter")
     ll = [line.solve(0.0, b).coefficients["CY"] for b in (-1.0, 1.0)]
     assert (ll[1] - ll[0]) / 2 == pytest.approx((vlm[1] - vlm[0]) / 2, rel=0.02)
+
+
+def test_a_rudder_deflection_is_solved_on_the_full_line():
+    """A finite rudder deflection at zero sideslip (ASW-24) makes the same side force as its exact
+    derivative times the deflection (linear range, 1 deg: within 1 %); the folded symmetric problem,
+    which sets the fin's circulation to zero, must not take it."""
+    from components.lifting_line.model import LiftingLineModel
+    from mdao.dsm import flight_state_of
+    from mdao.studies.analyze import lifting_line_of
+
+    ac = load_aircraft(CONFIGS / "asw24")
+    model = LiftingLineModel(lifting_line_of(ac, flight_state_of(ac, ac.si.flight.mach))[0])
+    finite = model.coefficients(Condition(alpha=2.0, deflections={"rudder": 1.0}))["CY"]
+    exact = model.coefficients(Condition(alpha=2.0, deflections={"rudder": 1e-30j}))["CY"].imag / 1e-30
+    assert abs(exact) > 1e-3 and finite == pytest.approx(exact, rel=0.01)
