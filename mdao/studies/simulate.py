@@ -55,13 +55,15 @@ def vehicle_of(loaded: LoadedSimulation, with_control: bool = True) -> Vehicle:
 def aircraft_files(config: Path) -> tuple[Path, Path]:
     """(aerodynamic deck, inertia model) of a configuration, both DAVE-ML, from the deck cache."""
     from ..config import load_aircraft
+    from ..config.loader import ConfigError, Problem
     from ..io.daveml_deck import write_inertia
     from .deck import deck_file
 
     ac = load_aircraft(config)
-    aero = deck_file(ac)
     if ac.si.mass is None:
-        raise ValueError(f"{ac.path}: mass: the configuration has no mass block to fly with")
+        raise ConfigError([Problem(str(ac.path), "mass", None, "the configuration has no mass block (mass, cg, "
+                                   "inertia) to fly with")])
+    aero = deck_file(ac)
     inertia = aero.with_name(aero.name.replace("_aero.dml", "_inertia.dml"))
     if not inertia.is_file():
         write_inertia(ac.name, ac.si.mass, inertia)

@@ -146,3 +146,28 @@ def test_asw24_gliding_turn_at_45_deg_bank(deck, capsys):
     period = 2 * np.pi / rate
     assert np.hypot(np.interp(period, t, x), np.interp(period, t, y)) < 1.0
     assert (y.max() - y.min()) / 2 == pytest.approx(V * np.cos(gamma) / rate, rel=0.01)
+
+
+def test_a_flight_beyond_the_deck_stops_where_declared(deck, tmp_path, capsys):
+    """Full up elevator from a glide: alpha passes the deck's 20 deg; with outside_tables: stop the run ends
+    there and names the variable and the limit; a configuration without mass is refused, naming the field."""
+    sim = tmp_path / "pitch_up.yaml"
+    sim.write_text(f"""name: asw24_pitch_up
+units: m
+vehicle: {{aircraft: {CONFIGS / 'asw24' / 'aircraft.yaml'}}}
+earth: flat
+initial: {{latitude: 0.0, longitude: 0.0, altitude: 300.0, velocity_ned: [27.78, 0.0, 0.7]}}
+controls: {{elevator: -20.0}}
+duration: 10.0
+output_step: 0.1
+outside_tables: stop
+""")
+    assert main(["simulate", str(sim), "--out", str(tmp_path / "out")]) == 0
+    out = capsys.readouterr().out
+    assert "left a model's range at t = " in out and "angleOfAttack above the table range 20" in out
+    text = (CONFIGS / "asw24" / "aircraft.yaml").read_text().replace("../airfoils", str(CONFIGS / "airfoils"))
+    start, end = text.index("\nmass:"), text.index("\nflight:")
+    (tmp_path / "aircraft.yaml").write_text(text[:start] + text[end:])
+    sim.write_text(sim.read_text().replace(str(CONFIGS / "asw24" / "aircraft.yaml"), str(tmp_path / "aircraft.yaml")))
+    assert main(["simulate", str(sim), "--out", str(tmp_path / "out2")]) == 2
+    assert "aircraft.yaml: mass: the configuration has no mass block" in capsys.readouterr().err
