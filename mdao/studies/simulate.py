@@ -177,7 +177,12 @@ def run_modes(loaded: LoadedSimulation) -> dict:
     t, L = sim.trim, length(loaded)
     controls = [Control(c.name, c.lower, c.upper, c.initial) for c in t.controls]
     fixed = {k: v for k, v in sim.controls.items() if k not in {c.name for c in t.controls}}
-    trimmed = trim_flat(vehicle, controls, t.speed * L, t.altitude * L, heading=t.heading * DEG, fixed=fixed)
+    if t.kind not in ("level", "climb", "glide") or (t.kind == "glide" and t.turn_rate):
+        raise ValueError(f"{loaded.path}: trim.kind: the modes are of straight flight (level, climb or glide), "
+                         f"not '{t.kind}'{' with a turn rate' if t.kind == 'glide' else ''}")
+    trimmed = trim_flat(vehicle, controls, t.speed * L, t.altitude * L, heading=t.heading * DEG, fixed=fixed,
+                        gamma=t.flight_path * DEG if t.kind in ("climb", "glide") else 0.0,
+                        free_gamma=t.kind == "glide")
     y0 = trim_state(t.speed * L, t.altitude * L, trimmed.alpha, trimmed.euler[1], trimmed.euler[0])
     found = modes(linearize(vehicle, FlatEarth(), y0, trimmed.controls))
     return {"simulation": sim.name, "trim": trim_summary(trimmed),
