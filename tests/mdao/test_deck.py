@@ -171,3 +171,44 @@ outside_tables: stop
     sim.write_text(sim.read_text().replace(str(CONFIGS / "asw24" / "aircraft.yaml"), str(tmp_path / "aircraft.yaml")))
     assert main(["simulate", str(sim), "--out", str(tmp_path / "out2")]) == 2
     assert "aircraft.yaml: mass: the configuration has no mass block" in capsys.readouterr().err
+
+
+def test_glide_modes_from_the_deck_equal_the_derivative_model(deck):
+    """`mdao modes configs/asw24/glide.yaml` (the 6-DOF equations linearised on the tabulated deck) against
+    the classical small-perturbation matrices (components.dynamics.linear_model, Nelson eq. 4.48) built from
+    the stability stage's derivatives of the same model at the same trim, alpha-dot left out as the deck
+    does: short period within 2 %, phugoid frequency within 2 % and damping within 0.01. Measured:
+    -2.070 +- 2.608j against -2.090 +- 2.611j; 0.0084 +- 0.4154j against 0.0109 +- 0.4129j. Both say the
+    phugoid is neutral to slightly divergent at this trim (damping -0.02): a property of these derivatives
+    (CL 0.75, static margin 0.40), not of the tables; not checked against flight data."""
+    from components.atmosphere import isa
+    from components.dynamics.linear_model import DerivativeSet, classical_matrices
+    from components.dynamics.rigid_body import MassProperties
+    from components.stability import stability_derivatives
+    from mdao.config import load_simulation
+    from mdao.studies.performance import _state, _with_mach
+    from mdao.studies.simulate import run_modes
+
+    run = run_modes(load_simulation(CONFIGS / "asw24" / "glide.yaml"))
+    found = {m["name"]: complex(*m["eigenvalue"]) for m in run["modes"]}
+    ac = load_aircraft(CONFIGS / "asw24")
+    V = 27.7778
+    state = _with_mach(ac, _state(ac, V, 300.0))
+    model = aircraft_model(ac, state, "lifting_line")
+    model.base.line.set_flight(V, state.kinematic_viscosity)
+    trimmed = run["trim"]
+    cond = Condition(alpha=trimmed["alpha_deg"], deflections={"elevator": trimmed["controls"]["elevator"]})
+    d = stability_derivatives(lambda m: model, cond, state.mach, ac.si.mass.cg[0]).as_dict()
+    y = model.coefficients(cond)
+    i = ac.si.mass.inertia
+    mass = MassProperties.from_moments(ac.si.mass.mass, i.Ixx, i.Iyy, i.Izz, i.Ixz, 0.0, 0.0)
+    s = DerivativeSet(10.0, 15.0, ac.si.reference.chord, V, isa(300.0).density, mass, y["CL"], y["CD"],
+                      {"CL_alpha": d["CLa"], "CD_alpha": d["CDa"], "Cm_alpha": d["Cma"], "CL_q": d["CLq"],
+                       "Cm_q": d["Cmq"]})
+    eigen = np.linalg.eigvals(classical_matrices(s)[0])
+    short, phugoid = eigen[np.argmax(np.abs(eigen))], eigen[np.argmin(np.abs(eigen))]
+    for ours, theirs in ((found["short period"], short), (found["phugoid"], phugoid)):
+        assert abs(ours.imag) == pytest.approx(abs(theirs.imag), rel=0.02)
+    assert found["short period"].real == pytest.approx(short.real, rel=0.02)
+    zeta = [-e.real / abs(e) for e in (found["phugoid"], phugoid)]
+    assert abs(zeta[0] - zeta[1]) < 0.01
