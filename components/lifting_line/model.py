@@ -28,7 +28,8 @@ class LiftingLineModel:
         self._last = None  # (condition key, LLResult)
         # alpha (deg, rounded) -> circulation of a continuation sweep: solves at that alpha start from it,
         # so tables past stall stay on the sweep's branch (the aero deck sets it)
-        self.branch: dict = {}  # the alpha-dot lag needs the wing and the tail
+        self.branch: dict = {}
+        self.method = "newton"  # LiftingLine.solve's: "newton" with its fallbacks, or "newton_only"  # the alpha-dot lag needs the wing and the tail
         self.reference = line.reference
         self.controls = tuple(line.st.control_names)
         self.description = f"lifting line ({line.st.n} stations, {line.control_point}-chord control points)"
@@ -45,7 +46,8 @@ class LiftingLineModel:
         if self._last is not None and self._last[0] == key:
             return self._last[1]
         base = self.line.solve(real["alpha"], real["beta"], guess=self.branch.get(round(real["alpha"], 9)),
-                               p_hat=real["p_hat"], q_hat=real["q_hat"], r_hat=real["r_hat"], deflections=deflections)
+                               method=self.method, p_hat=real["p_hat"], q_hat=real["q_hat"], r_hat=real["r_hat"],
+                               deflections=deflections)
         if not base.converged:
             raise AeroModelError(f"{self.description}: no converged solution at alpha {real['alpha']:g}, "
                                  f"beta {real['beta']:g} deg (residual {base.residual:.2e})")

@@ -11,9 +11,11 @@ The simulator sums them: C = C(alpha, beta) + sum dC(alpha, delta) + C_p p b/2V 
 Alpha is asked from -20 to 90 deg on the lifting line, whose continuation sweep follows the polar past
 stall (every other solve at an alpha starts from that sweep's circulation, and beta and deflections are
 continued outwards from zero, so the tables stay on one branch); the lattice, linear, stops at 20 deg.
-An alpha where any solve fails is left out, with every alpha beyond it (the tables never interpolate
-across a gap), and listed in the deck's header. On the ASW-24 the line converges with sideslip up to
-about 20 deg alpha: past stall, asymmetric flow has no converged solution yet. The alpha-dot
+Where a solve at some beta or deflection fails, that grid is narrowed to the range every kept alpha
+reached (never below +-5 deg); an alpha that does not reach +-5 deg is left out, with every alpha
+beyond it (the tables never interpolate across a gap). All of it is listed in the deck's header. On
+the ASW-24 the line converges with sideslip up to about 20 deg alpha: past stall, asymmetric flow has
+no converged solution yet. The alpha-dot
 derivatives are not in the deck: the simulator gives its models no alpha-dot input yet.
 The deck is cached on disk (MDAO_AERO_CACHE/decks, default ~/.cache/mdao-aero/decks), keyed by the
 configuration's validated content, the files it reads and the deck settings.
@@ -48,7 +50,8 @@ ALPHA_LATTICE = np.arange(-10.0, 20.001, 1.0)
 BETAS = np.array([-20.0, -10.0, -5.0, 0.0, 5.0, 10.0, 20.0])
 DEFLECTIONS = np.array([-20.0, -15.0, -10.0, -7.5, -5.0, -2.5, 0.0, 2.5, 5.0, 7.5, 10.0, 15.0, 20.0])
 RATES = ("p_hat", "q_hat", "r_hat")
-DECK_VERSION = 3
+DECK_VERSION = 4
+RELAXED_BUDGET = 5000  # iterations of the relaxed fallback per beta or deflection solve
 
 
 class DeckError(ValueError):
@@ -109,66 +112,104 @@ def build_deck(ac: LoadedAircraft, method: str | None = None, alphas=None, betas
         left_out += [(float(r.alpha), f"the continuation sweep did not converge (residual {r.residual:.1e})")
                      for r in sweep if not r.converged]
     controls = tuple(model.controls)
-    base, increments = {}, {c: {} for c in controls}
-    rates = {r: {} for r in RATES}
-    rows = {k: [] for k in ("base", "rates", *controls)}
-    kept = []
-    for alpha in alphas:
-        if any(abs(alpha - a) < 1e-9 for a, _ in left_out):
-            continue
-        try:
-            zero = model.coefficients(Condition(alpha=float(alpha)))
-            cond = Condition(alpha=float(alpha))
-            columns = {r: derivative_column(model, cond, r) for r in RATES}
-            a = float(alpha)
-            grid = _continued(model, a, betas, lambda b, a=a: Condition(alpha=a, beta=float(b)))
-            per_control = {c: _continued(model, a, deflections,
-                                         lambda d, c=c, a=a: Condition(alpha=a, deflections={c: float(d)}))
-                           for c in controls}
-        except AeroModelError as err:
-            left_out.append((float(alpha), str(err)))
-            continue
-        kept.append(float(alpha))
-        rows["base"].append([[float(np.real(y[k])) for y in grid] for k in BODY])
-        for c in controls:
-            rows[c].append([[float(np.real(y[k] - zero[k])) for y in per_control[c]] for k in BODY])
-        rows["rates"].append({r: [float(np.real(columns[r][COEFFICIENTS.index(_COLUMN[k])])) for k in BODY]
-                              for r in RATES})
-    # The tables are interpolated: keep the unbroken run of alphas around zero, never bridge a gap.
-    gaps = sorted(a for a, _ in left_out)
-    lo = max([a for a in gaps if a < 0.0], default=-np.inf)
-    hi = min([a for a in gaps if a >= 0.0], default=np.inf)
-    keep = [i for i, a in enumerate(kept) if lo < a < hi]
-    for i, a in enumerate(kept):
-        if i not in keep:
-            left_out.append((a, f"beyond alpha {lo if a < lo else hi:g} deg, which is left out (the tables never "
-                                "interpolate across a gap)"))
-    kept = [kept[i] for i in keep]
-    rows = {k: [v[i] for i in keep] for k, v in rows.items()}
+    grids = {"beta": np.asarray(betas, float), **{c: np.asarray(deflections, float) for c in controls}}
+    per_alpha = {}  # alpha -> (zero, rate columns, {grid: {value: coefficients}})
+    start = int(np.argmin(np.abs(alphas)))
+    # outwards from zero: past the first alpha that cannot be tabulated nothing is (no gap is bridged)
+    for order in (range(start, len(alphas)), range(start - 1, -1, -1)):
+        for i in order:
+            a = float(alphas[i])
+            if any(abs(a - x) < 1e-9 for x, _ in left_out):
+                break
+            try:
+                zero = model.coefficients(Condition(alpha=a))
+                columns = {r: derivative_column(model, Condition(alpha=a), r) for r in RATES}
+            except AeroModelError as err:
+                left_out.append((a, str(err)))
+                break
+            solved = {"beta": _continued(model, a, grids["beta"], lambda b, a=a: Condition(alpha=a, beta=float(b)))}
+            for c in controls:
+                solved[c] = _continued(model, a, grids[c],
+                                       lambda d, c=c, a=a: Condition(alpha=a, deflections={c: float(d)}))
+            short = _short_grids(grids, solved)
+            if short:
+                left_out.append((a, f"{', '.join(short)} did not converge out to +-{MIN_HALF_RANGE:g} deg"))
+                break
+            per_alpha[a] = (zero, columns, solved)
+    kept, grids, narrowed = _common_grids(sorted(per_alpha), per_alpha, grids, left_out)
     if len(kept) < 2:
         raise DeckError(f"{ac.path}: fewer than two alphas converged for the deck: "
                         + "; ".join(f"{a:g} deg: {why}" for a, why in left_out))
-    for i, k in enumerate(BODY):
-        base[k] = np.array([r[i] for r in rows["base"]])
-        for c in controls:
-            increments[c][k] = np.array([r[i] for r in rows[c]])
-        for r in RATES:
-            rates[r][k] = np.array([row[r][i] for row in rows["rates"]])
+    base = {k: np.array([[float(np.real(per_alpha[a][2]["beta"][b][k])) for b in grids["beta"]] for a in kept])
+            for k in BODY}
+    increments = {c: {k: np.array([[float(np.real(per_alpha[a][2][c][d][k] - per_alpha[a][0][k])) for d in grids[c]]
+                                   for a in kept]) for k in BODY} for c in controls}
+    rates = {r: {k: np.array([float(np.real(per_alpha[a][1][r][COEFFICIENTS.index(_COLUMN[k])])) for a in kept])
+                 for k in BODY} for r in RATES}
+    betas = grids["beta"]
     ref = ac.si.reference
     stage = model.description
     sources = {"base": f"{stage}: coefficients at each (alpha, beta)",
                "controls": f"{stage}: increments of each control at beta 0",
                "rates": f"{stage}: complex-step derivatives at beta 0"}
-    return Deck(ac.name, stage, np.array(kept), np.asarray(betas, float), {c: np.asarray(deflections, float)
-                                                                           for c in controls},
+    sources.update({f"{name} range": why for name, why in narrowed.items()})
+    return Deck(ac.name, stage, np.array(kept), np.asarray(betas, float), {c: grids[c] for c in controls},
                 base, increments, rates, {"area": ref.area, "span": ref.span, "chord": ref.chord},
                 sorted(left_out), sources)
+
+
+MIN_HALF_RANGE = 5.0  # deg: a beta or deflection grid is never narrowed below +-5 deg; alphas go first
+
+
+def _reach(values, solved) -> float:
+    """The widest h with every value of |v| <= h solved."""
+    bad = min((abs(v) for v, y in zip(values, solved) if y is None), default=np.inf)
+    return max((abs(v) for v in values if abs(v) < bad), default=0.0)
+
+
+def _short_grids(grids: dict, solved: dict) -> list[str]:
+    """The grids an alpha did not solve out to +-MIN_HALF_RANGE (or their whole range, if narrower)."""
+    return [name for name, values in grids.items()
+            if _reach(values, solved[name]) < min(MIN_HALF_RANGE, max(abs(values)))]
+
+
+def _common_grids(alphas: list, per_alpha: dict, grids: dict, left_out: list):
+    """(kept alphas, grids, notes): one rectangular grid for every table. At each alpha a beta or
+    deflection value solved only out to its first failure (continuation); the grids are narrowed to the
+    symmetric range every kept alpha reached, but never below +-MIN_HALF_RANGE, and an alpha that does not
+    reach that is left out, with every alpha beyond it (the tables never interpolate across a gap)."""
+    good = list(alphas)
+    gaps = sorted(x for x, _ in left_out)
+    lo = max([x for x in gaps if x < 0.0], default=-np.inf)
+    hi = min([x for x in gaps if x >= 0.0], default=np.inf)
+    kept = [a for a in good if lo < a < hi]
+    for a in good:
+        if a not in kept:
+            left_out.append((a, f"beyond alpha {lo if a < lo else hi:g} deg, which is left out (the tables never "
+                                "interpolate across a gap)"))
+    notes, out = {}, {}
+    for name, values in grids.items():
+        half = min([_reach(values, per_alpha[a][2][name]) for a in kept], default=0.0)
+        inside = np.array([v for v in values if abs(v) <= half])
+        if len(inside) < len(values):
+            notes[name] = f"narrowed to +-{max(abs(inside)):g} deg: wider values did not converge at every kept alpha"
+        out[name] = inside
+        for a in kept:  # the solved dict of each alpha, keyed by the kept values
+            per_alpha[a][2][name] = {v: y for v, y in zip(values, per_alpha[a][2][name]) if v in inside}
+    return kept, out, notes
+
 
 
 def _continued(model, alpha: float, values, condition_of) -> list:
     """Coefficients over one more variable (beta or a deflection) at an alpha, each solve starting from
     its neighbour's circulation outwards from zero on the lifting line (as the alpha sweep does)."""
     base = getattr(model.base, "branch", None)
+    method = getattr(model.base, "method", None)
+    budget = model.base.line.relaxed_iterations if method is not None else None
+    if method is not None:
+        # from a neighbour's circulation every fallback runs, the relaxed iteration on a smaller budget
+        # (where they all fail, the grid ends there)
+        model.base.line.relaxed_iterations = RELAXED_BUDGET
     values = np.asarray(values, float)
     out = [None] * len(values)
     start = int(np.argmin(np.abs(values)))
@@ -180,11 +221,16 @@ def _continued(model, alpha: float, values, condition_of) -> list:
         for i in order:
             if out[i] is not None:
                 continue
-            out[i] = model.coefficients(condition_of(values[i]))
+            try:
+                out[i] = model.coefficients(condition_of(values[i]))
+            except AeroModelError:
+                break  # the values beyond stay unsolved (None): continuation does not jump a failure
             if base is not None:
                 base[key] = model.base._last[1].gamma
     if base is not None and saved is not None:
         base[key] = saved
+    if method is not None:
+        model.base.line.relaxed_iterations = budget
     return out
 
 
