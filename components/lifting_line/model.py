@@ -24,12 +24,12 @@ class LiftingLineModel:
 
     def __init__(self, line: LiftingLine):
         self.line = line
-        self.roles = dict(zip(line.st.names, line.st.roles))
+        self.roles = dict(zip(line.st.names, line.st.roles))  # the alpha-dot lag needs the wing and the tail
         self._last = None  # (condition key, LLResult)
         # alpha (deg, rounded) -> circulation of a continuation sweep: solves at that alpha start from it,
         # so tables past stall stay on the sweep's branch (the aero deck sets it)
         self.branch: dict = {}
-        self.method = "newton"  # LiftingLine.solve's: "newton" with its fallbacks, or "newton_only"  # the alpha-dot lag needs the wing and the tail
+        self.method = "newton"  # LiftingLine.solve's: "newton" with its fallbacks, "newton_ptc" or "newton_only"
         self.reference = line.reference
         self.controls = tuple(line.st.control_names)
         self.description = f"lifting line ({line.st.n} stations, {line.control_point}-chord control points)"

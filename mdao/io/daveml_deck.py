@@ -89,13 +89,15 @@ def write_deck(deck, path: Path) -> Path:
                       calculation=_apply("divide", _apply("times", _ci("r"), _ci("bref")), _apply("times", "<cn>2</cn>", speed)))]
     functions = []
     for k in BODY:
-        terms = [_ci(f"{k}_base")]
-        out.append(_variable(f"{k}_base", f"{k}_base", "nd", f"{k} at (alpha, beta), controls at zero"))
-        functions.append((f"{k}_base", ("alpha", "beta"), ("ALPHA", "BETA"), deck.base[k]))
+        terms = [_ci(f"{k}_base"), _ci(f"{k}_beta")]
+        out.append(_variable(f"{k}_base", f"{k}_base", "nd", f"{k} at beta 0, controls at zero, no rotation"))
+        functions.append((f"{k}_base", ("alpha",), ("ALPHA",), deck.base[k]))
+        out.append(_variable(f"{k}_beta", f"{k}_beta", "nd", f"{k} increment of sideslip"))
+        functions.append((f"{k}_beta", ("alpha", "beta"), ("ALPHA_beta", "BETA"), deck.sideslip[k]))
         for c in deck.deflections:
             vid = f"{k}_d_{c}"
             out.append(_variable(vid, vid, "nd", f"{k} increment of {c}"))
-            functions.append((vid, ("alpha", f"d_{c}"), ("ALPHA", f"DELTA_{c}"), deck.increments[c][k]))
+            functions.append((vid, ("alpha", f"d_{c}"), (f"ALPHA_{c}", f"DELTA_{c}"), deck.increments[c][k]))
             terms.append(_ci(vid))
         for rate in ("p_hat", "q_hat", "r_hat"):
             vid = f"{k}_{rate}"
@@ -106,6 +108,9 @@ def write_deck(deck, path: Path) -> Path:
                              calculation=_apply("plus", *terms)))
     out.append(f'  <breakpointDef name="alpha" bpID="ALPHA" units="deg"><bpVals>{_numbers(deck.alphas)}</bpVals>'
                "</breakpointDef>")
+    for name, values in deck.table_alphas.items():
+        out.append(f'  <breakpointDef name="alpha of the {name} table" bpID="ALPHA_{name}" units="deg"><bpVals>'
+                   f"{_numbers(values)}</bpVals></breakpointDef>")
     out.append(f'  <breakpointDef name="beta" bpID="BETA" units="deg"><bpVals>{_numbers(deck.betas)}</bpVals>'
                "</breakpointDef>")
     for c, values in deck.deflections.items():

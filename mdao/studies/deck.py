@@ -4,18 +4,22 @@ tabulated for the 6-DOF simulator and written as DAVE-ML (mdao.io.daveml_deck).
 
 Tables: lift and drag (wind axes), body-axis side force and moments (x forward, y right, z down),
 moments about the configured centre of mass:
-- C(alpha, beta) of the six coefficients, controls at zero, no rotation;
+- C(alpha) of the six coefficients at beta 0, controls at zero, no rotation;
+- dC(alpha, beta): C(alpha, beta) - C(alpha, 0);
 - dC(alpha, delta) of each control: C(alpha, 0, delta) - C(alpha, 0, 0);
 - dC/dp_hat, dC/dq_hat, dC/dr_hat (alpha): the rate derivatives at beta 0 (exact, complex step).
-The simulator sums them: C = C(alpha, beta) + sum dC(alpha, delta) + C_p p b/2V + C_q q c/2V + C_r r b/2V.
+The simulator sums them: C = C(alpha) + dC(alpha, beta) + sum dC(alpha, delta) + C_p p b/2V + C_q q c/2V
++ C_r r b/2V.
 Alpha is asked from -20 to 90 deg on the lifting line, whose continuation sweep follows the polar past
 stall (every other solve at an alpha starts from that sweep's circulation, and beta and deflections are
 continued outwards from zero, so the tables stay on one branch); the lattice, linear, stops at 20 deg.
-Where a solve at some beta or deflection fails, that grid is narrowed to the range every kept alpha
-reached (never below +-5 deg); an alpha that does not reach +-5 deg is left out, with every alpha
-beyond it (the tables never interpolate across a gap). All of it is listed in the deck's header. On
-the ASW-24 the line converges with sideslip up to about 20 deg alpha: past stall, asymmetric flow has
-no converged solution yet. The alpha-dot
+Each table has its own alpha range, outwards from zero: the base's and the rates' as far as the line
+converges (the continuation sweep); the beta table's and each control's grid is the widest (never
+below +-5 deg) whose solves converge over -10 to 20 deg alpha, and its range runs as far as they do. Beyond its
+range the simulator holds a table's end values (the DAVE-ML files say so, and the simulator logs each
+clamp). Nothing is interpolated across a gap. All of it is listed in the deck's header. On the ASW-24
+and the P92-J the asymmetric solves (sideslip, ailerons) stop near 20 deg alpha: past stall they have
+no converged solution yet, while the symmetric line converges further. The alpha-dot
 derivatives are not in the deck: the simulator gives its models no alpha-dot input yet.
 The deck is cached on disk (MDAO_AERO_CACHE/decks, default ~/.cache/mdao-aero/decks), keyed by the
 configuration's validated content, the files it reads and the deck settings.
@@ -44,13 +48,13 @@ S119 = {"CL": "totalCoefficientOfLift", "CD": "totalCoefficientOfDrag", "CY": "a
         "Cn_b": "aeroBodyMomentCoefficient_Yaw"}
 _COLUMN = {"CL": "CL", "CD": "CD", "CY": "CFy", "Cl_b": "CMx", "Cm_b": "CMy", "Cn_b": "CMz"}
 # 1 deg where aircraft fly (linear interpolation of CD's curvature: ~4e-5 in CD), coarser beyond
-ALPHA_LIFTING_LINE = np.concatenate([np.arange(-20.0, -10.0, 2.0), np.arange(-10.0, 20.0, 1.0),
-                                     np.arange(20.0, 90.001, 5.0)])
+ALPHA_LIFTING_LINE = np.concatenate([np.arange(-20.0, -10.0, 2.0), np.arange(-10.0, 26.0, 1.0),
+                                     np.arange(30.0, 90.001, 5.0)])  # 1 deg through the stall
 ALPHA_LATTICE = np.arange(-10.0, 20.001, 1.0)
 BETAS = np.array([-20.0, -10.0, -5.0, 0.0, 5.0, 10.0, 20.0])
 DEFLECTIONS = np.array([-20.0, -15.0, -10.0, -7.5, -5.0, -2.5, 0.0, 2.5, 5.0, 7.5, 10.0, 15.0, 20.0])
 RATES = ("p_hat", "q_hat", "r_hat")
-DECK_VERSION = 4
+DECK_VERSION = 9
 RELAXED_BUDGET = 5000  # iterations of the relaxed fallback per beta or deflection solve
 
 
@@ -65,13 +69,15 @@ class Deck:
     alphas: np.ndarray
     betas: np.ndarray
     deflections: dict  # control -> breakpoints (deg)
-    base: dict  # coefficient -> (n_alpha, n_beta)
+    base: dict  # coefficient -> (n_alpha,): at beta 0, controls at zero, no rotation
     increments: dict  # control -> coefficient -> (n_alpha, n_delta)
     rates: dict  # p_hat / q_hat / r_hat -> coefficient -> (n_alpha,)
     reference: dict  # area m^2, span m, chord m
     left_out: list = field(default_factory=list)  # (alpha, reason)
     sources: dict = field(default_factory=dict)  # table -> the stage that produced it
     key: str = ""
+    table_alphas: dict = field(default_factory=dict)  # beta / control -> its table's alpha breakpoints
+    sideslip: dict = field(default_factory=dict)  # coefficient -> (n_alpha_beta, n_beta): C(alpha, beta) - C(alpha, 0)
 
 
 def _content_key(ac: LoadedAircraft, settings: dict) -> str:
@@ -113,10 +119,15 @@ def build_deck(ac: LoadedAircraft, method: str | None = None, alphas=None, betas
                      for r in sweep if not r.converged]
     controls = tuple(model.controls)
     grids = {"beta": np.asarray(betas, float), **{c: np.asarray(deflections, float) for c in controls}}
-    per_alpha = {}  # alpha -> (zero, rate columns, {grid: {value: coefficients}})
+    per_alpha = {}  # alpha -> (zero, rate columns, {grid: [coefficients or None per value]})
+    narrowed = {}
+    table_end = {}  # (grid, direction) -> the first alpha where that grid stopped, and why
     start = int(np.argmin(np.abs(alphas)))
-    # outwards from zero: past the first alpha that cannot be tabulated nothing is (no gap is bridged)
-    for order in (range(start, len(alphas)), range(start - 1, -1, -1)):
+    # Outwards from zero. The base (alpha-only) coefficients and the rates go as far as the line converges;
+    # each grid (beta, each control) as far as it still reaches +-MIN_HALF_RANGE: its table ends there
+    # (the simulator clamps its alpha beyond, as the header says), never bridging a gap.
+    for direction, order in ((1, range(start, len(alphas))), (-1, range(start - 1, -1, -1))):
+        active = set(grids)
         for i in order:
             a = float(alphas[i])
             if any(abs(a - x) < 1e-9 for x, _ in left_out):
@@ -127,23 +138,43 @@ def build_deck(ac: LoadedAircraft, method: str | None = None, alphas=None, betas
             except AeroModelError as err:
                 left_out.append((a, str(err)))
                 break
-            solved = {"beta": _continued(model, a, grids["beta"], lambda b, a=a: Condition(alpha=a, beta=float(b)))}
-            for c in controls:
-                solved[c] = _continued(model, a, grids[c],
-                                       lambda d, c=c, a=a: Condition(alpha=a, deflections={c: float(d)}))
-            short = _short_grids(grids, solved)
-            if short:
-                left_out.append((a, f"{', '.join(short)} did not converge out to +-{MIN_HALF_RANGE:g} deg"))
-                break
+            solved = {}
+            for name in sorted(active):
+                if name == "beta":
+                    solved[name] = _continued(model, a, grids[name], lambda b, a=a: Condition(alpha=a, beta=float(b)))
+                else:
+                    solved[name] = _continued(model, a, grids[name],
+                                              lambda d, c=name, a=a: Condition(alpha=a, deflections={c: float(d)}))
+            for name in list(solved):
+                if _reach(grids[name], solved[name]) < min(MIN_HALF_RANGE, max(abs(grids[name]))):
+                    active.discard(name)  # no table of this grid can reach this alpha: stop solving it
+                    del solved[name]
+                    table_end[(name, direction)] = (a, f"did not converge out to +-{MIN_HALF_RANGE:g} deg")
             per_alpha[a] = (zero, columns, solved)
-    kept, grids, narrowed = _common_grids(sorted(per_alpha), per_alpha, grids, left_out)
+    kept = sorted(per_alpha)
     if len(kept) < 2:
         raise DeckError(f"{ac.path}: fewer than two alphas converged for the deck: "
                         + "; ".join(f"{a:g} deg: {why}" for a, why in left_out))
-    base = {k: np.array([[float(np.real(per_alpha[a][2]["beta"][b][k])) for b in grids["beta"]] for a in kept])
-            for k in BODY}
+    table_alphas = {}
+    for name, values in grids.items():
+        half, mine = _table_extent(values, kept, {a: per_alpha[a][2].get(name) for a in kept})
+        if len(mine) < 2:
+            raise DeckError(f"{ac.path}: the {name} table has fewer than two converged alphas")
+        table_alphas[name] = mine
+        if half < max(abs(values)):
+            narrowed[name] = (f"+-{half:g} deg: the widest grid that converges from {mine[0]:g} to {mine[-1]:g} deg "
+                              f"alpha (tables should reach {TABLE_ALPHA_TARGET[0]:g} to {TABLE_ALPHA_TARGET[1]:g} deg)")
+        grids[name] = values[np.abs(values) <= half]
+        for a in mine:
+            per_alpha[a][2][name] = {v: y for v, y in zip(values, per_alpha[a][2][name]) if abs(v) <= half}
+        if mine[0] > kept[0] or mine[-1] < kept[-1]:
+            narrowed[f"{name} alphas"] = (f"{mine[0]:g} to {mine[-1]:g} deg (wider alphas do not converge over its "
+                                          "grid); beyond, the simulator holds its end values")
+    base = {k: np.array([float(np.real(per_alpha[a][0][k])) for a in kept]) for k in BODY}
+    sideslip = {k: np.array([[float(np.real(per_alpha[a][2]["beta"][b][k] - per_alpha[a][0][k])) for b in grids["beta"]]
+                             for a in table_alphas["beta"]]) for k in BODY}
     increments = {c: {k: np.array([[float(np.real(per_alpha[a][2][c][d][k] - per_alpha[a][0][k])) for d in grids[c]]
-                                   for a in kept]) for k in BODY} for c in controls}
+                                   for a in table_alphas[c]]) for k in BODY} for c in controls}
     rates = {r: {k: np.array([float(np.real(per_alpha[a][1][r][COEFFICIENTS.index(_COLUMN[k])])) for a in kept])
                  for k in BODY} for r in RATES}
     betas = grids["beta"]
@@ -155,10 +186,38 @@ def build_deck(ac: LoadedAircraft, method: str | None = None, alphas=None, betas
     sources.update({f"{name} range": why for name, why in narrowed.items()})
     return Deck(ac.name, stage, np.array(kept), np.asarray(betas, float), {c: grids[c] for c in controls},
                 base, increments, rates, {"area": ref.area, "span": ref.span, "chord": ref.chord},
-                sorted(left_out), sources)
+                sorted(left_out), sources, table_alphas={k: np.array(v) for k, v in table_alphas.items()},
+                sideslip=sideslip)
 
 
-MIN_HALF_RANGE = 5.0  # deg: a beta or deflection grid is never narrowed below +-5 deg; alphas go first
+MIN_HALF_RANGE = 5.0  # deg: a beta or deflection grid is never narrowed below +-5 deg
+TABLE_ALPHA_TARGET = (-10.0, 20.0)  # deg: each table's grid is the widest that still covers these alphas
+
+
+def _table_extent(values, kept: list, solved: dict) -> tuple[float, list]:
+    """(half-width, alphas) of one table: the widest symmetric grid whose alpha range (outwards from the
+    alpha nearest zero, while every value of the grid converged) covers TABLE_ALPHA_TARGET (or as much
+    of it as the line does); if none does, the widest range at +-MIN_HALF_RANGE."""
+    start = int(np.argmin(np.abs(kept)))
+
+    def extent(h):
+        alphas = []
+        for order in (range(start, len(kept)), range(start - 1, -1, -1)):
+            for i in order:
+                got = solved[kept[i]]
+                if got is None or _reach(values, got) < h:
+                    break
+                alphas.append(kept[i])
+        return sorted(alphas)
+
+    lo, hi = max(TABLE_ALPHA_TARGET[0], kept[0]), min(TABLE_ALPHA_TARGET[1], kept[-1])
+    widths = sorted({abs(v) for v in values if abs(v) >= min(MIN_HALF_RANGE, max(abs(values)))}, reverse=True)
+    for h in widths:
+        alphas = extent(h)
+        if alphas and alphas[0] <= lo and alphas[-1] >= hi:
+            return h, alphas
+    h = widths[-1]
+    return h, extent(h)
 
 
 def _reach(values, solved) -> float:
@@ -171,33 +230,6 @@ def _short_grids(grids: dict, solved: dict) -> list[str]:
     """The grids an alpha did not solve out to +-MIN_HALF_RANGE (or their whole range, if narrower)."""
     return [name for name, values in grids.items()
             if _reach(values, solved[name]) < min(MIN_HALF_RANGE, max(abs(values)))]
-
-
-def _common_grids(alphas: list, per_alpha: dict, grids: dict, left_out: list):
-    """(kept alphas, grids, notes): one rectangular grid for every table. At each alpha a beta or
-    deflection value solved only out to its first failure (continuation); the grids are narrowed to the
-    symmetric range every kept alpha reached, but never below +-MIN_HALF_RANGE, and an alpha that does not
-    reach that is left out, with every alpha beyond it (the tables never interpolate across a gap)."""
-    good = list(alphas)
-    gaps = sorted(x for x, _ in left_out)
-    lo = max([x for x in gaps if x < 0.0], default=-np.inf)
-    hi = min([x for x in gaps if x >= 0.0], default=np.inf)
-    kept = [a for a in good if lo < a < hi]
-    for a in good:
-        if a not in kept:
-            left_out.append((a, f"beyond alpha {lo if a < lo else hi:g} deg, which is left out (the tables never "
-                                "interpolate across a gap)"))
-    notes, out = {}, {}
-    for name, values in grids.items():
-        half = min([_reach(values, per_alpha[a][2][name]) for a in kept], default=0.0)
-        inside = np.array([v for v in values if abs(v) <= half])
-        if len(inside) < len(values):
-            notes[name] = f"narrowed to +-{max(abs(inside)):g} deg: wider values did not converge at every kept alpha"
-        out[name] = inside
-        for a in kept:  # the solved dict of each alpha, keyed by the kept values
-            per_alpha[a][2][name] = {v: y for v, y in zip(values, per_alpha[a][2][name]) if v in inside}
-    return kept, out, notes
-
 
 
 def _continued(model, alpha: float, values, condition_of) -> list:
