@@ -217,3 +217,24 @@ def test_glide_modes_from_the_deck_equal_the_derivative_model(deck):
     assert found["short period"].real == pytest.approx(short.real, rel=0.02)
     zeta = [-e.real / abs(e) for e in (found["phugoid"], phugoid)]
     assert abs(zeta[0] - zeta[1]) < 0.01
+
+
+def test_p92j_stall_minimum_speed(deck):
+    """configs/p92j/stall.yaml: from the 90 km/h glide at 1000 m, a 1 kt/s stabilator deceleration into the
+    stall (the P92-J's own deck, built into the test's cache). The minimum speed is within 3 % of
+    sqrt(2 W / (rho S CL_max,trim)) with the trimmed CL_max of the performance stage (1.594 at 19 deg:
+    19.25 m/s); measured 18.90 m/s (-1.8 %), peak CL 1.64 at alpha 20.0 deg (the pitch rate's lift on
+    top), 83 m lost to the recovery. The lifting line's stall is gentle: the load factor falls when the
+    stabilator pushes, not in an aerodynamic break (reported, not asserted)."""
+    from components.atmosphere import isa
+    from mdao.config import load_simulation
+    from mdao.studies.simulate import run_simulation
+
+    out = run_simulation(load_simulation(CONFIGS / "p92j" / "stall.yaml"))["result"].outputs
+    t = np.asarray(out["time"])
+    speed = np.asarray(out["trueAirspeed_nmi_h"]) * 1852.0 / 3600.0
+    ac = load_aircraft(CONFIGS / "p92j")
+    stall = summary(run_performance(ac, altitude=1000.0, alphas=np.arange(14.0, 21.0, 0.5), speeds=[25.0, 22.0, 20.0],
+                                    fixed_deflections=()))["stall"]
+    v_stall = np.sqrt(2 * 450 * 9.80665 / (isa(1000.0).density * ac.si.reference.area * stall["CL_max_trimmed"]))
+    assert speed[t < 16.0].min() == pytest.approx(v_stall, rel=0.03)
