@@ -15,11 +15,11 @@ stall (every other solve at an alpha starts from that sweep's circulation, and b
 continued outwards from zero, so the tables stay on one branch); the lattice, linear, stops at 20 deg.
 Each table has its own alpha range, outwards from zero: the base's and the rates' as far as the line
 converges (the continuation sweep); the beta table's and each control's grid is the widest (never
-below +-5 deg) whose solves converge over -10 to 20 deg alpha, and its range runs as far as they do. Beyond its
-range the simulator holds a table's end values (the DAVE-ML files say so, and the simulator logs each
-clamp). Nothing is interpolated across a gap. All of it is listed in the deck's header. On the ASW-24
-and the P92-J the asymmetric solves (sideslip, ailerons) stop near 20 deg alpha: past stall they have
-no converged solution yet, while the symmetric line converges further. The alpha-dot
+below +-5 deg) whose solves converge over -10 to 20 deg alpha, and its range runs as far as they do.
+Beyond its range the simulator holds a table's end values (the DAVE-ML files say so, and the simulator
+logs each clamp). Nothing is interpolated across a gap. All of it is listed in the deck's header. On the
+ASW-24 and the P92-J the aileron tables stop near 20 deg alpha (and the ASW-24's sideslip table): past
+stall the asymmetric solves have no converged solution yet, while the symmetric line goes on. The alpha-dot
 derivatives are not in the deck: the simulator gives its models no alpha-dot input yet.
 The deck is cached on disk (MDAO_AERO_CACHE/decks, default ~/.cache/mdao-aero/decks), keyed by the
 configuration's validated content, the files it reads and the deck settings.
