@@ -20,7 +20,8 @@ from dataclasses import dataclass, field
 from itertools import pairwise
 
 import numpy as np
-from threadpoolctl import ThreadpoolController
+
+from components.blas import blas_threads
 
 from .boundary_layer import (
     LAMINAR,
@@ -663,14 +664,8 @@ def single_threaded_blas():
     """Context limiting BLAS to one thread. The coupled solve interleaves small dense products and
     solves (about 200 x 200) with compiled boundary-layer marches, and waking the BLAS threads for
     each costs more than they save: on a 2-core machine the influence of one angle takes 10 ms with
-    one thread and 24 ms with two."""
-    global _THREADPOOLS
-    if _THREADPOOLS is None:
-        _THREADPOOLS = ThreadpoolController()
-    return _THREADPOOLS.limit(limits=1, user_api="blas")
-
-
-_THREADPOOLS = None
+    one thread and 24 ms with two (components.blas)."""
+    return blas_threads(0)
 
 
 def _point_vortex_velocity(points, position):

@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from components.blas import single_threaded_below
 from components.vlm.biot_savart import CORE_FRACTION, horseshoe_velocity
 from components.vlm.solver import DEG, OUTPUTS, Reference, freestream, output_directions
 from components.vlm.symmetry import mirror_partners
@@ -422,6 +423,7 @@ class LiftingLine:
                 return False
         return all(not np.ndim(a) or np.array_equal(a, a[partner]) for a in (flow.offset, flow.dcm, flow.q))
 
+    @single_threaded_below(lambda self: self.st.n)
     def solve(self, alpha: float, beta: float = 0.0, guess: np.ndarray | None = None, method: str = "newton",
               continued_from: float | None = None, p_hat: float = 0.0, q_hat: float = 0.0, r_hat: float = 0.0,
               deflections: dict | None = None) -> LLResult:

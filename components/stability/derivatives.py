@@ -28,6 +28,7 @@ from typing import Callable
 import numpy as np
 
 from components.aero.interface import DEG, AeroModel, Condition, neutral_point, side_force_CS
+from components.blas import blas_threads
 
 COEFFICIENTS = ("CL", "CD", "CS", "CY", "Cl", "Cm", "Cn", "CFx", "CFy", "CFz", "CMx", "CMy", "CMz")
 VARIABLES = ("alpha", "beta", "p", "q", "r", "alphadot", "mach", "u")
@@ -111,8 +112,22 @@ def _column(model: AeroModel, cond: Condition, variable: str) -> np.ndarray:
 def stability_derivatives(model_at: Callable[[float], AeroModel], cond: Condition, mach: float,
                           x_cg: float | None = None) -> StabilityResult:
     """All derivatives a model has at one condition; `model_at(M)` returns the model at Mach M (an
-    AeroModel, or a factorised VLMSystem)."""
+    AeroModel, or a factorised VLMSystem). BLAS runs single-threaded below components.blas's size."""
     model = as_model(model_at(mach))
+    with blas_threads(_size(model)):
+        return _stability_derivatives(model_at, model, cond, mach, x_cg)
+
+
+def _size(model) -> int:
+    """Unknowns of a model's linear systems: lattice panels, or lifting-line stations."""
+    system = getattr(model, "system", None) or getattr(getattr(model, "base", None), "system", None)
+    if system is not None:
+        return system.lattice.n_panels
+    line = getattr(model, "line", None) or getattr(getattr(model, "base", None), "line", None)
+    return line.st.n if line is not None else 0
+
+
+def _stability_derivatives(model_at, model, cond: Condition, mach: float, x_cg) -> StabilityResult:
     base = coefficient_vector(model, cond)
     columns = {}
     for variable in ("alpha", "beta", "p", "q", "r", "alphadot"):

@@ -34,6 +34,7 @@ import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 
 from components.aero.interface import DEG, Condition, side_force_CS
+from components.blas import blas_threads, single_threaded_below
 
 from .biot_savart import induced_contracted, normal_wash, receiving_cores, trefftz_normal_wash
 from .lattice import Lattice, LatticeError
@@ -98,6 +99,10 @@ class VLMSystem:
 
     def __init__(self, lattice: Lattice, reference: Reference, mach: float = 0.0, compressibility: str = "pg",
                  use_symmetry: bool = True, trailing_legs: bool = True):
+        with blas_threads(lattice.n_panels):
+            self._setup(lattice, reference, mach, compressibility, use_symmetry, trailing_legs)
+
+    def _setup(self, lattice, reference, mach, compressibility, use_symmetry, trailing_legs):
         if not np.isfinite(mach) or mach < 0:
             raise VLMError(f"Mach {mach} is not a valid Mach number")
         if mach >= MACH_LIMIT:
@@ -203,6 +208,7 @@ class VLMSystem:
             out[sel] += sign * v
         return out
 
+    @single_threaded_below(lambda self: self.lattice.n_panels)
     def solve_linear(self, rhs: np.ndarray, trans: int = 0) -> np.ndarray:
         """A x = rhs (trans 0) or A^T x = rhs (trans 1) with the stored factors; rhs (n, k)."""
         if self.mirror is not None:
@@ -298,6 +304,7 @@ class VLMSystem:
             moment += np.cross(middle - ref.point, f)
         return force, moment
 
+    @single_threaded_below(lambda self: self.lattice.n_panels)
     def output_vector(self, cond: Condition) -> np.ndarray:
         """The outputs (output_names) of a condition as one vector (complex-step safe in the condition)."""
         weights, v, omega, gamma, force = self.panel_forces(cond)
@@ -309,6 +316,7 @@ class VLMSystem:
         y[OUTPUTS.index("CDi")] = self.trefftz_drag(gamma, weights)[0] / (0.5 * self.reference.area)
         return y
 
+    @single_threaded_below(lambda self: self.lattice.n_panels)
     def solve(self, cond: Condition) -> "VLMResult":
         weights, v, omega, gamma, force = self.panel_forces(cond)
         if not np.all(np.isfinite(force)):

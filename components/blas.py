@@ -1,0 +1,42 @@
+"""BLAS threads only where they pay (numpy's bundled OpenBLAS starts two threads on this 2-core class of
+machine).
+
+Measured here (benchmarks/blas_threads.py): an LU factorisation and 20 solves of an n x n system take,
+with one thread / two threads, 2.3 / 2.3 ms at n 400, 15 / 13 ms at 800, 73 / 51 ms at 1600 on a quiet
+machine, and 2.0 / 1.9-6.1 ms, 13 / 17 ms, 74 / 80-160 ms with one other busy process: under load the
+second thread only costs, and its spread is what users see. Below SINGLE_THREAD_BELOW unknowns the
+kernels (the lattice, its stability stage, the lifting line's Newton steps, the viscous airfoil solve)
+run with one BLAS thread; the limit is set per call (about 15 us), never at import, so a user's own
+code keeps its threads.
+"""
+from __future__ import annotations
+
+import contextlib
+import functools
+
+from threadpoolctl import ThreadpoolController
+
+SINGLE_THREAD_BELOW = 2000  # unknowns (lattice panels); above it a second thread wins even under light load
+
+_CONTROLLER = None
+
+
+def blas_threads(size: int):
+    """A context: one BLAS thread for a problem of `size` unknowns below SINGLE_THREAD_BELOW, else none."""
+    global _CONTROLLER
+    if size >= SINGLE_THREAD_BELOW:
+        return contextlib.nullcontext()
+    if _CONTROLLER is None:
+        _CONTROLLER = ThreadpoolController()
+    return _CONTROLLER.limit(limits=1, user_api="blas")
+
+
+def single_threaded_below(size_of):
+    """Decorator of a method: runs it in blas_threads(size_of(self))."""
+    def wrap(method):
+        @functools.wraps(method)
+        def inner(self, *args, **kwargs):
+            with blas_threads(size_of(self)):
+                return method(self, *args, **kwargs)
+        return inner
+    return wrap
