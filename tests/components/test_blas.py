@@ -1,11 +1,13 @@
 """BLAS threads only where they pay (components.blas): one thread inside the kernels below 2000 unknowns,
 the caller's setting untouched outside them and above it."""
+import numpy as np
 from threadpoolctl import threadpool_info
 
 from components.blas import SINGLE_THREAD_BELOW, blas_threads, single_threaded_below
 
 
 def _blas_threads() -> int:
+    np.ones((2, 2)) @ np.ones((2, 2))  # numpy's OpenBLAS is loaded (threadpoolctl lists loaded libraries)
     return max(p["num_threads"] for p in threadpool_info() if p["user_api"] == "blas")
 
 
