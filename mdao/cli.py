@@ -323,10 +323,14 @@ def cmd_performance(args) -> int:
 
     ac = _load(args.config)
     L = length_factor_of(ac)
+    if args.mass is not None and not (np.isfinite(args.mass) and args.mass > 0):
+        raise CliError(f"mdao performance: --mass {args.mass:g}: a mass must be a positive number of kg")
+    if args.altitude is not None and not np.isfinite(args.altitude):
+        raise CliError(f"mdao performance: --altitude {args.altitude:g} is not a number")
     speeds = None
     if args.speeds:
         start, stop, n = args.speeds
-        if not (0 < start < stop) or n < 3 or n > 400:
+        if not (np.isfinite(stop) and 0 < start < stop) or not n == int(n) or n < 3 or n > 400:
             raise CliError("mdao performance: --speeds START STOP N needs 0 < START < STOP (km/h) and 3 <= N <= 400")
         speeds = np.linspace(start, stop, int(n)) / 3.6
     try:

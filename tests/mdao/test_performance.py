@@ -142,3 +142,10 @@ def test_p92j_flaps_up_stall_speed():
     assert stall["limited_by"].startswith("stall")
     lift = study.density * ac.si.reference.area * stall["CL_max_trimmed"]
     assert stall["speed"] == pytest.approx(np.sqrt(2 * 450 * 9.80665 / lift), rel=1e-12)
+
+
+@pytest.mark.parametrize("args", [["--mass", "-5"], ["--mass", "nan"], ["--altitude", "inf"],
+                                  ["--speeds", "80", "inf", "5"], ["--speeds", "80", "100", "3.5"]])
+def test_performance_bad_arguments_exit_2(args, capsys):
+    assert main(["performance", str(CONFIGS / "asw24"), *args]) == 2
+    assert capsys.readouterr().err.startswith("mdao performance: ")
