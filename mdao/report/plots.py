@@ -25,30 +25,50 @@ def spanwise_plot(result, lattice, path: Path, title: str, length_unit: str = "m
 
 def spanwise_plot_cases(cases, path: Path, title: str, length_unit: str = "m", scale: float = 1.0,
                         show_cdi: bool = False) -> Path:
-    """Several cases (strips, lattice, label) on one figure: colour per surface, line style per case."""
+    """Several cases (strips, lattice, label) on one figure: colour per surface, line style per case.
+    A surface's separate pieces (the two halves of a strut whose root is off the plane of symmetry) are
+    drawn apart, never joined across the gap; vertical surfaces (a fin in y = 0) have no spanwise extent
+    in y and are named under the plot instead of drawn."""
     keys = [("cl", "section cl"), ("ccl_cref", "c cl / c_ref")] + ([("cdi", "section cd_i")] if show_cdi else [])
     fig, axes = _figure(len(keys), 1, figsize=(9, 3.2 * len(keys)), sharex=True)
     styles = ["-", "--", ":", "-."]
     colours = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
+    vertical = set()
     for c, (st, lattice, label) in enumerate(cases):
         for k, name in enumerate(lattice.surfaces):
             if lattice.roles[k] == "body":
                 continue
-            sel = st["surface"] == k
+            sel = np.flatnonzero(st["surface"] == k)
             y = st["y"][sel] / scale
-            order = np.argsort(y)
+            z = st["z"][sel] / scale
+            if np.ptp(y) < 0.05 * max(np.ptp(z), 1e-12):
+                vertical.add(name)
+                continue
             for ax, (key, _) in zip(axes, keys):
-                ax.plot(y[order], st[key][sel][order], styles[c % len(styles)], color=colours[k % len(colours)],
-                        label=f"{name} {label}".strip(), lw=1.2)
+                values = st[key][sel]
+                for p, piece in enumerate(spanwise_pieces(y)):
+                    ax.plot(y[piece], values[piece], styles[c % len(styles)], color=colours[k % len(colours)],
+                            label=f"{name} {label}".strip() if p == 0 else None, lw=1.2)
     for ax, (_, ylabel) in zip(axes, keys):
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7, ncol=2)
     axes[-1].set_xlabel(f"y ({length_unit})")
-    axes[0].set_title(title)
-    fig.tight_layout()
+    axes[0].set_title(title, fontsize=10)
+    if vertical:
+        fig.text(0.01, 0.005, f"vertical surfaces, no extent in y (not drawn): {', '.join(sorted(vertical))}",
+                 fontsize=7)
+    fig.tight_layout(rect=(0, 0.02, 1, 1))
     fig.savefig(path, dpi=100)
     return path
+
+
+def spanwise_pieces(y: np.ndarray) -> list[np.ndarray]:
+    """Index runs of a surface's strips (numbered left to right) with no gap: a jump in y wider than three
+    typical strips separates two pieces (the halves of a strut whose root is off the plane of symmetry)."""
+    step = np.abs(np.diff(y))
+    breaks = np.flatnonzero(step > 3.0 * max(np.median(step), 1e-12)) + 1 if len(step) else []
+    return np.split(np.arange(len(y)), breaks)
 
 
 def delta_cp_plot(result, lattice, path: Path, title: str, length_unit: str = "m", scale: float = 1.0) -> Path:

@@ -1,8 +1,10 @@
 """The `mdao` command contract: verbs, exit statuses, one-line errors."""
 import json
 
+import numpy as np
 
 from mdao.cli import main
+from mdao.config import load_aircraft
 
 from tests.conftest import CONFIGS
 
@@ -47,3 +49,19 @@ def test_bad_flag_is_a_one_line_error(capsys):
 def test_missing_file(capsys):
     assert main(["check", "no/such/aircraft.yaml"]) == 2
     assert "file not found" in capsys.readouterr().err
+
+
+def test_spanwise_plot_keeps_a_struts_halves_apart():
+    """The P92-J's strut halves (roots at |y| 0.5 m, off the plane of symmetry) are two pieces of the
+    spanwise plot, never one line across the centre; the wing, continuous through y = 0, is one."""
+    from mdao.report.plots import spanwise_pieces
+    from mdao.studies.analyze import analyze
+
+    an = analyze(load_aircraft(CONFIGS / "p92j"), alpha=4.0, fidelity="vlm")
+    strips, lattice = an.result.strips, an.system.lattice
+    for name, count in (("strut", 2), ("wing", 1)):
+        y = strips["y"][strips["surface"] == lattice.surfaces.index(name)]
+        pieces = spanwise_pieces(y)
+        assert len(pieces) == count, name
+        if name == "strut":  # each half on its own side of the centre
+            assert all(np.all(np.sign(y[p]) == np.sign(y[p][0])) for p in pieces)
