@@ -127,19 +127,25 @@ def polar_plot(rows: list[dict], path: str, title: str) -> None:
 
 
 def sweep_plot(out: dict, path) -> None:
-    a = [p["alpha"] for p in out["points"]]
-    fig, (ax1, ax2) = _figure(1, 2, figsize=(10, 4))
-    ax1.plot(a, [p["CL"] for p in out["points"]], ".-")
-    bad = [p for p in out["points"] if not p["converged"]]
+    """Four panels of an alpha sweep: CL-alpha, the drag polar, Cm-alpha (about the reference point) and
+    L/D against CL; points that did not converge are marked, never joined into the curves."""
+    points = out["points"]
+    good = [p for p in points if p["converged"]]
+    bad = [p for p in points if not p["converged"]]
+    fig, ((ax_cl, ax_cd), (ax_cm, ax_ld)) = _figure(2, 2, figsize=(11, 8))
+    a = [p["alpha"] for p in good]
+    ax_cl.plot(a, [p["CL"] for p in good], ".-")
+    ax_cd.plot([p["CD"] for p in good], [p["CL"] for p in good], ".-")
+    ax_cm.plot(a, [p["Cm"] for p in good], ".-")
+    lift = [p for p in good if p["CD"] > 0]
+    ax_ld.plot([p["CL"] for p in lift], [p["CL"] / p["CD"] for p in lift], ".-")
     if bad:
-        ax1.plot([p["alpha"] for p in bad], [p["CL"] for p in bad], "rx", label="not converged")
-        ax1.legend()
-    ax1.set_xlabel("alpha (deg)")
-    ax1.set_ylabel("CL")
-    ax2.plot([p["CD"] for p in out["points"]], [p["CL"] for p in out["points"]], ".-")
-    ax2.set_xlabel("CD")
-    ax2.set_ylabel("CL")
-    for ax in (ax1, ax2):
+        ax_cl.plot([p["alpha"] for p in bad], [p["CL"] for p in bad], "rx", label="not converged")
+        ax_cl.legend(fontsize=8)
+    labels = ((ax_cl, "alpha (deg)", "CL"), (ax_cd, "CD", "CL"), (ax_cm, "alpha (deg)", "Cm (reference point)"),
+              (ax_ld, "CL", "L/D"))
+    for ax, x, y in labels:
+        ax.set(xlabel=x, ylabel=y)
         ax.grid(alpha=0.3)
     fig.suptitle(f"{out['aircraft']}: {out['fidelity']}, Mach {out['mach']:g}")
     fig.tight_layout()

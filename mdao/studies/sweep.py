@@ -1,4 +1,5 @@
-"""Alpha sweeps (the `mdao sweep` verb): lift curves to stall and past it, with continuation."""
+"""Alpha sweeps (the `mdao sweep` verb): lift curves to stall and past it, with continuation. CD holds the
+drag build-up's parts (fidelity.drag), as `mdao analyze` and the group's aero:CD do; untrimmed."""
 from __future__ import annotations
 
 import numpy as np
@@ -6,7 +7,7 @@ import numpy as np
 from components.vlm import Condition
 
 from ..config.loader import LoadedAircraft
-from .analyze import lifting_line_of, vlm_system
+from .analyze import add_buildup, lifting_line_of, vlm_system
 from ..dsm import flight_state_of
 
 
@@ -21,9 +22,11 @@ def run_sweep(ac: LoadedAircraft, start: float, stop: float, step: float, fideli
     if fidelity == "lifting_line":
         from components.lifting_line import stall_summary
 
-        line, skipped = lifting_line_of(ac, flight_state_of(ac, mach, 0.0, 0.0))
+        state = flight_state_of(ac, mach, 0.0, 0.0)
+        line, skipped = lifting_line_of(ac, state)
         results = line.sweep(alphas)
         for r in results:
+            add_buildup(ac, r.coefficients, state, "lifting_line")
             rows.append(dict(alpha=r.alpha, CL=r.coefficients["CL"], CD=r.coefficients["CD"], CDi=r.coefficients["CDi"],
                              Cm=r.coefficients["Cm"], converged=r.converged, method=r.method,
                              stations_past_clmax=int(r.stalled.sum()), continued_from=r.continued_from))
@@ -31,8 +34,10 @@ def run_sweep(ac: LoadedAircraft, start: float, stop: float, step: float, fideli
         summary.update(not_modelled=skipped, control_point=line.control_point)
     else:
         system = vlm_system(ac, mach, compressibility or ac.config.fidelity.aero.compressibility)
+        state = flight_state_of(ac, mach, 0.0, 0.0)
         for a in alphas:
             c = system.solve(Condition(alpha=float(a))).coefficients
+            add_buildup(ac, c, state, "vlm")
             rows.append(dict(alpha=float(a), CL=c["CL"], CD=c["CD"], CDi=c["CDi"], Cm=c["Cm"], converged=True,
                              method="linear (one factorisation)", stations_past_clmax=0, continued_from=None))
         summary = {"note": "the VLM is linear: no stall"}

@@ -2,6 +2,7 @@
 import json
 
 import numpy as np
+import pytest
 
 from mdao.cli import main
 from mdao.config import load_aircraft
@@ -65,3 +66,17 @@ def test_spanwise_plot_keeps_a_struts_halves_apart():
         assert len(pieces) == count, name
         if name == "strut":  # each half on its own side of the centre
             assert all(np.all(np.sign(y[p]) == np.sign(y[p][0])) for p in pieces)
+
+
+def test_sweep_and_analyze_report_the_same_drag():
+    """Both verbs add the drag build-up (fidelity.drag) to the lifting surfaces' drag: at one alpha their CD
+    agree to 1e-12 on both branches (the ASW-24's fuselage is built up)."""
+    from mdao.studies.analyze import analyze
+    from mdao.studies.sweep import run_sweep
+
+    ac = load_aircraft(CONFIGS / "asw24")
+    for fidelity in ("lifting_line", "vlm"):
+        point = run_sweep(ac, 2.0, 2.0, 1.0, fidelity=fidelity)["points"][0]
+        single = analyze(ac, alpha=2.0, fidelity=fidelity).result.coefficients
+        assert single["CD_friction"] > 0
+        assert point["CD"] == pytest.approx(single["CD"], rel=1e-12)
