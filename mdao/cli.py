@@ -123,12 +123,10 @@ def cmd_analyze(args) -> int:
     an = analyze(ac, alpha=args.alpha, beta=args.beta, mach=args.mach, fidelity=args.fidelity,
                  compressibility=args.compressibility)
     out = summary(an)
-    if args.plot and an.fidelity == "lifting_line":
-        raise CliError("mdao analyze: --plot is drawn for the VLM; for the lifting line use `mdao sweep --plot`")
     if args.plot:
         import numpy as np
 
-        from .report.plots import delta_cp_plot, spanwise_plot
+        from .report.plots import delta_cp_plot, lifting_line_spanwise_plot, spanwise_plot
 
         folder = Path(args.plot)
         folder.mkdir(parents=True, exist_ok=True)
@@ -136,10 +134,15 @@ def cmd_analyze(args) -> int:
         ref = ac.si.reference
         e = out["CL"] ** 2 / (np.pi * ref.span**2 / ref.area * out["CDi"]) if out["CDi"] > 0 else float("nan")
         title = (f"{ac.name}: alpha {out['alpha']:g} deg, Mach {out['mach']:g}, {out['fidelity']} ({out['compressibility']})"
-                 f"\nCL {out['CL']:.4f}   CDi {out['CDi']:.5f} (Trefftz plane)   e {e:.3f}")
+                 f"\nCL {out['CL']:.4f}   CDi {out['CDi']:.5f} ({'Trefftz plane' if an.fidelity == 'vlm' else 'vortex force'})   e {e:.3f}")
         tag = f"{ac.name}_a{out['alpha']:g}_m{out['mach']:g}"
-        out["plots"] = [str(spanwise_plot(an.result, an.system.lattice, folder / f"{tag}_spanwise.png", title, unit, L)),
-                        str(delta_cp_plot(an.result, an.system.lattice, folder / f"{tag}_dcp.png", title, unit, L))]
+        if an.fidelity == "lifting_line":  # stations: no chordwise loading to draw
+            out["plots"] = [str(lifting_line_spanwise_plot(an.result, an.system, folder / f"{tag}_spanwise.png", title,
+                                                           unit, L))]
+        else:
+            out["plots"] = [str(spanwise_plot(an.result, an.system.lattice, folder / f"{tag}_spanwise.png", title, unit,
+                                              L)),
+                            str(delta_cp_plot(an.result, an.system.lattice, folder / f"{tag}_dcp.png", title, unit, L))]
         (folder / f"{tag}.json").write_text(json.dumps(out, indent=2) + "\n")
     if args.json:
         print(json.dumps(out))

@@ -63,6 +63,19 @@ def spanwise_plot_cases(cases, path: Path, title: str, length_unit: str = "m", s
     return path
 
 
+def lifting_line_spanwise_plot(result, line, path: Path, title: str, length_unit: str = "m",
+                               scale: float = 1.0) -> Path:
+    """The lifting line's stations as the lattice's strips are drawn (spanwise_plot): section cl at each
+    station's local angle and c cl / c_ref, per surface."""
+    from types import SimpleNamespace
+
+    st = line.st
+    strips = {"surface": st.surface, "y": st.cp[:, 1], "z": st.cp[:, 2], "cl": result.cl,
+              "ccl_cref": result.cl * st.chord / line.reference.chord}
+    return spanwise_plot_cases([(strips, SimpleNamespace(surfaces=st.names, roles=st.roles), "")], path, title,
+                               length_unit, scale)
+
+
 def spanwise_pieces(y: np.ndarray) -> list[np.ndarray]:
     """Index runs of a surface's strips (numbered left to right) with no gap: a jump in y wider than three
     typical strips separates two pieces (the halves of a strut whose root is off the plane of symmetry)."""

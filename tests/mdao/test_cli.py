@@ -80,3 +80,12 @@ def test_sweep_and_analyze_report_the_same_drag():
         single = analyze(ac, alpha=2.0, fidelity=fidelity).result.coefficients
         assert single["CD_friction"] > 0
         assert point["CD"] == pytest.approx(single["CD"], rel=1e-12)
+
+
+def test_analyze_plot_on_the_lifting_line(tmp_path, capsys):
+    """`mdao analyze --plot` on a lifting-line configuration draws its stations' spanwise loading (it was
+    refused before): exit 0, one PNG of a readable size."""
+    assert main(["analyze", str(CONFIGS / "asw24"), "--alpha", "4", "--plot", str(tmp_path), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert len(out["plots"]) == 1 and out["plots"][0].endswith("_spanwise.png")
+    assert (tmp_path / "asw24_a4_m0.082_spanwise.png").stat().st_size > 20000
