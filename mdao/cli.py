@@ -204,7 +204,15 @@ def cmd_compare(args) -> int:
     names = [ac.name for ac in configs]
     if len(set(names)) != len(names):
         raise CliError(f"mdao compare: configuration names must differ (got {', '.join(names)})")
-    cmp = run_compare(configs, args.alpha, args.mach)
+    machs = args.mach
+    if machs is None:
+        from .io.thesis import thesis_values
+
+        with_thesis = {v.config for v in thesis_values()}
+        # the thesis's two Mach numbers for its transports; each configuration's own otherwise
+        machs = [0.7, 0.8] if all(ac.name in with_thesis for ac in configs) else sorted(
+            {float(ac.si.flight.mach) for ac in configs})
+    cmp = run_compare(configs, args.alpha, machs)
     paths = write_report(cmp, Path(args.out))
     print(markdown(cmp))
     print(f"written: {', '.join(str(p) for p in paths)}")
@@ -633,7 +641,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("compare", help="compare configurations over alphas and Mach numbers")
     p.add_argument("configs", nargs="+", metavar="CONFIG")
     p.add_argument("--alpha", type=float, nargs="+", default=[2.0, 2.5, 3.0], help="deg")
-    p.add_argument("--mach", type=float, nargs="+", default=[0.7, 0.8])
+    p.add_argument("--mach", type=float, nargs="+",
+                   help="default: 0.7 0.8 (the thesis's) for its transports, else each configuration's own Mach")
     p.add_argument("--out", default="results/compare", help="report folder")
     p.set_defaults(func=cmd_compare)
 

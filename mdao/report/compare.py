@@ -27,12 +27,22 @@ def markdown(cmp: Comparison) -> str:
     out = [f"# Configuration comparison: {', '.join(names)}", "",
            "Fidelity: " + "; ".join(f"{n}: {fid[n]}" for n in names) + ".",
            "Reference areas and points: each configuration's own (`reference:` of its aircraft.yaml).",
-           f"Computed in {cmp.seconds:.1f} s.", "",
-           "The tables below are this project's values at each configuration's own fidelity; the section",
-           "'Against the thesis' sets them beside the thesis's VSPAERO Tables 4.1-4.8, B.1 and B.2, like for",
-           "like (VSPAERO's compressibility rule, thin sections, the thesis's moment reference), and the TBW-I",
-           "lift-curve slope beside Table 4.9's CFD.", ""]
-    out.append("## Coefficients (thesis Tables 4.1-4.6)\n")
+           f"Computed in {cmp.seconds:.1f} s.", ""]
+    thesis = bool(cmp.thesis)
+
+    def ref(tables: str) -> str:  # the thesis's table numbers, where the thesis has these configurations
+        return f" (thesis {tables})" if thesis else ""
+
+    if thesis:
+        out += ["The tables below are this project's values with each configuration's lattice options; the section",
+                "'Against the thesis' sets them beside the thesis's VSPAERO Tables 4.1-4.8, B.1 and B.2, like for",
+                "like (VSPAERO's compressibility rule, thin sections, the thesis's moment reference), and the TBW-I",
+                "lift-curve slope beside Table 4.9's CFD.", ""]
+    else:
+        out += ["The tables below are this project's vortex-lattice values with each configuration's lattice options",
+                "(the comparison runs the lattice for every configuration); the seed thesis has none of these",
+                "configurations.", ""]
+    out.append(f"## Coefficients{ref('Tables 4.1-4.6')}\n")
     for mach in cmp.machs:
         for n in names:
             rows = [[a] + [cmp.coefficients[(n, mach, a)][c] for c in TABLE_COEFFICIENTS]
@@ -41,7 +51,7 @@ def markdown(cmp: Comparison) -> str:
     any_st = next(iter(cmp.stability.values()))
     alpha_d = any_st.result.condition.alpha
     variables = ["alpha", "beta", "p", "q", "r", "mach", "u"]
-    for coefficient, title in (("CL", "CL derivatives (thesis Table 4.7)"), ("CD", "CD derivatives (thesis Table 4.8)")):
+    for coefficient, title in (("CL", f"CL derivatives{ref('Table 4.7')}"), ("CD", f"CD derivatives{ref('Table 4.8')}")):
         rows = []
         for n in names:
             for mach in cmp.machs:
@@ -49,8 +59,8 @@ def markdown(cmp: Comparison) -> str:
                 rows.append([n, mach] + [r.derivatives[(coefficient, v)] for v in variables])
         header = ["config", "Mach"] + [f"{coefficient}{SUFFIX[v]} ({UNITS[v]})" for v in variables]
         out += [f"## {title}, alpha {alpha_d:g} deg", "", _table(header, rows), ""]
-    for group, title in ((("CFx", "CFy", "CFz"), "Force derivatives, body axes (thesis Table B.1)"),
-                         (("CMx", "CMy", "CMz"), "Moment derivatives, body axes (thesis Table B.2)")):
+    for group, title in ((("CFx", "CFy", "CFz"), f"Force derivatives, body axes{ref('Table B.1')}"),
+                         (("CMx", "CMy", "CMz"), f"Moment derivatives, body axes{ref('Table B.2')}")):
         rows = []
         for n in names:
             for mach in cmp.machs:

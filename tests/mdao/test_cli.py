@@ -89,3 +89,12 @@ def test_analyze_plot_on_the_lifting_line(tmp_path, capsys):
     out = json.loads(capsys.readouterr().out)
     assert len(out["plots"]) == 1 and out["plots"][0].endswith("_spanwise.png")
     assert (tmp_path / "asw24_a4_m0.082_spanwise.png").stat().st_size > 20000
+
+
+def test_compare_of_configurations_the_thesis_does_not_have(tmp_path, capsys):
+    """`mdao compare configs/p92j configs/asw24`: at each one's own Mach number, without the thesis's table
+    headings (the seed thesis has neither aircraft)."""
+    assert main(["compare", str(CONFIGS / "p92j"), str(CONFIGS / "asw24"), "--alpha", "2", "--out",
+                 str(tmp_path)]) == 0
+    text = capsys.readouterr().out
+    assert "thesis Table" not in text and "### p92j, Mach 0.088" in text and "### asw24, Mach 0.082" in text
