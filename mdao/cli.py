@@ -45,6 +45,14 @@ def cmd_check(args) -> int:
                 print(problem, file=sys.stderr)
             continue
         print(check_report(ac, planform_properties))
+        if args.plot:
+            from .config.loader import length_factor
+            from .report.plots import geometry_plot
+
+            folder = Path(args.plot)
+            folder.mkdir(parents=True, exist_ok=True)
+            path = geometry_plot(ac, folder / f"{ac.name}_geometry.png", ac.config.units.length, length_factor(ac.config))
+            print(f"  plot: {path}")
     return EXIT_ERROR if failed else 0
 
 
@@ -538,6 +546,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("check", help="validate aircraft configs and print derived planform quantities")
     p.add_argument("configs", nargs="+", metavar="CONFIG", help="aircraft.yaml or its folder")
+    p.add_argument("--plot", metavar="DIR", help="write each configuration's three-view geometry PNG there")
     p.set_defaults(func=cmd_check)
 
     p = sub.add_parser("schema", help="print the JSON Schema of aircraft (or study) YAML")

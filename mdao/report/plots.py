@@ -283,3 +283,46 @@ def performance_plot(out: dict, path, reference_polar: list | None = None) -> Pa
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     return Path(path)
+
+
+def geometry_plot(ac, path, length_unit: str = "m", scale: float = 1.0) -> Path:
+    """Three views of a configuration (top x-y, rear y-z, side x-z; geometry axes, x aft, z up): every
+    lifting surface's lattice mesh (outline and chordwise strips) and every body's outline, so struts,
+    juries and fins under or behind a wing are seen."""
+    from components.geometry.aircraft import aircraft_distributions, aircraft_meshes
+    from components.semi_empirical.bodies import radius_along
+
+    meshes = aircraft_meshes(ac.surfaces, distributions=aircraft_distributions(ac.surfaces))
+    fig, axes = _figure(1, 3, figsize=(15, 5))
+    views = ((0, 1, "x", "y", "top (from above, nose left)"), (1, 2, "y", "z", "from behind (y right)"),
+             (0, 2, "x", "z", "side (from the left, nose left)"))
+    colours = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, mesh in enumerate(meshes):
+        p = mesh.points / scale  # (chordwise + 1, spanwise + 1, 3)
+        outline = np.concatenate([p[0], p[1:, -1], p[-1, ::-1], p[::-1, 0]])
+        for ax, (i, j, *_rest) in zip(axes, views):
+            ax.plot(outline[:, i], outline[:, j], "-", color=colours[k % len(colours)], lw=1.0,
+                    label=mesh.name if ax is axes[0] else None)
+            for s in range(p.shape[1]):
+                ax.plot(p[:, s, i], p[:, s, j], "-", color=colours[k % len(colours)], lw=0.3, alpha=0.5)
+    for body in ac.si.bodies:
+        x = body.position[0] + np.linspace(0.0, body.length, 200)
+        r = radius_along(body, x)
+        for sign in ((1, -1) if body.symmetric else (1,)):
+            y0, z0 = sign * body.position[1], body.position[2]
+            for ax, (i, j, *_rest) in zip(axes, views):
+                if (i, j) == (1, 2):  # front: the largest cross-section
+                    t = np.linspace(0, 2 * np.pi, 60)
+                    ax.plot((y0 + r.max() * np.cos(t)) / scale, (z0 + r.max() * np.sin(t)) / scale, "k-", lw=0.8)
+                else:
+                    centre = y0 if j == 1 else z0
+                    ax.plot(x / scale, (centre + r) / scale, "k-", x / scale, (centre - r) / scale, "k-", lw=0.8)
+    for ax, (_, _, a, b, name) in zip(axes, views):
+        ax.set(xlabel=f"{a} ({length_unit})", ylabel=f"{b} ({length_unit})", title=name)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7, loc="best")
+    fig.suptitle(f"{ac.name}: geometry (lattice meshes and bodies)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    return Path(path)

@@ -98,3 +98,9 @@ def test_compare_of_configurations_the_thesis_does_not_have(tmp_path, capsys):
                  str(tmp_path)]) == 0
     text = capsys.readouterr().out
     assert "thesis Table" not in text and "### p92j, Mach 0.088" in text and "### asw24, Mach 0.082" in text
+
+
+def test_check_plot_writes_a_three_view(tmp_path, capsys):
+    assert main(["check", str(CONFIGS / "tbw"), "--plot", str(tmp_path)]) == 0
+    assert "plot: " in capsys.readouterr().out
+    assert (tmp_path / "tbw_geometry.png").stat().st_size > 40000
