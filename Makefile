@@ -14,14 +14,15 @@ $(STAMP): pyproject.toml
 
 install: $(STAMP)
 
-# The most complete study available on the TBW-I: validate, design structure matrix + N2 page, VLM
-# analysis with plots, stability derivatives (.stab), the SBW / TBW-I / TBW-II comparison report, and a
-# design of experiments over span and strut station with its case database.
+# The most complete study available on the TBW-I: validate (with a three-view), design structure matrix
+# + N2 page, VLM analysis with plots, stability derivatives (.stab), the trimmed drag breakdown, the SBW /
+# TBW-I / TBW-II comparison report, and a design of experiments over span and strut station.
 demo: $(STAMP)
-	$(BIN)/mdao check configs/tbw
+	$(BIN)/mdao check configs/tbw --plot results/tbw
 	$(BIN)/mdao dsm configs/tbw --out results/tbw/n2.html
 	$(BIN)/mdao analyze configs/tbw --alpha 2.5 --plot results/tbw
 	$(BIN)/mdao stability configs/tbw --alpha 2.5 --mach 0.7 --out results/tbw
+	$(BIN)/mdao performance configs/tbw --speeds 700 900 5 --csv results/tbw --plot results/tbw/performance.png
 	$(BIN)/mdao compare configs/sbw configs/tbw configs/tbw2 --alpha 2 2.5 3 --mach 0.7 0.8 --out results/compare
 	$(BIN)/mdao run configs/tbw/doe.yaml --out results/tbw/doe --overwrite
 
