@@ -97,7 +97,9 @@ def run_performance(ac: LoadedAircraft, mass: float | None = None, altitude: flo
         return AircraftModel(full.base, drag_parts(ac, st, covered), area, full.mach, full.bodies, full.buildup,
                              full.areas)
 
-    alphas = np.linspace(-4.0, 20.0, 30) if alphas is None else np.asarray(alphas, float)
+    if alphas is None:  # the lattice is linear (no stall): its polar stops where transports fly
+        alphas = np.linspace(-4.0, 20.0 if method == "lifting_line" else 10.0, 30)
+    alphas = np.asarray(alphas, float)
     model = model_at(f.speed)
     trimmed = [trim_at_alpha(model, float(a), control, limits) for a in alphas]
     families = {}
