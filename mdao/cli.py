@@ -399,6 +399,22 @@ def cmd_deck(args) -> int:
     return 0
 
 
+def cmd_export(args) -> int:
+    from .io.jsbsim import write_jsbsim
+    from .studies.deck import build_deck
+
+    ac = _load(args.config)
+    if ac.si.mass is None:
+        raise CliError(f"mdao export: {ac.path}: mass: the configuration has no mass block to export")
+    out = Path(args.out or Path("results") / ac.name / "jsbsim")
+    target = out / ac.name / f"{ac.name}.xml"
+    if target.exists() and not args.overwrite:
+        raise CliError(f"mdao export: {target} exists; pass --overwrite to replace it")
+    path = write_jsbsim(build_deck(ac), ac, out)
+    print(f"wrote {path} (JSBSim: set the aircraft path to {out} and load '{ac.name}')")
+    return 0
+
+
 def cmd_trim(args) -> int:
     from .config import load_simulation
     from .studies.simulate import run_trim, trim_summary
@@ -634,6 +650,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--overwrite", action="store_true")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_deck)
+
+    p = sub.add_parser("export", help="a configuration for another tool: --jsbsim, its deck and mass as a JSBSim aircraft")
+    p.add_argument("config")
+    p.add_argument("--jsbsim", action="store_true", required=True, help="JSBSim aircraft XML (the only format yet)")
+    p.add_argument("--out", help="JSBSim aircraft folder (default results/<name>/jsbsim)")
+    p.add_argument("--overwrite", action="store_true")
+    p.set_defaults(func=cmd_export)
 
     p = sub.add_parser("stability", help="stability derivatives at one condition")
     p.add_argument("config")
