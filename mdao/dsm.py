@@ -215,7 +215,7 @@ def _build_stability(ctx: PointContext) -> om.System:
     from components.stability.component import StabilityComp
 
     source = lattice_cache(ctx) if ctx.aero == "vlm" else line_source(ctx)
-    return StabilityComp(source=source, x_cg=x_cg_of(ctx.aircraft))
+    return StabilityComp(source=source, x_cg=x_cg_of(ctx.aircraft), body_terms=body_terms_of_point(ctx))
 
 
 # ----------------------------------------------------------------------------- declared couplings
@@ -378,8 +378,8 @@ DISCIPLINES: tuple[Discipline, ...] = (
                {"none": Method(None, "off"),
                 "standard": Method(_build_body_terms, "linear in alpha and beta, derivatives from the model's own "
                                                       "upwash at the configured alpha; analytic partials. The trim "
-                                                      "balances aero:Cm + aero:Cm_body; the stability stage's "
-                                                      "stab:* are the lifting surfaces' alone")},
+                                                      "balances aero:Cm + aero:Cm_body; the stability stage adds "
+                                                      "them to its stab:*")},
                _body_io, fidelity_key="semi_empirical", applies=lambda ctx: body_terms_of_point(ctx) is not None),
     Discipline("drag", "total drag: the sum of the drag parts the built stages give, and L/D",
                {"sum": Method(_build_drag_total, "analytic partials")}, _drag_io),

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import openmdao.api as om
 
+from components.aero.interface import neutral_point
 from components.vocabulary import add_output
 
 from .derivatives import static_derivatives
@@ -27,6 +28,22 @@ class StabilityComp(om.ExplicitComponent):
     def initialize(self):
         self.options.declare("source", desc="declares inputs, builds the model, gives the partials")
         self.options.declare("x_cg", types=float, desc="centre of gravity x, m, geometry axes")
+        self.options.declare("body_terms", default=None,
+                             desc="components.semi_empirical.model.BodyTerms added to the lifting surfaces' derivatives")
+
+    def _values(self, inputs, discrete_inputs) -> dict:
+        """The static derivatives of the source's model, with the bodies' constant terms where given."""
+        source = self.options["source"]
+        values = static_derivatives(source.model(inputs, discrete_inputs), source.condition(inputs),
+                                    self.options["x_cg"])
+        terms = self.options["body_terms"]
+        if terms is not None:
+            values["Cma"] += terms.cm_alpha
+            values["Cnb"] += terms.cn_beta
+            values["CYb"] += terms.cy_beta
+            values["Xnp"] = float(neutral_point(source.reference, values["CLa"], values["Cma"]))
+            values["static_margin"] = (values["Xnp"] - self.options["x_cg"]) / source.reference.chord
+        return values
 
     def setup(self):
         source = self.options["source"]
@@ -36,10 +53,8 @@ class StabilityComp(om.ExplicitComponent):
         source.declare_slope_partials(self, OUTPUTS)
 
     def compute(self, inputs, outputs, discrete_inputs=None, discrete_outputs=None):
-        source = self.options["source"]
         try:
-            values = static_derivatives(source.model(inputs, discrete_inputs), source.condition(inputs),
-                                        self.options["x_cg"])
+            values = self._values(inputs, discrete_inputs)
         except ValueError as exc:
             raise om.AnalysisError(f"{self.pathname}: {exc}") from None
         for out in OUTPUTS:
@@ -49,8 +64,7 @@ class StabilityComp(om.ExplicitComponent):
         source = self.options["source"]
         if not hasattr(source, "slope_partials"):
             return  # the source declared finite-difference partials
-        values = static_derivatives(source.model(inputs, discrete_inputs), source.condition(inputs),
-                                    self.options["x_cg"])
+        values = self._values(inputs, discrete_inputs)
         d = source.slope_partials(inputs, {k: v for k, v in SLOPES.items()})
         cla, cma = values["CLa"], values["Cma"]
         c = source.reference.chord

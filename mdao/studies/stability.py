@@ -30,15 +30,13 @@ def run_stability(ac: LoadedAircraft, alpha: float, mach: float, beta: float = 0
     state = flight_state_of(ac, mach, alpha, beta, altitude)
     x_cg = x_cg_of(ac)
     if method == "lifting_line":
-        from components.lifting_line.model import LiftingLineModel
+        from .aircraft import aircraft_model
 
-        from .analyze import lifting_line_of
-
-        # The lifting surfaces' own derivatives, as the group's stability stage gives them; the
-        # semi-empirical terms are in mdao.studies.aircraft's complete model (not yet a group stage).
-        model = LiftingLineModel(lifting_line_of(ac, state)[0])
+        # the complete aircraft (the line, the bodies' terms at the configured alpha, the build-up), as
+        # the group's stability stage gives its stab:* (the bodies' terms added to the line's)
+        model = aircraft_model(ac, state, "lifting_line")
         result = stability_derivatives(lambda m: model, Condition(alpha=alpha, beta=beta), mach, x_cg)
-        return StabilityStudy(ac, result, state, "lifting_line", model.line.st.n)
+        return StabilityStudy(ac, result, state, "lifting_line", model.base.line.st.n)
     compressibility = compressibility or ac.config.fidelity.aero.compressibility
     cache = systems if systems is not None else {}
 

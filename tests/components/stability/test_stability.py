@@ -125,17 +125,17 @@ def test_compare_report(tmp_path, capsys):
 
 def test_lifting_line_derivatives_through_the_same_interface():
     """The stability stage takes any model: on the ASW-24 (lifting line, its default), the group's
-    stab:* equal `mdao stability`'s kernel to 1e-9, CL_alpha and Cm_alpha equal central differences
-    of the lifting line's own CL and Cm over +/-0.1 deg (1e-4 relative: the complex step is exact, the
+    stab:* equal `mdao stability`'s kernel to 1e-9 (both the lifting line with the fuselage's Multhopp,
+    Raymer and DATCOM terms), CL_alpha and Cm_alpha equal central differences of that complete model's
+    CL and Cm over +/-0.1 deg (1e-4 relative: the complex step is exact, the
     differences are second order), and the lifting line reports rates, alpha-dot and its controls but
     no Mach derivatives (its sections' polars are at one Mach number; none is returned as a zero)."""
     import openmdao.api as om
 
     from components.aero.interface import Condition
-    from components.lifting_line.model import LiftingLineModel
     from mdao import build_group
     from mdao.dsm import flight_state_of
-    from mdao.studies.analyze import lifting_line_of
+    from mdao.studies.aircraft import aircraft_model
     from mdao.studies.stability import run_stability
 
     ac = load_aircraft(CONFIGS / "asw24")
@@ -145,7 +145,7 @@ def test_lifting_line_derivatives_through_the_same_interface():
     assert st.result.computed == ("alpha", "beta", "p", "q", "r", "alphadot")
     assert st.result.controls == ("aileron", "elevator", "rudder")
     assert not any(key[1] in ("mach", "u") for key in st.result.derivatives)
-    model = LiftingLineModel(lifting_line_of(ac, flight_state_of(ac, f.mach))[0])
+    model = aircraft_model(ac, flight_state_of(ac, f.mach), "lifting_line")  # the line and the bodies' terms
     up, down = (model.coefficients(Condition(alpha=f.alpha + d)) for d in (0.1, -0.1))
     for coefficient in ("CL", "Cm"):
         fd = (up[coefficient] - down[coefficient]) / np.radians(0.2)
