@@ -87,6 +87,7 @@ VARIABLES: tuple[Variable, ...] = (
     Variable("aero:Cm_body", None, _COEFFICIENT, "bodies' pitching moment (Multhopp), about any point (a couple)"),
     Variable("aero:Cn_body", None, _COEFFICIENT, "bodies' yawing moment (Raymer 16.50)"),
     Variable("aero:CY_body", None, _COEFFICIENT, "bodies' side force (DATCOM 5.2.1.1)"),
+    Variable("aero:Cm_aircraft", None, _COEFFICIENT, "the aircraft's pitching moment: aero:Cm + aero:Cm_body"),
     # trim
     Variable("mass:weight", "N", "1", "aircraft weight the trim balances (lift = weight)"),
     Variable("trim:CL_required", None, "1", "lift coefficient of level flight, weight / (q S_ref)"),

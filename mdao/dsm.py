@@ -324,7 +324,7 @@ def _build_body_terms(ctx: PointContext) -> om.System:
 def _body_io(ctx):
     from components.semi_empirical.component import BODY_OUTPUTS
 
-    return {"flight:alpha", "flight:beta"}, {f"aero:{k}" for k in BODY_OUTPUTS}
+    return {"flight:alpha", "flight:beta", "aero:Cm"}, {f"aero:{k}" for k in BODY_OUTPUTS} | {"aero:Cm_aircraft"}
 
 
 def _trim_io(ctx):

@@ -55,7 +55,7 @@ class BodyTermsComp(om.ExplicitComponent):
     """The bodies' moments and side force (components.semi_empirical.bodies) as linear terms in alpha and
     beta: aero:Cm_body = Cm_alpha alpha, aero:Cn_body = Cn_beta beta, aero:CY_body = CY_beta beta (per
     rad, the derivatives fixed when the model is built: Multhopp's integral on the configured alpha's
-    upwash). Analytic partials."""
+    upwash), and aero:Cm_aircraft = aero:Cm + aero:Cm_body, what a study trims. Analytic partials."""
 
     def initialize(self):
         self.options.declare("terms", desc="components.semi_empirical.model.BodyTerms")
@@ -63,11 +63,15 @@ class BodyTermsComp(om.ExplicitComponent):
     def setup(self):
         add_input(self, "flight:alpha", val=0.0)
         add_input(self, "flight:beta", val=0.0)
+        add_input(self, "aero:Cm", val=0.0)
         for name in BODY_OUTPUTS:
             add_output(self, f"aero:{name}", val=0.0)
+        add_output(self, "aero:Cm_aircraft", val=0.0)
         t = self.options["terms"]
         rad = np.pi / 180.0
         self.declare_partials("aero:Cm_body", "flight:alpha", val=t.cm_alpha * rad)
+        self.declare_partials("aero:Cm_aircraft", "flight:alpha", val=t.cm_alpha * rad)
+        self.declare_partials("aero:Cm_aircraft", "aero:Cm", val=1.0)
         self.declare_partials("aero:Cn_body", "flight:beta", val=t.cn_beta * rad)
         self.declare_partials("aero:CY_body", "flight:beta", val=t.cy_beta * rad)
 
@@ -75,5 +79,6 @@ class BodyTermsComp(om.ExplicitComponent):
         t = self.options["terms"]
         a, b = np.radians(inputs["flight:alpha"][0]), np.radians(inputs["flight:beta"][0])
         outputs["aero:Cm_body"] = t.cm_alpha * a
+        outputs["aero:Cm_aircraft"] = inputs["aero:Cm"] + t.cm_alpha * a
         outputs["aero:Cn_body"] = t.cn_beta * b
         outputs["aero:CY_body"] = t.cy_beta * b
