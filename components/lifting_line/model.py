@@ -29,7 +29,6 @@ class LiftingLineModel:
         # alpha (deg, rounded) -> circulation of a continuation sweep: solves at that alpha start from it,
         # so tables past stall stay on the sweep's branch (the aero deck sets it)
         self.branch: dict = {}
-        self.method = "newton"  # LiftingLine.solve's: "newton" with its fallbacks, "newton_ptc" or "newton_only"
         self.reference = line.reference
         self.controls = tuple(line.st.control_names)
         self.description = f"lifting line ({line.st.n} stations, {line.control_point}-chord control points)"
@@ -46,8 +45,7 @@ class LiftingLineModel:
         if self._last is not None and self._last[0] == key:
             return self._last[1]
         base = self.line.solve(real["alpha"], real["beta"], guess=self.branch.get(round(real["alpha"], 9)),
-                               method=self.method, p_hat=real["p_hat"], q_hat=real["q_hat"], r_hat=real["r_hat"],
-                               deflections=deflections)
+                               p_hat=real["p_hat"], q_hat=real["q_hat"], r_hat=real["r_hat"], deflections=deflections)
         if not base.converged:
             raise AeroModelError(f"{self.description}: no converged solution at alpha {real['alpha']:g}, "
                                  f"beta {real['beta']:g} deg (residual {base.residual:.2e})")

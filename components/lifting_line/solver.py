@@ -184,7 +184,6 @@ class LiftingLine:
         self._mirror = _station_mirror(stations)
         self._half = None
         self.dynamic_pressure_ratio = 1.0  # or (n,): each section's q over the free stream's (a tail in a wake)
-        self.relaxed_iterations = 5000  # the relaxed fallback's budget (the seed's iteration: slow, robust)
         self.station_polars = stations.polars
         self.set_flight(speed, kinematic_viscosity)
 
@@ -376,8 +375,7 @@ class LiftingLine:
                 return G, False, it, res
         return G, res < TOLERANCE, max_iterations, res
 
-    def _relaxed(self, G, v, u_a, u_n, max_iterations: int | None = None):
-        max_iterations = max_iterations or self.relaxed_iterations
+    def _relaxed(self, G, v, u_a, u_n, max_iterations: int = 5000):
         omega = min(0.2, 4.0 / self.st.n)
         area, scale = self.st.area, self._res_scale
         res = np.inf
@@ -431,22 +429,22 @@ class LiftingLine:
         v = self.flow(alpha, beta, p_hat, q_hat, r_hat, deflections)
         u_a, u_n = self.u_a, self.u_n
         half = self._half_problem() if self._symmetric(v) and not np.iscomplexobj(self.u_a) else None
-        if half is not None and method in ("newton", "newton_only", "newton_ptc"):
+        if half is not None and method in ("newton", "newton_only"):
             right, partner = half.right, self._mirror[0][half.right]
             hv = v.restrict(right)
             g0 = half.initial_guess(hv, half.u_a, half.u_n) if guess is None else 0.5 * (guess[right] + guess[partner])
             g, ok, its, res = half._newton(g0, hv, half.u_a, half.u_n)
             used = "newton (symmetric half)"
-            if not ok and method in ("newton", "newton_ptc"):
+            if not ok and method == "newton":
                 g, ok, its, res = half._pseudo_transient(g0, hv, half.u_a, half.u_n)
                 used = "pseudo-transient Newton (symmetric half, fallback)"
             if ok:
                 return self._result(v, half.expand(g), ok, its, res, used, continued_from)
         G0 = self.initial_guess(v, u_a, u_n) if guess is None else guess
-        if method in ("newton", "newton_only", "newton_ptc"):
+        if method in ("newton", "newton_only"):
             G, ok, its, res = self._newton(G0, v, u_a, u_n)
             used = "newton"
-            if not ok and method in ("newton", "newton_ptc"):
+            if not ok and method == "newton":
                 G1, ok1, its1, res1 = self._pseudo_transient(G0, v, u_a, u_n)
                 if ok1 or res1 < res:
                     G, ok, its, res, used = G1, ok1, its1, res1, "pseudo-transient Newton (fallback)"

@@ -55,7 +55,6 @@ BETAS = np.array([-20.0, -10.0, -5.0, 0.0, 5.0, 10.0, 20.0])
 DEFLECTIONS = np.array([-20.0, -15.0, -10.0, -7.5, -5.0, -2.5, 0.0, 2.5, 5.0, 7.5, 10.0, 15.0, 20.0])
 RATES = ("p_hat", "q_hat", "r_hat")
 DECK_VERSION = 9
-RELAXED_BUDGET = 5000  # iterations of the relaxed fallback per beta or deflection solve
 
 
 class DeckError(ValueError):
@@ -121,12 +120,11 @@ def build_deck(ac: LoadedAircraft, method: str | None = None, alphas=None, betas
     grids = {"beta": np.asarray(betas, float), **{c: np.asarray(deflections, float) for c in controls}}
     per_alpha = {}  # alpha -> (zero, rate columns, {grid: [coefficients or None per value]})
     narrowed = {}
-    table_end = {}  # (grid, direction) -> the first alpha where that grid stopped, and why
     start = int(np.argmin(np.abs(alphas)))
     # Outwards from zero. The base (alpha-only) coefficients and the rates go as far as the line converges;
     # each grid (beta, each control) as far as it still reaches +-MIN_HALF_RANGE: its table ends there
     # (the simulator clamps its alpha beyond, as the header says), never bridging a gap.
-    for direction, order in ((1, range(start, len(alphas))), (-1, range(start - 1, -1, -1))):
+    for order in (range(start, len(alphas)), range(start - 1, -1, -1)):
         active = set(grids)
         for i in order:
             a = float(alphas[i])
@@ -149,7 +147,6 @@ def build_deck(ac: LoadedAircraft, method: str | None = None, alphas=None, betas
                 if _reach(grids[name], solved[name]) < min(MIN_HALF_RANGE, max(abs(grids[name]))):
                     active.discard(name)  # no table of this grid can reach this alpha: stop solving it
                     del solved[name]
-                    table_end[(name, direction)] = (a, f"did not converge out to +-{MIN_HALF_RANGE:g} deg")
             per_alpha[a] = (zero, columns, solved)
     kept = sorted(per_alpha)
     if len(kept) < 2:
@@ -226,22 +223,10 @@ def _reach(values, solved) -> float:
     return max((abs(v) for v in values if abs(v) < bad), default=0.0)
 
 
-def _short_grids(grids: dict, solved: dict) -> list[str]:
-    """The grids an alpha did not solve out to +-MIN_HALF_RANGE (or their whole range, if narrower)."""
-    return [name for name, values in grids.items()
-            if _reach(values, solved[name]) < min(MIN_HALF_RANGE, max(abs(values)))]
-
-
 def _continued(model, alpha: float, values, condition_of) -> list:
     """Coefficients over one more variable (beta or a deflection) at an alpha, each solve starting from
     its neighbour's circulation outwards from zero on the lifting line (as the alpha sweep does)."""
-    base = getattr(model.base, "branch", None)
-    method = getattr(model.base, "method", None)
-    budget = model.base.line.relaxed_iterations if method is not None else None
-    if method is not None:
-        # from a neighbour's circulation every fallback runs, the relaxed iteration on a smaller budget
-        # (where they all fail, the grid ends there)
-        model.base.line.relaxed_iterations = RELAXED_BUDGET
+    base = getattr(model.base, "branch", None)  # the lifting line's continuation guesses (None: the lattice)
     values = np.asarray(values, float)
     out = [None] * len(values)
     start = int(np.argmin(np.abs(values)))
@@ -261,8 +246,6 @@ def _continued(model, alpha: float, values, condition_of) -> list:
                 base[key] = model.base._last[1].gamma
     if base is not None and saved is not None:
         base[key] = saved
-    if method is not None:
-        model.base.line.relaxed_iterations = budget
     return out
 
 
