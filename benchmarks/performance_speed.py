@@ -14,22 +14,13 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 from components.performance.trim import speed_polar, trim_at_alpha  # noqa: E402
 from mdao.config import load_aircraft  # noqa: E402
-from mdao.studies.aircraft import LIFTING_LINE_ROLES, aircraft_model, drag_parts  # noqa: E402
-from mdao.studies.performance import G0, _state, _with_mach, pitch_control  # noqa: E402
-from components.semi_empirical.model import AircraftModel  # noqa: E402
+from mdao.studies.performance import G0, pitch_control, speed_models  # noqa: E402
 
 
 def main():
     ac = load_aircraft(ROOT / "configs" / "asw24" / "aircraft.yaml")
     control, area = pitch_control(ac), ac.si.reference.area
-    full = aircraft_model(ac, _with_mach(ac, _state(ac, ac.si.flight.speed, None)), "lifting_line")
-    covered = {n for n, s in ac.surfaces.items() if s.role in LIFTING_LINE_ROLES}
-
-    def model_at(v):
-        st = _with_mach(ac, _state(ac, v, None))
-        full.base.line.set_flight(v, st.kinematic_viscosity)
-        return AircraftModel(full.base, drag_parts(ac, st, covered), area, full.mach, full.bodies, full.buildup,
-                             full.areas)
+    _, model_at = speed_models(ac, "lifting_line")
 
     rows = []
     for name, work in (

@@ -36,9 +36,9 @@ class AircraftModel:
     """base + parts' parasite drag + wave drag + body terms, one AeroModel."""
 
     def __init__(self, base, parts: list, reference_area: float, mach: float, bodies: BodyTerms | None = None,
-                 buildup=None, areas: dict | None = None):
+                 buildup=None, areas: dict | None = None, macs: dict | None = None):
         self.base, self.parts, self.mach = base, list(parts), mach
-        self.bodies, self.buildup, self.areas = bodies, buildup, areas or {}
+        self.bodies, self.buildup, self.areas, self.macs = bodies, buildup, areas or {}, macs or {}
         wave = buildup is not None and buildup.wave
         self.reference = base.reference
         self.variables, self.controls = base.variables, base.controls
@@ -72,6 +72,14 @@ class AircraftModel:
             y["Cl_b"] = y["Cl_b"] + dn * np.sin(a)
             y["CY"] = y["CY"] + dy
         return y
+
+    def at_flight(self, speed: float, kinematic_viscosity: float) -> "AircraftModel":
+        """The same model with the build-up's parts at another speed's Reynolds numbers (the base model and
+        its Mach number as they are: a lifting line's Reynolds numbers are set on the line itself)."""
+        parts = [] if self.buildup is None else self.buildup.parts(speed, kinematic_viscosity, self.mach, self.areas,
+                                                                   self.macs)
+        return AircraftModel(self.base, parts, self.reference.area, self.mach, self.bodies, self.buildup, self.areas,
+                             self.macs)
 
     def breakdown(self, condition: Condition) -> dict:
         """Drag by kind and by part at a condition (coefficients on the reference area)."""

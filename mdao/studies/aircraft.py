@@ -80,15 +80,6 @@ def surface_planforms(ac: LoadedAircraft) -> tuple[dict, dict]:
     return {n: p.area for n, p in props.items()}, {n: p.mac for n, p in props.items()}
 
 
-def drag_parts(ac: LoadedAircraft, state, covered: set[str]) -> list:
-    """Build-up of the bodies and of the surfaces not in `covered` at a flight state."""
-    built = buildup_of(ac, covered)
-    if built is None:
-        return []
-    areas, macs = surface_planforms(ac)
-    return built.parts(state.speed, state.kinematic_viscosity, state.mach, areas, macs)
-
-
 def body_terms(ac: LoadedAircraft, base, condition: Condition) -> BodyTerms | None:
     """Body moments and side force, where the base model has no bodies of its own."""
     if ac.config.fidelity.semi_empirical.method == "none" or not ac.si.bodies:
@@ -137,11 +128,11 @@ def aircraft_model(ac: LoadedAircraft, state, method: str | None = None, compres
             system = vlm_system(ac, state.mach, compressibility or fidelity.aero.compressibility)
             profile = strip_profile_of(ac, system, state) if fidelity.drag.profile == "section_polars" else None
             base = VLMModel(system, profile)
-    covered = covered_surfaces(ac, method)
     bodies = body_terms(ac, base, condition) if method == "lifting_line" or fidelity.aero.bodies == "none" else None
-    areas, _ = surface_planforms(ac)
-    return AircraftModel(base, drag_parts(ac, state, covered), ac.si.reference.area, state.mach, bodies,
-                         buildup_of(ac, covered), areas)
+    areas, macs = surface_planforms(ac)
+    built = buildup_of(ac, covered_surfaces(ac, method))
+    parts = [] if built is None else built.parts(state.speed, state.kinematic_viscosity, state.mach, areas, macs)
+    return AircraftModel(base, parts, ac.si.reference.area, state.mach, bodies, built, areas, macs)
 
 
 def covered_surfaces(ac: LoadedAircraft, method: str) -> set[str]:

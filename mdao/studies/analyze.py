@@ -79,18 +79,28 @@ def analyze(ac: LoadedAircraft, alpha: float | None = None, beta: float | None =
     return Analysis(ac, system, result, "vlm", state)
 
 
-def add_buildup(ac: LoadedAircraft, coefficients: dict, state, method: str) -> None:
-    """The drag build-up's parts (fidelity.drag) added to a solve's coefficients and to its CD, as the
-    group's drag-total stage sums them (the lifting-surface forces and moments are unchanged)."""
+def buildup_adder(ac: LoadedAircraft, method: str):
+    """add(coefficients, state): the drag build-up's parts (fidelity.drag) added to a solve's coefficients
+    and to its CD, as the group's drag-total stage sums them (the lifting-surface forces and moments are
+    unchanged); the build-up is prepared once, for every solve a study adds it to."""
     from .aircraft import buildup_of, covered_surfaces, surface_planforms
 
     built = buildup_of(ac, covered_surfaces(ac, method))
-    if built is None:
-        return
     areas, macs = surface_planforms(ac)
-    parts = built.coefficients(state.speed, state.kinematic_viscosity, state.mach, coefficients["CL"], areas, macs)
-    coefficients.update(parts)
-    coefficients["CD"] = coefficients["CD"] + sum(parts.values())
+
+    def add(coefficients: dict, state) -> None:
+        if built is None:
+            return
+        parts = built.coefficients(state.speed, state.kinematic_viscosity, state.mach, coefficients["CL"], areas, macs)
+        coefficients.update(parts)
+        coefficients["CD"] = coefficients["CD"] + sum(parts.values())
+
+    return add
+
+
+def add_buildup(ac: LoadedAircraft, coefficients: dict, state, method: str) -> None:
+    """buildup_adder for one solve."""
+    buildup_adder(ac, method)(coefficients, state)
 
 
 def summary(an: Analysis) -> dict:

@@ -21,7 +21,7 @@ from components.performance.trim import (
 from components.semi_empirical.model import AircraftModel
 
 from ..config.loader import LoadedAircraft
-from .aircraft import LIFTING_LINE_ROLES, aircraft_model, drag_parts
+from .aircraft import aircraft_model
 
 G0 = 9.80665
 KMH = 1 / 3.6
@@ -76,17 +76,14 @@ def run_performance(ac: LoadedAircraft, mass: float | None = None, altitude: flo
     method = method or ac.config.fidelity.aero.method
     f = ac.si.flight
     state0 = _state(ac, f.speed, altitude)
-    full = aircraft_model(ac, _with_mach(ac, state0), method)
+    full, at_speed = speed_models(ac, method, altitude)
     area = ac.si.reference.area
-    covered = {n for n, s in ac.surfaces.items() if s.role in LIFTING_LINE_ROLES} if method == "lifting_line" else set()
-
     reynolds = {}  # surface -> [lowest, highest station Re over the study, the tables' Re values]
 
     def model_at(speed: float) -> AircraftModel:
-        st = _with_mach(ac, _state(ac, speed, altitude))
+        model = at_speed(speed)
         if method == "lifting_line":
             line = full.base.line
-            line.set_flight(speed, st.kinematic_viscosity)
             for k, name in enumerate(line.st.names):
                 sel = np.flatnonzero(line.st.surface == k)
                 re = line.reynolds[sel]
@@ -94,8 +91,7 @@ def run_performance(ac: LoadedAircraft, mass: float | None = None, altitude: flo
                                  for p in getattr(polar, "polars", ())})
                 entry = reynolds.setdefault(name, [np.inf, 0.0, tables])
                 entry[0], entry[1] = min(entry[0], float(re.min())), max(entry[1], float(re.max()))
-        return AircraftModel(full.base, drag_parts(ac, st, covered), area, full.mach, full.bodies, full.buildup,
-                             full.areas)
+        return model
 
     if alphas is None:  # the lattice is linear (no stall): its polar stops where transports fly
         alphas = np.linspace(-4.0, 20.0 if method == "lifting_line" else 10.0, 30)
@@ -141,6 +137,22 @@ def run_performance(ac: LoadedAircraft, mass: float | None = None, altitude: flo
         optima = {"error": str(err)}
     return PerformanceStudy(ac, control, mass, density, trimmed, families, glide, optima, stall, full.description,
                             model.parts, reynolds)
+
+
+def speed_models(ac: LoadedAircraft, method: str | None = None, altitude: float | None = None):
+    """(the complete model at the configured speed, model_at(speed)): model_at gives the same model at a
+    true airspeed (m/s), the lifting line's Reynolds numbers and the build-up's parts at that speed, the
+    Mach number kept (see the module docstring). The build-up and the body terms are prepared once."""
+    method = method or ac.config.fidelity.aero.method
+    full = aircraft_model(ac, _with_mach(ac, _state(ac, ac.si.flight.speed, altitude)), method)
+
+    def model_at(speed: float) -> AircraftModel:
+        st = _state(ac, speed, altitude)
+        if method == "lifting_line":
+            full.base.line.set_flight(speed, st.kinematic_viscosity)
+        return full.at_flight(speed, st.kinematic_viscosity)
+
+    return full, model_at
 
 
 def _with_mach(ac: LoadedAircraft, state):

@@ -7,7 +7,7 @@ import numpy as np
 from components.vlm import Condition
 
 from ..config.loader import LoadedAircraft
-from .analyze import add_buildup, lifting_line_of, vlm_system
+from .analyze import buildup_adder, lifting_line_of, vlm_system
 from ..dsm import flight_state_of
 
 
@@ -25,8 +25,9 @@ def run_sweep(ac: LoadedAircraft, start: float, stop: float, step: float, fideli
         state = flight_state_of(ac, mach, 0.0, 0.0)
         line, skipped = lifting_line_of(ac, state)
         results = line.sweep(alphas)
+        add_buildup = buildup_adder(ac, "lifting_line")
         for r in results:
-            add_buildup(ac, r.coefficients, state, "lifting_line")
+            add_buildup(r.coefficients, state)
             rows.append(dict(alpha=r.alpha, CL=r.coefficients["CL"], CD=r.coefficients["CD"], CDi=r.coefficients["CDi"],
                              Cm=r.coefficients["Cm"], converged=r.converged, method=r.method,
                              stations_past_clmax=int(r.stalled.sum()), continued_from=r.continued_from))
@@ -35,9 +36,10 @@ def run_sweep(ac: LoadedAircraft, start: float, stop: float, step: float, fideli
     else:
         system = vlm_system(ac, mach, compressibility or ac.config.fidelity.aero.compressibility)
         state = flight_state_of(ac, mach, 0.0, 0.0)
+        add_buildup = buildup_adder(ac, "vlm")
         for a in alphas:
             c = system.solve(Condition(alpha=float(a))).coefficients
-            add_buildup(ac, c, state, "vlm")
+            add_buildup(c, state)
             rows.append(dict(alpha=float(a), CL=c["CL"], CD=c["CD"], CDi=c["CDi"], Cm=c["Cm"], converged=True,
                              method="linear (one factorisation)", stations_past_clmax=0, continued_from=None))
         summary = {"note": "the VLM is linear: no stall"}

@@ -123,7 +123,7 @@ def test_asw24_gliding_turn_at_45_deg_bank(deck, capsys):
     from components.atmosphere import isa
     from components.performance.trim import trim_for_lift
     from mdao.config import load_simulation
-    from mdao.studies.performance import _state, _with_mach
+    from mdao.studies.performance import speed_models
     from mdao.studies.simulate import run_simulation
 
     assert main(["trim", str(CONFIGS / "asw24" / "turn.yaml"), "--json"]) == 0
@@ -131,10 +131,7 @@ def test_asw24_gliding_turn_at_45_deg_bank(deck, capsys):
     V, rate = 27.7778, np.radians(20.228)
     phi, gamma = np.radians(sim["euler_deg"][2]), np.radians(sim["flight_path_deg"])
     assert np.degrees(phi) == pytest.approx(np.degrees(np.arctan(V * rate / 9.80665)), abs=0.1)
-    ac = load_aircraft(CONFIGS / "asw24")
-    state = _with_mach(ac, _state(ac, V, 300.0))
-    model = aircraft_model(ac, state, "lifting_line")
-    model.base.line.set_flight(V, state.kinematic_viscosity)
+    model = speed_models(load_aircraft(CONFIGS / "asw24"), "lifting_line", 300.0)[1](V)
     q = 0.5 * isa(300.0).density * V**2
     cl = 350 * 9.80665 * np.cos(gamma) / (q * 10.0 * np.cos(phi))
     point = trim_for_lift(model, cl, "elevator", (-25.0, 25.0))
@@ -191,19 +188,17 @@ def test_glide_modes_from_the_deck_equal_the_derivative_model(deck):
     from components.dynamics.rigid_body import MassProperties
     from components.stability import stability_derivatives
     from mdao.config import load_simulation
-    from mdao.studies.performance import _state, _with_mach
+    from mdao.studies.performance import speed_models
     from mdao.studies.simulate import run_modes
 
     run = run_modes(load_simulation(CONFIGS / "asw24" / "glide.yaml"))
     found = {m["name"]: complex(*m["eigenvalue"]) for m in run["modes"]}
     ac = load_aircraft(CONFIGS / "asw24")
     V = 27.7778
-    state = _with_mach(ac, _state(ac, V, 300.0))
-    model = aircraft_model(ac, state, "lifting_line")
-    model.base.line.set_flight(V, state.kinematic_viscosity)
+    model = speed_models(ac, "lifting_line", 300.0)[1](V)
     trimmed = run["trim"]
     cond = Condition(alpha=trimmed["alpha_deg"], deflections={"elevator": trimmed["controls"]["elevator"]})
-    d = stability_derivatives(lambda m: model, cond, state.mach, ac.si.mass.cg[0]).as_dict()
+    d = stability_derivatives(lambda m: model, cond, model.mach, ac.si.mass.cg[0]).as_dict()
     y = model.coefficients(cond)
     i = ac.si.mass.inertia
     mass = MassProperties.from_moments(ac.si.mass.mass, i.Ixx, i.Iyy, i.Izz, i.Ixz, 0.0, 0.0)
