@@ -66,10 +66,8 @@ class LiftingLineModel:
             if not ok:
                 raise AeroModelError(f"{self.description}: the complex-step Newton step did not converge "
                                      f"(residual {res:.2e})")
-        y = line.coefficient_dict(c.alpha, c.beta, G, flow)
-        if not np.iscomplexobj(G):  # each surface's share of CL (reports; not differentiated)
-            y.update({f"CL_{name}": value for name, value in line.surface_lift(c.alpha, G, flow).items()})
-        return y
+        # each surface's share of CL for reports, from the same loads (not differentiated)
+        return line.coefficient_dict(c.alpha, c.beta, G, flow, surface_shares=not np.iscomplexobj(G))
 
     def _circulation_slope(self, condition: Condition):
         """dG/dalpha per rad at the condition's real part (central differences of converged solves)."""

@@ -463,26 +463,26 @@ class LiftingLine:
         alpha, beta = flow.alpha, flow.beta
         coefficients, loads = self._loads(flow, G)
         force_total, local_alpha, cl, cd, clipped = loads
-        st = self.st
-        lift_dir = np.array([-np.sin(alpha * DEG), 0.0, np.cos(alpha * DEG)])
-        surface_CL = {name: float(force_total[st.surface == k].sum(axis=0) @ lift_dir / (0.5 * self.reference.area))
-                      for k, name in enumerate(st.names)}
+        surface_CL = self._surface_lift(alpha, force_total)
         stalled = local_alpha > self.alpha_stall
         return LLResult(alpha, beta, bool(ok), int(its), float(res), method,
                         {k: float(v_) for k, v_ in coefficients.items()},
                         G, local_alpha, cl, cd, self.reynolds, stalled, clipped, continued_from, surface_CL, flow)
 
-    def surface_lift(self, alpha, G, flow: Flow) -> dict:
-        """Each surface's share of CL (stability axes) for a solved circulation."""
-        force = self._loads(flow, G)[1][0]
-        lift_dir = np.array([-np.sin(alpha * DEG), 0.0, np.cos(alpha * DEG)])
+    def _surface_lift(self, alpha, force) -> dict:
+        """Each surface's share of CL (stability axes) from the station forces of _loads (real part)."""
+        lift_dir = np.array([-np.sin(np.real(alpha) * DEG), 0.0, np.cos(np.real(alpha) * DEG)])
         return {name: float(np.real(force[self.st.surface == k].sum(axis=0) @ lift_dir)) / (0.5 * self.reference.area)
                 for k, name in enumerate(self.st.names)}
 
-    def coefficient_dict(self, alpha, beta, G, flow: Flow | None = None) -> dict:
+    def coefficient_dict(self, alpha, beta, G, flow: Flow | None = None, surface_shares: bool = False) -> dict:
         """Every coefficient of a solved circulation (components.aero.interface names: stability and
-        body axes, CD = CDi + CDp); complex-step safe. flow: the condition's rates and controls, if any."""
-        return self._loads(flow if flow is not None else self.flow(alpha, beta), G)[0]
+        body axes, CD = CDi + CDp); complex-step safe. flow: the condition's rates and controls, if any;
+        surface_shares: with each surface's share of CL as CL_<surface> (not differentiated)."""
+        y, loads = self._loads(flow if flow is not None else self.flow(alpha, beta), G)
+        if surface_shares:
+            y.update({f"CL_{name}": v for name, v in self._surface_lift(alpha, loads[0]).items()})
+        return y
 
     def _loads(self, flow: Flow, G):
         """(coefficients, (station forces incl. profile drag, local alpha, cl, cd, Re-clipped flag)).
