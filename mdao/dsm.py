@@ -294,21 +294,17 @@ def body_terms_of_point(ctx: PointContext):
 
             base = None
             if ctx.aero == "lifting_line":
-                from components.lifting_line import LiftingLine, LinearPolar, build_stations
                 from components.lifting_line.model import LiftingLineModel
                 from components.lifting_line.solver import LiftingLineError
 
                 from .studies.analyze import lifting_line_of
 
-                state = flight_state_of(ac, ctx.mach)
                 try:
-                    line = lifting_line_of(with_fidelity(ac, ctx.fidelity), state)[0]
+                    line = lifting_line_of(with_fidelity(ac, ctx.fidelity), flight_state_of(ac, ctx.mach))[0]
                 except LiftingLineError:
                     # sections whose polars only the airfoil stage computes, at run time: the body's
-                    # upwash from the line on 2 pi sections (attached flow) instead
-                    stations, _ = build_stations(ac.surfaces, polar_override=LinearPolar())
-                    line = LiftingLine(stations, reference_of(ac), state.kinematic_viscosity, state.speed,
-                                       ctx.fidelity.aero.control_point)
+                    # upwash from the point's own line, on its 2 pi stand-in sections (attached flow)
+                    line = line_source(ctx).line
                 base = LiftingLineModel(line)
             terms = body_terms(with_fidelity(ac, ctx.fidelity), base, Condition(alpha=ac.si.flight.alpha))
         ctx.shared["body_terms"] = terms
