@@ -359,3 +359,28 @@ def test_karman_tsien_against_prandtl_glauert():
         return (up - down) / np.radians(0.1)
 
     assert 1.005 < slope(kt) / slope(pg) < 1.04
+
+
+def test_strip_profile_drag_of_a_constant_section_drag():
+    """Strip profile drag (components.vlm.profile, fidelity.drag.profile section_polars) on a rectangular
+    wing whose sections have a constant cd 0.01: CDp = cd S_wing / S_ref exactly at any alpha, and strip
+    theory's yaw damping of that drag, the onset speed falling as (1 - r y / V) across the span:
+    dCn/d(r b/2V) = -cd / 3 (within 0.5 %, the discrete strips)."""
+    from components.lifting_line import LinearPolar
+    from components.stability import stability_derivatives
+    from components.vlm.model import VLMModel
+    from components.vlm.profile import StripProfile
+
+    wing = SurfaceGeometry("wing", "wing", True, np.array([[0.0, 0.0, 0.0], [0.0, 4.0, 0.0]]), np.ones(2), np.zeros(2),
+                           (), 4, 20, "cosine")
+    lat = build_lattice([surface_mesh(wing)])
+    ref = Reference(8.0, 1.0, 8.0, np.array([0.25, 0.0, 0.0]))
+    system = VLMSystem(lat, ref, 0.0, "none")
+    polar = LinearPolar(cd=0.01)
+    strips = len(lat.strip_chord)
+    viscous = VLMModel(system, StripProfile(lat, ref, [(polar, polar, 0.0)] * strips, np.full(strips, 1e6), ["wing"]))
+    for alpha in (0.0, 4.0):
+        assert viscous.coefficients(Condition(alpha=alpha))["CDp"] == pytest.approx(0.01, rel=1e-12)
+    with_drag = stability_derivatives(lambda m: viscous, Condition(alpha=4.0), 0.0).as_dict()["Cnr"]
+    inviscid = stability_derivatives(lambda m: VLMModel(system), Condition(alpha=4.0), 0.0).as_dict()["Cnr"]
+    assert with_drag - inviscid == pytest.approx(-0.01 / 3, rel=0.005)
