@@ -48,6 +48,8 @@ VARIABLES: tuple[Variable, ...] = (
     Variable("<surface>:span", "m", "1", "span along the surface in the y-z plane (free surfaces only)"),
     Variable("<surface>:chord", "m", "(sections,)", "section chords, root to tip"),
     Variable("<surface>:twist", "deg", "(sections,)", "section incidence, nose up"),
+    Variable("<surface>:twist_cp", "deg", "(control points,)", "B-spline control points of a twist change over the span"),
+    Variable("<surface>:chord_cp", "m", "(control points,)", "B-spline control points of a chord change over the span"),
     Variable("<surface>:delta_sweep", "deg", "1", "leading-edge sweep added to the baseline"),
     Variable("<surface>:delta_dihedral", "deg", "1", "dihedral added to the baseline"),
     Variable("<surface>:attach_eta", None, "(attached ends,)", "host spanwise fractions of a member's attached ends"),

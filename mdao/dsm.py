@@ -94,7 +94,7 @@ def _build_flight(ctx: PointContext) -> om.System:
 def _build_geometry(ctx: PointContext) -> om.System:
     from components.geometry.group import GeometryComp
 
-    return GeometryComp(surfaces=ctx.surfaces)
+    return GeometryComp(surfaces=ctx.surfaces, splines=ctx.aircraft.splines)
 
 
 def _build_airfoil(ctx: PointContext) -> om.System:
@@ -135,7 +135,8 @@ def line_source(ctx: PointContext):
         f = flight_state_of(ac, ctx.mach)
         line = LiftingLine(stations, reference_of(ac), f.kinematic_viscosity, f.speed, ctx.fidelity.aero.control_point)
         twists = {name: ac.surfaces[name].twist for name in line.st.names}
-        ctx.shared["line"] = LineSource(line, twists, airfoil_stage=True)
+        splines = {name: specs["twist"] for name, specs in ac.splines.items() if "twist" in specs}
+        ctx.shared["line"] = LineSource(line, twists, airfoil_stage=True, twist_splines=splines)
     return ctx.shared["line"]
 
 
@@ -637,3 +638,16 @@ def matrix_text(matrix: Matrix) -> str:
 def with_fidelity(ac: LoadedAircraft, fidelity: Fidelity) -> LoadedAircraft:
     """The same aircraft with another fidelity block."""
     return dataclasses.replace(ac, config=ac.config.model_copy(update={"fidelity": fidelity}))
+
+
+def with_splines(ac: LoadedAircraft, splines: dict) -> LoadedAircraft:
+    """The same aircraft with B-spline design inputs: {surface: {"twist" | "chord": SplineSpec}}
+    (components.geometry.bspline). The group then takes <surface>:twist_cp and <surface>:chord_cp,
+    changes added to the configuration's twist and chords (all zero: the configuration as written)."""
+    for name, specs in splines.items():
+        if name not in ac.surfaces:
+            raise ValueError(f"B-spline on '{name}': no such surface ({', '.join(ac.surfaces)})")
+        unknown = set(specs) - {"twist", "chord"}
+        if unknown:
+            raise ValueError(f"B-spline on '{name}': {', '.join(sorted(unknown))} is not twist or chord")
+    return dataclasses.replace(ac, splines={**ac.splines, **splines})

@@ -8,6 +8,9 @@ Promoted inputs, per surface `<s>` (units convertible by OpenMDAO):
   <s>:delta_sweep (deg)  leading-edge shear added to the baseline (free surfaces only)
   <s>:delta_dihedral (deg) dihedral added to the baseline (free surfaces only)
   <s>:attach_eta (n_attach) host stations of a strut/jury's attached ends, in the order of `attach:`
+  <s>:twist_cp (deg, n_cp) B-spline control points of a twist change added to every strip's incidence
+  <s>:chord_cp (m, n_cp)   B-spline control points of a chord change added to every section's chord
+                           (both only for surfaces given a spline in the `splines` option; bspline.py)
 Promoted outputs, per surface:
   <s>:sections_le (m, n_sec x 3), <s>:mesh (m, (nc+1) x (ns+1) x 3, full span), <s>:incidence (deg, ns),
   <s>:area (m**2), <s>:aspect_ratio, <s>:mac (m), <s>:projected_span (m)
@@ -24,8 +27,10 @@ import openmdao.api as om
 from components.vocabulary import add_input, add_output
 
 from .aircraft import aircraft_distributions
+from .bspline import bspline_basis
 from .surface import (
-    SurfaceGeometry, apply_design, follow_hosts, follow_stations, planform_properties, resolve_order, surface_mesh,
+    SurfaceGeometry, apply_design, follow_hosts, follow_stations, planform_properties, resolve_order, spanwise_coordinate,
+    surface_mesh,
 )
 
 
@@ -38,16 +43,31 @@ class GeometryComp(om.ExplicitComponent):
 
     def initialize(self):
         self.options.declare("surfaces", types=dict, desc="name -> SurfaceGeometry (SI baseline)")
+        self.options.declare("splines", types=dict, default={},
+                             desc="name -> {'twist' | 'chord': bspline.SplineSpec}: B-spline design inputs")
 
     def setup(self):
         self._base: dict[str, SurfaceGeometry] = self.options["surfaces"]
         self._order = resolve_order(self._base)
         self._dist = aircraft_distributions(self._base)  # strip edges where members attach, as the VLM uses
+        self._twist_basis, self._chord_basis = {}, {}
+        for name, specs in self.options["splines"].items():
+            surf = self._base[name]
+            if "twist" in specs:  # at each strip's baseline control station, both halves
+                eta = self._dist[name].cp_t
+                self._twist_basis[name] = bspline_basis(np.concatenate([eta[::-1], eta]) if surf.symmetric else eta,
+                                                        specs["twist"])
+            if "chord" in specs:
+                s = spanwise_coordinate(surf.le)
+                self._chord_basis[name] = bspline_basis(s / s[-1], specs["chord"])
         for name, surf in self._base.items():
             n_sec = surf.n_sections
             props = planform_properties(surf.le, surf.chord, surf.symmetric)
             add_input(self, f"{name}:chord", val=surf.chord)
             add_input(self, f"{name}:twist", val=surf.twist)
+            for kind, basis in (("twist", self._twist_basis), ("chord", self._chord_basis)):
+                if name in basis:
+                    add_input(self, f"{name}:{kind}_cp", val=np.zeros(basis[name].shape[1]))
             if is_follower(surf):
                 add_input(self, f"{name}:attach_eta", val=np.array([a.eta for a in surf.attach]))
             else:
@@ -69,12 +89,14 @@ class GeometryComp(om.ExplicitComponent):
             for out in ("sections_le", "mesh", "area", "aspect_ratio", "mac", "projected_span"):
                 self.declare_partials(f"{name}:{out}", shape_inputs, method="cs")
             # Strip stations follow the current arclength and attachment stations, so incidence does too.
-            self.declare_partials(f"{name}:incidence", [f"{name}:twist"] + shape_inputs, method="cs")
+            twist_inputs = [f"{name}:twist"] + ([f"{name}:twist_cp"] if name in self._twist_basis else [])
+            self.declare_partials(f"{name}:incidence", twist_inputs + shape_inputs, method="cs")
 
     def _shape_inputs(self, name: str) -> list[str]:
+        chord = ["chord", "chord_cp"] if name in self._chord_basis else ["chord"]
         if is_follower(self._base[name]):
-            return ["chord", "attach_eta"]
-        return ["chord", "span", "delta_sweep", "delta_dihedral"]
+            return chord + ["attach_eta"]
+        return chord + ["span", "delta_sweep", "delta_dihedral"]
 
     def _hosts_of(self, name: str) -> list[str]:
         """The surface itself and every surface it hangs from, directly or through another member."""
@@ -92,6 +114,8 @@ class GeometryComp(om.ExplicitComponent):
         for name in self._order:
             base = self._base[name]
             chord, twist = inputs[f"{name}:chord"], inputs[f"{name}:twist"]
+            if name in self._chord_basis:
+                chord = chord + self._chord_basis[name] @ inputs[f"{name}:chord_cp"]
             if is_follower(base):
                 designed = apply_design(base, chord=chord, twist=twist)
                 out[name] = follow_hosts(designed, base, out, etas=inputs[f"{name}:attach_eta"])
@@ -119,7 +143,8 @@ class GeometryComp(om.ExplicitComponent):
             mesh = surface_mesh(surf, follow_stations(surf, self._dist[name], base_st, now_st))
             outputs[f"{name}:sections_le"] = surf.le
             outputs[f"{name}:mesh"] = mesh.points
-            outputs[f"{name}:incidence"] = mesh.incidence
+            twist_change = self._twist_basis[name] @ inputs[f"{name}:twist_cp"] if name in self._twist_basis else 0.0
+            outputs[f"{name}:incidence"] = mesh.incidence + twist_change
             outputs[f"{name}:area"] = props.area
             outputs[f"{name}:aspect_ratio"] = props.aspect_ratio
             outputs[f"{name}:mac"] = props.mac

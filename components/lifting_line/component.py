@@ -3,7 +3,9 @@
 Inputs: flight:alpha, flight:beta (deg); flight:p_hat, q_hat, r_hat (body rates, p b/2V, q c/2V, r b/2V);
 control:<control> (deg) of every control on a lifting-line surface; flight:speed (m/s) and flight:kinematic_viscosity (m**2/s),
 which set the stations' Reynolds numbers; <s>:twist (deg, per section) of every lifting-line surface
-(the same promoted name the geometry group takes, so one design variable drives both); and, when the
+(the same promoted name the geometry group takes, so one design variable drives both), and
+<s>:twist_cp (deg) where the surface has a twist B-spline (components.geometry.bspline: the change
+at each station, as the geometry adds it to each lattice strip); and, when the
 airfoil stage is in the model, the discrete airfoil:section_polars it produces.
 Outputs: aero:CL, aero:CDi (induced), aero:CDp (profile), aero:CY, aero:Cl, aero:Cm, aero:Cn; the
 total aero:CD is the drag-total stage's sum of the parts.
@@ -33,8 +35,14 @@ class LineSource:
     """The lifting line of one analysis point and the inputs it reads, shared by the point's aero and
     stability components (each sets the twist and flight state from its own inputs before solving)."""
 
-    def __init__(self, line: LiftingLine, section_twist: dict, airfoil_stage: bool = False):
+    def __init__(self, line: LiftingLine, section_twist: dict, airfoil_stage: bool = False, twist_splines=None):
+        from components.geometry.bspline import bspline_basis
+
         self.line, self.section_twist, self.airfoil_stage = line, section_twist, airfoil_stage
+        st = line.st
+        # surface -> B-spline basis at its stations (twist_splines: surface -> SplineSpec)
+        self.twist_basis = {name: bspline_basis(st.eta[st.surface == st.names.index(name)], spec)
+                            for name, spec in (twist_splines or {}).items() if name in st.names}
         self.reference = line.reference
         self.names = list(line.st.names)
         self._flight = None
@@ -42,6 +50,8 @@ class LineSource:
     def declare_inputs(self, comp: om.ExplicitComponent):
         for name, twist in self.section_twist.items():
             add_input(comp, f"{name}:twist", val=np.asarray(twist, float))
+        for name, basis in self.twist_basis.items():
+            add_input(comp, f"{name}:twist_cp", val=np.zeros(basis.shape[1]))
         for name in ("flight:alpha", "flight:beta", *RATES):
             add_input(comp, name, val=0.0)
         for name in self.line.st.control_names:
@@ -53,7 +63,8 @@ class LineSource:
 
     @property
     def cs_wrt(self) -> list[str]:
-        return ([f"{n}:twist" for n in self.section_twist] + ["flight:alpha", "flight:beta", *RATES]
+        return ([f"{n}:twist" for n in self.section_twist] + [f"{n}:twist_cp" for n in self.twist_basis]
+                + ["flight:alpha", "flight:beta", *RATES]
                 + [f"control:{c}" for c in self.line.st.control_names])
 
     def flow(self, inputs):
@@ -64,12 +75,15 @@ class LineSource:
 
     def _station_twist(self, inputs):
         st = self.line.st
-        twist = np.zeros(st.n, dtype=np.result_type(*(inputs[f"{n}:twist"] for n in self.names)))
+        names = [f"{n}:twist" for n in self.names] + [f"{n}:twist_cp" for n in self.twist_basis]
+        twist = np.zeros(st.n, dtype=np.result_type(*(inputs[n] for n in names)))
         for k, name in enumerate(self.names):
             sel = st.surface == k
             t = inputs[f"{name}:twist"]
             i, w = st.section_index[sel], st.section_weight[sel]
             twist[sel] = (1 - w) * t[i] + w * t[i + 1]
+            if name in self.twist_basis:
+                twist[sel] += self.twist_basis[name] @ inputs[f"{name}:twist_cp"]
         return twist
 
     def prepare(self, inputs, discrete_inputs) -> LiftingLine:

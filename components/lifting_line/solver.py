@@ -71,6 +71,7 @@ class StationSet:
     control_alpha: np.ndarray = None  # (n_controls, n) section angle shift per degree of each control, deg/deg
     control_cm: np.ndarray = None  # (n_controls, n) section cm change per degree of each control
     roles: tuple = ()  # role of each surface in names (wing, htail, ...)
+    eta: np.ndarray = None  # (n,) each station's fraction of its surface's half-span arclength (root 0, tip 1)
 
     @property
     def n(self) -> int:

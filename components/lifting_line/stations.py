@@ -93,7 +93,7 @@ def build_stations(surfaces: dict[str, SurfaceGeometry], polar_override=None,
     """
     dist = aircraft_distributions(surfaces)
     parts = {k: [] for k in ("left", "right", "cp", "chord", "width", "twist", "surface", "span", "index",
-                             "weight")}
+                             "weight", "eta")}
     names, skipped, controls = [], [], []  # controls: (name, station offset, Stations, ControlSpec)
     for name, surf in surfaces.items():
         if surf.role not in LIFTING_ROLES:
@@ -111,6 +111,7 @@ def build_stations(surfaces: dict[str, SurfaceGeometry], polar_override=None,
         parts["surface"].append(np.full(len(st.chord), k))
         parts["index"].append(st.section_index)
         parts["weight"].append(st.section_weight)
+        parts["eta"].append(st.eta)
         offset = sum(len(c) for c in parts["chord"][:-1])
         controls += [(ctl.name, offset, st, ctl) for ctl in surf.controls]
         d = st.right_edge - st.left_edge
@@ -122,7 +123,8 @@ def build_stations(surfaces: dict[str, SurfaceGeometry], polar_override=None,
     control_names, control_alpha, control_cm = control_arrays(controls, len(cat["chord"]))
     stations = StationSet(tuple(names), cat["left"], cat["right"], cat["cp"], cat["chord"], cat["width"],
                           cat["twist"], cat["surface"], (), (u_a0, u_n0, cat["span"]), cat["index"], cat["weight"],
-                          control_names, control_alpha, control_cm, tuple(surfaces[n].role for n in names))
+                          control_names, control_alpha, control_cm, tuple(surfaces[n].role for n in names),
+                          cat["eta"])
     if polar_override is not None:
         polars = {name: [polar_override] * surfaces[name].n_sections for name in names}
     else:

@@ -6,22 +6,24 @@ psi = A^-T (dy/dgamma)^T (one transposed solve with the stored LU factors, all o
 
     dy/dtheta = dy/dtheta|_gamma + psi^T (dr/dtheta - d(A gamma)/dtheta)
 
-The Biot-Savart kernel's own gradients are taken by complex step on the vectorised kernel (exact to
-round-off, no subtractive error) and contracted on the fly, so no n x n x 3 x 3 tensor is stored;
-everything else is differentiated by hand. The panel geometry's dependence on its four mesh corners
+The Biot-Savart kernel's own gradients are analytic, compiled and contracted on the fly
+(biot_savart.pair_gradients), so no n x n x 3 x 3 tensor is stored; everything else is
+differentiated by hand or by complex step on per-panel quantities. The panel geometry's dependence on its four mesh corners
 and its strip incidence is taken by complex step per panel (each panel depends on its own corners
 only, so one perturbation covers all panels) and scattered to the mesh nodes.
 
-Frozen in the derivatives (and in the component): the vortex-core radii, own and junction (baseline
-geometry), and the
-Mach number (its partial is taken by central differences of the whole analysis). Not available for
+The vortex cores follow the geometry (own: the panel's chordwise length; junction: its bound
+segment's y-z width, lattice.panel_geometry) and are differentiated with it, so the component gives
+what `mdao analyze` gives at any design. Not here: the Mach number (its partial is taken by central
+differences of the whole analysis). Not available for
 compressibility 'kt', whose per-panel rule is not differentiated here.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from .biot_savart import _block, _row_blocks, receiving_cores, trefftz_pair_wash
+from .biot_savart import _block, _row_blocks, pair_gradients
+from .trefftz import drag_gradients
 from .lattice import panel_geometry
 from .solver import OUTPUTS, Condition, VLMError, VLMSystem
 
@@ -42,80 +44,27 @@ def condition_sensitivities(system: VLMSystem, cond: Condition) -> dict[str, np.
     return out
 
 
-def _pair_gradients(fields, a, b, core, field_weights, source_weights):
-    """Gradients of  S_o = sum_ij fw_io . V(field_i; a_j, b_j) sw_j  (o = outputs) by complex step.
-
-    Returns d S / d field (N, 3, m), d S / d a (M, 3, m), d S / d b (M, 3, m) and the plain induced
-    velocity sum_j V_ij sw_j at each field point (N, 3).
-    """
-    n, m_out = len(fields), field_weights.shape[2]
-    g_field = np.zeros((n, 3, m_out))
-    g_a = np.zeros((len(a), 3, m_out))
-    g_b = np.zeros((len(a), 3, m_out))
-    induced = np.zeros((n, 3))
-    for rows in _row_blocks(n, len(a)):
-        p = fields[rows]
-        fw = field_weights[rows]
-        v0 = _block(p, a, b, core, True)
-        induced[rows] = np.stack([v @ source_weights for v in v0], axis=1)
-        for which, base, g_src in (("a", a, g_a), ("b", b, g_b)):
-            for k in range(3):
-                shifted = base.astype(complex)
-                shifted[:, k] += 1j * H
-                vx, vy, vz = _block(p, shifted, b, core, True) if which == "a" else _block(p, a, shifted, core, True)
-                # dV_ij/d(src_j,k): (rows, M, 3) -> contract with fw (rows, 3, m) over rows and components.
-                dv = (vx.imag / H, vy.imag / H, vz.imag / H)  # dV_ij/d(src_j,k), each (rows, M)
-                # sum over field rows and components: BLAS products per component
-                contribution = sum(d.T @ fw[:, comp, :] for comp, d in enumerate(dv))
-                g_src[:, k, :] += contribution * source_weights[:, None]
-                # Translation invariance: d/d(field) = -(d/da + d/db) pairwise.
-                summed = np.stack([d @ source_weights for d in dv], axis=1)  # (rows, 3)
-                g_field[rows, k, :] -= np.einsum("rc,rco->ro", summed, fw)
-    return g_field, g_a, g_b, induced
-
-
-def _trefftz_gradients(lat, gamma):
-    """Gradients of the Trefftz drag w.r.t. a, b and gamma (rho = 1, V = 1).
-
-    D = -1/2 sum_s G_s sum_j T(E_s, d_s; a_j, b_j) gamma_j, with G_s the strip's total circulation and
-    E_s, d_s the sampling point and normal x width of strip s, taken from its representative panel
-    (biot_savart.trefftz_normal_wash, solver.VLMSystem).
-    """
+def _trefftz_gradients(system: VLMSystem, gamma):
+    """Gradients of the Trefftz drag (rho = 1, V = 1; trefftz.py) with respect to every panel's a and b
+    (only the strips' representative panels carry the wake) and to its circulation."""
+    lat = system.lattice
     rep = lat.strip_rep
-    f = lat.span_fraction[rep]
-    a, b = lat.a, lat.b
-    strip_gamma = np.bincount(lat.strip, gamma, len(rep))
-    groups = list(receiving_cores(lat.surface, lat.core, lat.junction_core, lat.strip_surface))
+    G = np.bincount(lat.strip, gamma, len(rep))
+    _, dD_dG, dD_da, dD_db = drag_gradients(system.wake, G)
+    g_a, g_b = np.zeros((len(gamma), 3)), np.zeros((len(gamma), 3))
+    g_a[rep, 1:], g_b[rep, 1:] = dD_da, dD_db
+    return g_a, g_b, dD_dG[lat.strip]
 
-    def wn_matrix(E_y, E_z, d_y, d_z, ay, az, by, bz):  # strips' samples, each wake; cores by the junction rule
-        dtype = np.result_type(E_y, E_z, d_y, d_z, ay, az, by, bz)
-        T = np.empty((len(E_y), len(ay)), dtype=dtype)
-        for _, sel, core in groups:
-            T[sel] = trefftz_pair_wash(E_y[sel], E_z[sel], d_y[sel], d_z[sel], ay, az, by, bz, (core**2)[None, :])
-        return T
 
-    ar, br = a[rep], b[rep]
-    args = [ar[:, 1] + f * (br[:, 1] - ar[:, 1]), ar[:, 2] + f * (br[:, 2] - ar[:, 2]),
-            br[:, 1] - ar[:, 1], br[:, 2] - ar[:, 2], a[:, 1], a[:, 2], b[:, 1], b[:, 2]]
-    T = wn_matrix(*args)  # (strips, panels)
-    dD_dgamma = -0.5 * ((T @ gamma)[lat.strip] + T.T @ strip_gamma)
-    grads = []
-    for k in range(8):
-        shifted = [x.astype(complex) if i == k else x for i, x in enumerate(args)]
-        shifted[k] = shifted[k] + 1j * H
-        dT = wn_matrix(*shifted).imag / H
-        # arguments 0-3 belong to the sampling strip, 4-7 to the wake vortex of each panel
-        grads.append(-0.5 * strip_gamma * (dT @ gamma) if k < 4 else -0.5 * gamma * (dT.T @ strip_gamma))
-    gE_y, gE_z, gd_y, gd_z, ga_y, ga_z, gb_y, gb_z = grads
-    g_a = np.zeros((len(a), 3))
-    g_b = np.zeros((len(a), 3))
-    g_a[:, 1], g_a[:, 2] = ga_y, ga_z
-    g_b[:, 1], g_b[:, 2] = gb_y, gb_z
-    np.add.at(g_a[:, 1], rep, (1 - f) * gE_y - gd_y)
-    np.add.at(g_a[:, 2], rep, (1 - f) * gE_z - gd_z)
-    np.add.at(g_b[:, 1], rep, f * gE_y + gd_y)
-    np.add.at(g_b[:, 2], rep, f * gE_z + gd_z)
-    return g_a, g_b, dD_dgamma
+def _add_core_gradients(system: VLMSystem, g: dict, g_own, g_other):
+    """Chain gradients with respect to the stretched cores the lattice uses (own: core / beta; from
+    another surface: max(junction_core, core / beta); VLMSystem.cores) to the lattice's core and
+    junction_core."""
+    lat, beta = system.lattice, system.beta
+    g["core"] += g_own / beta
+    junction_wins = (lat.junction_core > lat.core / beta)[:, None]
+    g["junction_core"] += np.where(junction_wins, g_other, 0.0)
+    g["core"] += np.where(junction_wins, 0.0, g_other / beta)
 
 
 def geometry_sensitivities(system: VLMSystem, cond: Condition):
@@ -136,6 +85,7 @@ def geometry_sensitivities(system: VLMSystem, cond: Condition):
     v_local = v - np.cross(omega, r) + system.induced_unit @ weights
     u = gamma[:, None, None] * np.cross(l[:, None, :], c)  # (n, m, 3): y_o = sum_i u_io . V_i
     g = {k: np.zeros((n, 3, m)) for k in ("a", "b", "cp", "mid", "normal", "tilt")}
+    g["core"], g["junction_core"] = np.zeros((n, m)), np.zeros((n, m))
     # --- explicit: segment, rotation term, moment arm
     dy_dl = gamma[:, None, None] * np.cross(c, v_local[:, None, :])  # (n, m, 3)
     g["b"] += dy_dl.transpose(0, 2, 1)
@@ -158,25 +108,27 @@ def geometry_sensitivities(system: VLMSystem, cond: Condition):
             shifted[:, k] += 1j * H
             geometry = {key: shifted}
             g[key][:, k, :] += _leg_contributions(system, f_panel, m_dir, gamma, v, omega, **geometry).imag / H
-    ga_t, gb_t, dD_dgamma = _trefftz_gradients(lat, gamma)
+    ga_t, gb_t, dD_dgamma = _trefftz_gradients(system, gamma)
     i_cdi = OUTPUTS.index("CDi")
     scale_cdi = 1.0 / (0.5 * ref.area)
     dy_dgamma[:, i_cdi] = dD_dgamma * scale_cdi
     g["a"][:, :, i_cdi] += ga_t * scale_cdi
     g["b"][:, :, i_cdi] += gb_t * scale_cdi
     # --- induced velocity at the midpoints depends on mid, a, b
-    gm, ga, gb, _ = _receiving_pair_gradients(system, lat.mid * S, stretch_a, stretch_b, u_stretched, gamma)
+    gm, ga, gb, _, g_cores = _receiving_pair_gradients(system, lat.mid * S, stretch_a, stretch_b, u_stretched, gamma)
     g["mid"] += gm * S[None, :, None]
     g["a"] += ga * S[None, :, None]
     g["b"] += gb * S[None, :, None]
+    _add_core_gradients(system, g, *g_cores)
     # --- adjoint of the circulation equations
     psi = system.solve_linear(dy_dgamma, trans=1)  # (n, m)
     n_scaled = lat.normal * S
     fw = -(psi[:, None, :] * n_scaled[:, :, None])  # field weights of -psi^T (A gamma)
-    gc, ga, gb, induced_cp = _receiving_pair_gradients(system, lat.cp * S, stretch_a, stretch_b, fw, gamma)
+    gc, ga, gb, induced_cp, g_cores = _receiving_pair_gradients(system, lat.cp * S, stretch_a, stretch_b, fw, gamma)
     g["cp"] += gc * S[None, :, None]
     g["a"] += ga * S[None, :, None]
     g["b"] += gb * S[None, :, None]
+    _add_core_gradients(system, g, *g_cores)
     g["normal"] -= (induced_cp * S)[:, :, None] * psi[:, None, :]
     # right-hand side r_i = -v.n_i + (omega x (cp_i - ref)).n_i - sum_c delta_c g_ci v.tilt_i
     rel = np.cross(omega, lat.cp - ref.point)
@@ -196,19 +148,27 @@ def _leg_contributions(system: VLMSystem, f_panel, m_dir, gamma, v, omega, **geo
 
 
 def _receiving_pair_gradients(system: VLMSystem, fields, a, b, field_weights, source_weights):
-    """_pair_gradients with every panel's field point seeing the cores of its own surface (the
-    junction rule): the field gradients and induced velocities by rows, the source gradients summed."""
+    """biot_savart.pair_gradients with every panel's field point seeing the cores of its own surface (the
+    junction rule): the field gradients and induced velocities by rows, the source gradients summed, and
+    the gradients with respect to each horseshoe's core as its own surface sees it and as the others do
+    (both as passed: stretched)."""
+    lat = system.lattice
     n = len(fields)
-    g_field = np.zeros((n, 3, field_weights.shape[2]))
+    m = field_weights.shape[2]
+    g_field = np.zeros((n, 3, m))
     induced = np.zeros((n, 3))
-    g_a = np.zeros((len(a), 3, field_weights.shape[2]))
+    g_a = np.zeros((len(a), 3, m))
     g_b = np.zeros_like(g_a)
-    for _, sel, core in system.receiving(np.arange(n)):
-        gf, ga, gb, ind = _pair_gradients(fields[sel], a, b, core, field_weights[sel], source_weights)
+    g_own, g_other = np.zeros((len(a), m)), np.zeros((len(a), m))
+    for k, sel, core in system.receiving(np.arange(n)):
+        gf, ga, gb, ind, gc = pair_gradients(fields[sel], a, b, core, field_weights[sel], source_weights)
         g_field[sel], induced[sel] = gf, ind
         g_a += ga
         g_b += gb
-    return g_field, g_a, g_b, induced
+        own = (lat.surface == k)[:, None]
+        g_own += np.where(own, gc, 0.0)
+        g_other += np.where(own, 0.0, gc)
+    return g_field, g_a, g_b, induced, (g_own, g_other)
 
 
 def _induced_transpose(fields, a, b, core, field_weights):
@@ -230,9 +190,11 @@ def chain_to_mesh(lat, g: dict, node_points: np.ndarray, incidence: np.ndarray):
     corners = [node_points[lat.corners[:, k]] for k in range(4)]
     inc = incidence[lat.incidence_index]
     keys = ("a", "b", "cp", "mid", "normal", "tilt")
+    scalar_keys = [k for k in ("core", "junction_core") if k in g]
 
     def contract(geo_imag):
-        return sum(np.einsum("nc,nco->no", geo_imag[k], g[k]) for k in keys)
+        return (sum(np.einsum("nc,nco->no", geo_imag[k], g[k]) for k in keys)
+                + sum(geo_imag[k][:, None] * g[k] for k in scalar_keys))
 
     d_nodes = np.zeros((len(node_points), 3, m))
     for corner in range(4):
@@ -241,13 +203,13 @@ def chain_to_mesh(lat, g: dict, node_points: np.ndarray, incidence: np.ndarray):
             shifted[corner] = shifted[corner].copy()
             shifted[corner][:, comp] += 1j * H
             geo = panel_geometry(*shifted, lat.span_fraction, inc, lat.camber, lat.lift_slope_factor)
-            d_panel = contract({k: geo[k].imag / H for k in keys})  # (n, m)
+            d_panel = contract({k: geo[k].imag / H for k in keys + tuple(scalar_keys)})  # (n, m)
             np.add.at(d_nodes[:, comp, :], lat.corners[:, corner], d_panel)
     if "te_x" in g:  # the trailing-edge x behind each leg is a mesh node's x
         for side in range(2):
             np.add.at(d_nodes[:, 0, :], lat.trailing_edge_nodes[:, side], g["te_x"][:, side, :])
     geo = panel_geometry(*corners, lat.span_fraction, inc + 1j * H, lat.camber, lat.lift_slope_factor)
-    d_panel = contract({k: geo[k].imag / H for k in keys})
+    d_panel = contract({k: geo[k].imag / H for k in keys + tuple(scalar_keys)})
     d_incidence = np.zeros((len(incidence), m))
     np.add.at(d_incidence, lat.incidence_index, d_panel)
     return d_nodes, d_incidence

@@ -46,7 +46,6 @@ class LatticeCache:
         self.meshes, self.fixed_meshes = meshes, fixed_meshes
         self.reference, self.compressibility, self.trailing_legs = reference, compressibility, trailing_legs
         baseline = build_lattice(meshes + fixed_meshes)
-        self.core, self.junction_core = baseline.core, baseline.junction_core  # frozen at the baseline geometry
         self.controls = tuple(baseline.control_names)
         self.surfaces = tuple(baseline.surfaces)
         self.names = [m.name for m in meshes]
@@ -74,8 +73,7 @@ class LatticeCache:
         if key != self._key:
             meshes = [dataclasses.replace(m, points=inputs[f"{m.name}:mesh"].copy(),
                                           incidence=inputs[f"{m.name}:incidence"].copy()) for m in self.meshes]
-            lattice = dataclasses.replace(build_lattice(meshes + self.fixed_meshes), core=self.core,
-                                          junction_core=self.junction_core)
+            lattice = build_lattice(meshes + self.fixed_meshes)  # its cores follow the mesh (adjoint.py)
             self._system = VLMSystem(lattice, self.reference, float(inputs["flight:mach"][0]), self.compressibility,
                                      trailing_legs=self.trailing_legs)
             self._key = key

@@ -84,7 +84,10 @@ def panel_geometry(p00, p01, p10, p11, fraction, incidence_deg, camber_slope, li
     lift_slope_factor (AVL's CLAF): the control point sits at 1/4 + CLAF/2 of the panel chord, so a
     panel's 2D lift slope is 2 pi CLAF (AVL, sec. "CLAF"; 3/4 chord for the thin airfoil's 2 pi).
     Returns a, b (bound-vortex ends), cp, mid, normal (tilted by incidence and camber), tilt
-    (d normal / d rotation about the span direction), area.
+    (d normal / d rotation about the span direction), area, and the vortex cores of the junction rule
+    (biot_savart): core, seen from the panel's own surface (CORE_FRACTION x its chordwise length),
+    and junction_core, seen from any other (JUNCTION_CORE_WIDTHS x the bound segment's y-z width, at
+    least core).
     """
     a = p00 + 0.25 * (p10 - p00)
     b = p01 + 0.25 * (p11 - p01)
@@ -101,7 +104,11 @@ def panel_geometry(p00, p01, p10, p11, fraction, incidence_deg, camber_slope, li
     cos_t, sin_t = np.cos(theta)[..., None], np.sin(theta)[..., None]
     normal = n_geo * cos_t + np.cross(span, n_geo) * sin_t + span * np.sum(span * n_geo, axis=-1)[..., None] * (1 - cos_t)
     tilt = np.cross(span, normal)
-    return dict(a=a, b=b, cp=cp, mid=0.5 * (a + b), normal=normal, tilt=tilt, area=area)
+    core = CORE_FRACTION * _norm(0.5 * ((p10 - p00) + (p11 - p01)))
+    wide = JUNCTION_CORE_WIDTHS * _norm((b - a)[..., 1:])
+    junction_core = np.where(np.real(wide) > np.real(core), wide, core)
+    return dict(a=a, b=b, cp=cp, mid=0.5 * (a + b), normal=normal, tilt=tilt, area=area, core=core,
+                junction_core=junction_core)
 
 
 def build_lattice(meshes: list[SurfaceMesh]) -> Lattice:
@@ -132,7 +139,6 @@ def build_lattice(meshes: list[SurfaceMesh]) -> Lattice:
         if np.any(area <= 1e-12 * max(1.0, float(np.max(area)))):
             i, k = np.argwhere(area <= 1e-12 * max(1.0, float(np.max(area))))[0]
             raise LatticeError(f"surface '{m.name}': zero-area panel (chordwise {i}, strip {k})")
-        chord_len = np.linalg.norm(0.5 * ((p10 - p00) + (p11 - p01)), axis=-1)
         gains = np.zeros((len(control_names), nc, ns))
         for k, name in enumerate(m.control_names):
             gains[control_names.index(name)] += m.control_gain[k]
@@ -144,15 +150,14 @@ def build_lattice(meshes: list[SurfaceMesh]) -> Lattice:
         parts["corners"].append(node_offset + corners.reshape(-1, 4))
         parts["incidence_index"].append((strip_offset + np.broadcast_to(np.arange(ns), (nc, ns))).ravel())
         parts["area"].append(area.ravel())
-        parts["core"].append(CORE_FRACTION * chord_len.ravel())
-        bound_yz = np.linalg.norm((geo["b"] - geo["a"])[..., 1:], axis=-1)
+        parts["core"].append(geo["core"].ravel())
         te_x = np.stack([np.broadcast_to(P[-1][L][:, 0], (nc, ns)), np.broadcast_to(P[-1][R][:, 0], (nc, ns))], axis=-1)
         parts["te_x"].append(te_x.reshape(-1, 2))
         last = node_offset + (P.shape[0] - 1) * n_nodes
         te_nodes = np.stack([np.broadcast_to(last + L, (nc, ns)), np.broadcast_to(last + R, (nc, ns))], axis=-1)
         parts["te_nodes"].append(te_nodes.reshape(-1, 2))
         parts["claf"].append(claf.ravel())
-        parts["junction_core"].append(np.maximum(CORE_FRACTION * chord_len, JUNCTION_CORE_WIDTHS * bound_yz).ravel())
+        parts["junction_core"].append(geo["junction_core"].ravel())
         parts["strip"].append((strip_offset + np.broadcast_to(np.arange(ns), (nc, ns))).ravel())
         parts["surface"].append(np.full(nc * ns, s_index))
         parts["fraction"].append(fraction.ravel())

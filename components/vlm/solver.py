@@ -36,7 +36,8 @@ from scipy.linalg import lu_factor, lu_solve
 from components.aero.interface import DEG, Condition, side_force_CS
 from components.blas import blas_threads, single_threaded_below
 
-from .biot_savart import induced_contracted, normal_wash, receiving_cores, trefftz_normal_wash
+from .biot_savart import induced_contracted, normal_wash, receiving_cores
+from .trefftz import drag_matrix, wake_of
 from .lattice import Lattice, LatticeError
 from .symmetry import MIRROR, MirrorSolver, mirror_map
 
@@ -145,13 +146,12 @@ class VLMSystem:
         else:
             self.induced_unit = self._induced(rows, self.gamma_unit)  # (n, 3, n_rhs)
         self.segment = lat.b - lat.a  # physical bound segments
-        # Trefftz plane: the normal wash of every strip, sampled once per strip (at its last chordwise
-        # panel's legs), from all wake legs; each panel of the strip shares it.
-        wash = np.empty((len(lat.strip_rep), self.gamma_unit.shape[1]))
-        for _, sel, core in receiving_cores(lat.surface, lat.core, lat.junction_core, lat.strip_surface):
-            wash[sel] = trefftz_normal_wash(lat.a, lat.b, core, self.gamma_unit, lat.span_fraction,
-                                            lat.strip_rep[sel])
-        self.trefftz_unit = wash[lat.strip]
+        # Trefftz plane (trefftz.py): D = G^T M G over the strips' circulations G; each panel's share
+        # of it is gamma_i (M G)_strip(i), kept as -1/2 gamma_i x "wash" per unit solution.
+        self.wake = wake_of(lat.a[lat.strip_rep], lat.b[lat.strip_rep], reference.span)
+        strip_unit = np.zeros((len(lat.strip_rep), self.gamma_unit.shape[1]))
+        np.add.at(strip_unit, lat.strip, self.gamma_unit)
+        self.trefftz_unit = (-2.0 * drag_matrix(self.wake) @ strip_unit)[lat.strip]
 
     def _vortex_parts(self) -> list:
         """(beta, a, b, bound, sign) of each family of vortex segments, physical coordinates.

@@ -4,8 +4,9 @@ Every problem is collected and reported at once, each as `file:line: field.path:
 """
 from __future__ import annotations
 
+
 import difflib
-from dataclasses import dataclass
+from dataclasses import dataclass, field as dataclass_field
 from pathlib import Path
 from typing import Any
 
@@ -169,6 +170,9 @@ class LoadedAircraft:
     config: Aircraft  # in the file's units
     si: Aircraft  # lengths m, masses kg
     surfaces: dict[str, SurfaceGeometry]  # SI, attachments resolved (ends exactly on their hosts)
+    # B-spline design parametrisations: surface -> {"twist" | "chord": SplineSpec}
+    # (components.geometry.bspline); empty for the configuration as written
+    splines: dict = dataclass_field(default_factory=dict)
 
     @property
     def name(self) -> str:

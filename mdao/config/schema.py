@@ -313,19 +313,43 @@ class AnalysisPoint(StrictModel):
     altitude: Optional[FiniteFloat] = None
 
 
+class BSplineDesign(StrictModel):
+    control_points: int = Field(ge=2, le=64, description="Number of B-spline control points over the half span.")
+    degree: int = Field(3, ge=1, le=5, description="Polynomial degree (3: cubic; 1: piecewise linear).")
+
+    @model_validator(mode="after")
+    def _enough_points(self):
+        if self.control_points < self.degree + 1:
+            raise ValueError(f"a degree-{self.degree} B-spline needs at least {self.degree + 1} control points")
+        return self
+
+
+SPLINE_SUFFIXES = (":twist_cp", ":chord_cp")
+
+
 class DesignVariable(StrictModel):
-    name: str = Field(min_length=1, description="Promoted input, e.g. wing:twist, strut:attach_eta, flight:alpha.")
+    name: str = Field(min_length=1, description="Promoted input, e.g. wing:twist, strut:attach_eta, flight:alpha, "
+                      "or wing:twist_cp / wing:chord_cp with `bspline`.")
     lower: FiniteFloat
     upper: FiniteFloat
     units: Optional[str] = Field(None, description="Units of lower/upper (OpenMDAO names: deg, ft, m).")
     point: Optional[str] = Field(None, description="Analysis point owning a flight input (flight:alpha).")
     ref: Optional[PositiveFloat] = Field(None, description="Scaling: the driver sees value/ref.")
     indices: Optional[list[int]] = None
+    bspline: Optional[BSplineDesign] = Field(
+        None, description="For <surface>:twist_cp and <surface>:chord_cp: the B-spline whose control points are "
+        "the design variable, a twist change (deg) added to every strip, or a chord change (length) added to "
+        "every section, over the half span from root to tip; lower and upper bound each control point's change.")
 
     @model_validator(mode="after")
     def _bounds(self):
         if self.upper <= self.lower:
             raise ValueError(f"upper {self.upper} must be greater than lower {self.lower}")
+        spline_name = self.name.endswith(SPLINE_SUFFIXES)
+        if spline_name and self.bspline is None:
+            raise ValueError(f"'{self.name}' is a B-spline's control points: give bspline: {{control_points: N}}")
+        if self.bspline is not None and not spline_name:
+            raise ValueError(f"bspline applies to <surface>:twist_cp or <surface>:chord_cp, not '{self.name}'")
         return self
 
 

@@ -54,7 +54,7 @@ ALPHA_LATTICE = np.arange(-10.0, 20.001, 1.0)
 BETAS = np.array([-20.0, -10.0, -5.0, 0.0, 5.0, 10.0, 20.0])
 DEFLECTIONS = np.array([-20.0, -15.0, -10.0, -7.5, -5.0, -2.5, 0.0, 2.5, 5.0, 7.5, 10.0, 15.0, 20.0])
 RATES = ("p_hat", "q_hat", "r_hat")
-DECK_VERSION = 9
+DECK_VERSION = 10
 
 
 class DeckError(ValueError):

@@ -19,7 +19,7 @@ import openmdao.api as om
 
 from ..config.loader import LoadedStudy
 from ..config.schema import StabilityFidelity
-from ..dsm import context_of, point_group, rows_for, with_fidelity
+from ..dsm import context_of, point_group, rows_for, with_fidelity, with_splines
 
 PER_POINT_PREFIXES = ("flight:", "aero:", "control:", "stab:")
 
@@ -36,7 +36,20 @@ def _aircraft_for(loaded: LoadedStudy):
     names += [study.objective.name] if study.objective else []
     if any(n.startswith("stab:") for n in names):  # the stability stage only when the study uses it
         fidelity = fidelity.model_copy(update={"stability": StabilityFidelity(method="derivatives")})
-    return with_fidelity(ac, fidelity)
+    return with_splines(with_fidelity(ac, fidelity), study_splines(study))
+
+
+def study_splines(study) -> dict:
+    """{surface: {"twist" | "chord": SplineSpec}} of the study's B-spline design variables."""
+    from components.geometry.bspline import SplineSpec
+
+    out: dict = {}
+    for dv in study.design_variables:
+        if dv.bspline is not None:
+            surface, _, kind = dv.name.partition(":")
+            out.setdefault(surface, {})[kind.removesuffix("_cp")] = SplineSpec(dv.bspline.control_points,
+                                                                               dv.bspline.degree)
+    return out
 
 
 def build_study_model(loaded: LoadedStudy) -> om.Group:
@@ -48,7 +61,7 @@ def build_study_model(loaded: LoadedStudy) -> om.Group:
         raise StudyError(f"aero fidelity '{rows['aero'].choice}' is not built")
     model = om.Group()
     model.add_subsystem("geometry", rows["geometry"].method.builder(ctx), promotes=["*"])
-    shared = [f"{s}:{v}" for s in ac.surfaces for v in ("mesh", "incidence", "twist")]  # geometry -> every point
+    shared = [f"{s}:{v}" for s in ac.surfaces for v in ("mesh", "incidence", "twist", "twist_cp")]  # -> every point
     points = om.ParallelGroup()
     for point in loaded.study.points:
         mach = ac.si.flight.mach if point.mach is None else point.mach
@@ -64,10 +77,13 @@ def _point_reads(name: str, ctx) -> bool:
     kind = name.rsplit(":", 1)[1]
     if ctx.aero == "vlm":
         return kind in ("mesh", "incidence")
-    return kind == "twist" and name.split(":")[0] in ctx.lifting_line_surfaces()
+    surface = name.split(":")[0]
+    if kind == "twist_cp":
+        return "twist" in ctx.aircraft.splines.get(surface, {}) and surface in ctx.lifting_line_surfaces()
+    return kind == "twist" and surface in ctx.lifting_line_surfaces()
 
 
-PLANFORM = ("span", "chord", "delta_sweep", "delta_dihedral", "attach_eta")
+PLANFORM = ("span", "chord", "chord_cp", "delta_sweep", "delta_dihedral", "attach_eta")
 
 
 def _refuse_ignored_design_variables(loaded: LoadedStudy):
@@ -81,7 +97,8 @@ def _refuse_ignored_design_variables(loaded: LoadedStudy):
         surface, _, kind = dv.name.partition(":")
         if surface in ctx.surfaces and kind in PLANFORM:
             raise StudyError(f"design variable '{dv.name}' does not reach the lifting line, which takes only "
-                             "<surface>:twist from the geometry; use fidelity aero vlm for planform variables")
+                             "<surface>:twist and <surface>:twist_cp from the geometry; use fidelity aero vlm for "
+                             "planform variables")
 
 
 def _path(name: str, point: str | None, study) -> str:
