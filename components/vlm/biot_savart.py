@@ -7,7 +7,10 @@ b to +inf. Positive circulation along a -> b with a on the left (smaller y for a
 Vortex core: every segment's induced velocity is multiplied by h^2 / (h^2 + delta^2), h the distance
 from the segment's line, delta the core radius of the segment's horseshoe. The forms below are written
 so that points on a vortex line give zero instead of 0/0. The junction rule:
-- Seen from its own surface, a horseshoe has a small core: CORE_FRACTION x its panel's chordwise length.
+- Seen from its own surface, a horseshoe has a small core: CORE_FRACTION x the shorter of its panel's
+  chordwise length and its bound segment (a core wider than the strip, as the narrow tip strips of
+  a fine cosine mesh had with the chordwise length alone, made their loads oscillate: AR 6 wing,
+  200 strips, 4 chordwise panels, e 0.10 in the Trefftz plane; now 0.983 on any chordwise count).
 - Seen from any other surface, its core is JUNCTION_CORE_WIDTHS x the y-z width of its bound segment
   (at least the small core). This is AVL's rule (aic.f and atpforc.f take a larger core whenever field
   point and vortex lie on different components, avl.f's default VRCOREW = 2 strip widths, with a

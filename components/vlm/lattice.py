@@ -85,7 +85,8 @@ def panel_geometry(p00, p01, p10, p11, fraction, incidence_deg, camber_slope, li
     panel's 2D lift slope is 2 pi CLAF (AVL, sec. "CLAF"; 3/4 chord for the thin airfoil's 2 pi).
     Returns a, b (bound-vortex ends), cp, mid, normal (tilted by incidence and camber), tilt
     (d normal / d rotation about the span direction), area, and the vortex cores of the junction rule
-    (biot_savart): core, seen from the panel's own surface (CORE_FRACTION x its chordwise length),
+    (biot_savart): core, seen from the panel's own surface (CORE_FRACTION x the shorter of its
+    chordwise length and its bound segment),
     and junction_core, seen from any other (JUNCTION_CORE_WIDTHS x the bound segment's y-z width, at
     least core).
     """
@@ -104,7 +105,9 @@ def panel_geometry(p00, p01, p10, p11, fraction, incidence_deg, camber_slope, li
     cos_t, sin_t = np.cos(theta)[..., None], np.sin(theta)[..., None]
     normal = n_geo * cos_t + np.cross(span, n_geo) * sin_t + span * np.sum(span * n_geo, axis=-1)[..., None] * (1 - cos_t)
     tilt = np.cross(span, normal)
-    core = CORE_FRACTION * _norm(0.5 * ((p10 - p00) + (p11 - p01)))
+    chordwise = _norm(0.5 * ((p10 - p00) + (p11 - p01)))
+    width = _norm(b - a)
+    core = CORE_FRACTION * np.where(np.real(width) < np.real(chordwise), width, chordwise)
     wide = JUNCTION_CORE_WIDTHS * _norm((b - a)[..., 1:])
     junction_core = np.where(np.real(wide) > np.real(core), wide, core)
     return dict(a=a, b=b, cp=cp, mid=0.5 * (a + b), normal=normal, tilt=tilt, area=area, core=core,

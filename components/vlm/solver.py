@@ -148,7 +148,7 @@ class VLMSystem:
         self.segment = lat.b - lat.a  # physical bound segments
         # Trefftz plane (trefftz.py): D = G^T M G over the strips' circulations G; each panel's share
         # of it is gamma_i (M G)_strip(i), kept as -1/2 gamma_i x "wash" per unit solution.
-        self.wake = wake_of(lat.a[lat.strip_rep], lat.b[lat.strip_rep], reference.span)
+        self.wake = wake_of(lat.a[lat.strip_rep], lat.b[lat.strip_rep])
         strip_unit = np.zeros((len(lat.strip_rep), self.gamma_unit.shape[1]))
         np.add.at(strip_unit, lat.strip, self.gamma_unit)
         self.trefftz_unit = (-2.0 * drag_matrix(self.wake) @ strip_unit)[lat.strip]

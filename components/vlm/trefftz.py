@@ -34,14 +34,13 @@ from dataclasses import dataclass
 import numpy as np
 
 SHEET_CORE = np.exp(-1.5)  # point-vortex core equivalent to a uniform sheet, per unit sheet width
-MERGE = 1e-4  # ends within this x the reference span are one vortex (the narrowest strips are ~1e-3)
+MERGE = 0.05  # ends closer than this x the narrower of their strips' widths are one vortex
 
 
 @dataclass(frozen=True)
 class Wake:
     """Point vortices of the strips' wakes: ends (2S, 2) = [a; b] in (y, z); node (2S,) the vortex each
-    end belongs to (ends within MERGE x span of each other); count (nodes,) ends per node; width (S,)
-    strip y-z widths."""
+    end belongs to; count (nodes,) ends per node; width (S,) strip y-z widths."""
 
     ends: np.ndarray
     node: np.ndarray
@@ -53,19 +52,22 @@ class Wake:
         return len(self.width)
 
 
-def wake_of(a: np.ndarray, b: np.ndarray, span: float) -> Wake:
+def wake_of(a: np.ndarray, b: np.ndarray) -> Wake:
     """The wake of strips with legs at a and b ((S, 3) or (S, 2): y, z taken from the last two).
 
-    Ends are grouped by distance, not by rounding: each end joins the first end within MERGE x span,
-    so a finite-difference step (far below that) never splits a junction's vortex."""
+    Ends are grouped by distance, not by rounding: two ends are one vortex when they are closer than
+    MERGE x the narrower of their strips (a strip's own ends are a whole width apart, and a
+    finite-difference step of a mesh node is far below that, so it never splits a junction's vortex).
+    Each end joins the first end within reach."""
     a2, b2 = a[:, -2:], b[:, -2:]
     ends = np.concatenate([a2, b2])
-    real = np.real(ends)
-    close = np.sum((real[:, None, :] - real[None, :, :]) ** 2, axis=-1) <= (MERGE * span) ** 2
-    first = np.argmax(close, axis=1)  # the lowest-index end within reach
-    _, node, count = np.unique(first, return_inverse=True, return_counts=True)
     d = b2 - a2
-    return Wake(ends, node.ravel(), count, np.sqrt(np.sum(d * d, axis=1)))
+    width = np.sqrt(np.sum(d * d, axis=1))
+    real, reach = np.real(ends), MERGE * np.real(np.concatenate([width, width]))
+    close = np.sum((real[:, None, :] - real[None, :, :]) ** 2, axis=-1) <= np.minimum.outer(reach, reach) ** 2
+    first = np.argmax(close, axis=1)
+    _, node, count = np.unique(first, return_inverse=True, return_counts=True)
+    return Wake(ends, node.ravel(), count, width)
 
 
 def _node_core2(wake: Wake):
@@ -131,27 +133,37 @@ class OptimalLoad:
     surface_CL: dict        # each surface's share of CL at the optimum
 
 
-def minimum_induced_drag(system, CL: float, surfaces: list[str] | None = None) -> OptimalLoad:
+def minimum_induced_drag(system, CL: float, surfaces: list[str] | None = None,
+                         fixed_circulation: np.ndarray | None = None) -> OptimalLoad:
     """The least induced drag at Trefftz lift coefficient CL over every load distribution on the wakes of
-    `surfaces` (default: every surface of the lattice; the others carry none), on the lattice's own
-    wake: minimise G^T M G subject to c . G = L (Munk's problem as a linear system, as Blackwell's and
-    Kroo's optimal-load methods pose it). A closed loop of circulation is free in D and in L, so M is
-    singular on such loops; the least-norm solution is taken, which leaves the minimum unchanged."""
+    `surfaces` (default: every surface of the lattice), the other strips carrying fixed_circulation
+    (strips,) (default none): minimise G^T M G subject to c . G = L (Munk's problem as a linear
+    system, as Blackwell's and Kroo's optimal-load methods pose it). With the others' loads given, it
+    is the best the free surfaces can do beside them: the outside check of a design that can shape
+    only those. A closed loop of circulation is free in D and in L, so M can be singular on the free
+    strips; the least-norm solution is taken, which leaves the minimum unchanged."""
     lat = system.lattice
-    wake = wake_of(lat.a[lat.strip_rep], lat.b[lat.strip_rep], system.reference.span)
+    wake = wake_of(lat.a[lat.strip_rep], lat.b[lat.strip_rep])
     names = np.asarray(lat.surfaces)[lat.strip_surface]
     free = np.ones(wake.n_strips, bool) if surfaces is None else np.isin(names, surfaces)
     if not free.any():
         raise ValueError(f"no lifting surface among {surfaces} ({', '.join(lat.surfaces)})")
-    M = drag_matrix(wake)[np.ix_(free, free)]
-    c = lift_vector(wake)[free]
-    x = np.linalg.lstsq(M, c, rcond=1e-12)[0]
-    S = system.reference.area
-    lift = 0.5 * CL * S
+    M, c = drag_matrix(wake), lift_vector(wake)
     G = np.zeros(wake.n_strips)
-    G[free] = lift * x / (c @ x)
-    drag = lift**2 / (c @ x)
-    c_all = lift_vector(wake)
-    shares = {name: float(2 * c_all[lat.strip_surface == k] @ G[lat.strip_surface == k] / S)
+    if fixed_circulation is not None:
+        G[~free] = np.asarray(fixed_circulation, float)[~free]
+    S = system.reference.area
+    lift = 0.5 * CL * S - c[~free] @ G[~free]
+    # stationarity 2 M_ff G_f + 2 M_fo G_o = lambda c_f, and c_f . G_f = lift
+    kkt = np.block([[2 * M[np.ix_(free, free)], c[free][:, None]], [c[free][None, :], np.zeros((1, 1))]])
+    rhs = np.concatenate([-2 * M[np.ix_(free, ~free)] @ G[~free], [lift]])
+    G[free] = np.linalg.lstsq(kkt, rhs, rcond=1e-13)[0][:-1]
+    shares = {name: float(2 * c[lat.strip_surface == k] @ G[lat.strip_surface == k] / S)
               for k, name in enumerate(lat.surfaces)}
-    return OptimalLoad(CL=CL, CDi=float(2 * drag / S), strip_circulation=G, surface_CL=shares)
+    return OptimalLoad(CL=CL, CDi=float(2 * G @ M @ G / S), strip_circulation=G, surface_CL=shares)
+
+
+def strip_circulation(system, gamma: np.ndarray) -> np.ndarray:
+    """Each strip's circulation (the sum over its chordwise panels) of a panel circulation gamma."""
+    lat = system.lattice
+    return np.bincount(lat.strip, gamma, len(lat.strip_rep))
