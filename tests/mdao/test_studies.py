@@ -1,6 +1,7 @@
 """Studies from YAML: optimisation and DOE through `mdao run`, the case database and `mdao results`,
 and total derivatives of the TBW study against finite differences (issue 7)."""
 import json
+import re
 
 import numpy as np
 import pytest
@@ -82,6 +83,41 @@ def test_tbw_study_total_derivatives():
         assert np.max(np.abs(analytic - fd)) <= 1e-5 * max(1e-3, np.max(np.abs(fd))), key
 
 
+def test_tbw_optimisation_converges_to_the_least_drag_its_wing_can_reach(tmp_path, capsys):
+    """The shipped TBW-I study (B-spline twists of wing, strut and jury, strut station, alpha; CL 0.5,
+    least CDi) converges: SLSQP reports success. Outside check of the optimum (issue 19): its CDi is
+    within 2 % of the least induced drag the wing's wake can have at the same lift beside the strut,
+    jury, tails and bodies carrying their loads as designed, solved directly in the Trefftz plane
+    (trefftz.minimum_induced_drag, the optimal-load linear system; measured 1.3 %). Against every
+    wake free (Munk's minimum) it is about 6 % above: that optimum needs a load step of 0.3 at the
+    jury's junction that twist cannot make (a closed-loop cell is free in the optimum, not in twist)."""
+    from components.vlm.component import VLMComp
+    from components.vlm.trefftz import lift_vector, minimum_induced_drag, strip_circulation
+
+    study = tmp_path / "optimize.yaml"
+    study.write_text((CONFIGS / "tbw" / "optimize.yaml").read_text().replace(
+        "aircraft: aircraft.yaml", f"aircraft: {CONFIGS / 'tbw' / 'aircraft.yaml'}"))
+    assert main(["run", str(study), "--out", str(tmp_path / "run")]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["success"], summary["driver_message"]
+    best = summary["best"]
+    assert best["constraints"]["points.cruise.aero:CL"][0] == pytest.approx(0.5, abs=1e-6)
+    prob = build_problem(load_study(study))
+    for name, value in best["design_variables"].items():
+        prob.set_val(name, value)
+    prob.run_model()
+    assert prob.get_val("points.cruise.aero:CDi")[0] == pytest.approx(best["objective"], rel=1e-9)
+    comp = next(prob.model.system_iter(recurse=True, typ=VLMComp))
+    inputs = {n: prob.get_val(f"{comp.pathname}.{n}") for n in comp._var_rel_names["input"]}
+    system = comp.options["lattice"].system(inputs)
+    gamma = system.panel_forces(comp.options["lattice"].condition(inputs))[3]
+    G = strip_circulation(system, gamma)
+    trefftz_cl = 2 * lift_vector(system.wake) @ G / system.reference.area
+    wing_best = minimum_induced_drag(system, trefftz_cl, ["wing"], G)
+    assert wing_best.CDi <= best["objective"] <= 1.02 * wing_best.CDi
+    assert minimum_induced_drag(system, trefftz_cl).CDi < wing_best.CDi
+
+
 def test_plugin_api_and_entry_points():
     """`mdao.build_group` and the OpenMDAO plugin entry points (what `openmdao list_installed` reads)."""
     from importlib.metadata import entry_points
@@ -135,7 +171,7 @@ def test_shipped_example_studies_small_versions(tmp_path, capsys):
     for config, iterations in (("asw24", 8), ("tbw", 2)):
         text = (CONFIGS / config / "optimize.yaml").read_text()
         text = text.replace("aircraft: aircraft.yaml", f"aircraft: {CONFIGS / config / 'aircraft.yaml'}")
-        text = text.replace("maxiter: 40", f"maxiter: {iterations}").replace("maxiter: 30", f"maxiter: {iterations}")
+        text = re.sub(r"maxiter: \d+", f"maxiter: {iterations}", text)
         study = tmp_path / f"{config}.yaml"
         study.write_text(text)
         assert main(["run", str(study), "--out", str(tmp_path / config)]) == 0
