@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .biot_savart import _block, _row_blocks, pair_gradients
+from .biot_savart import pair_gradients
 from .trefftz import drag_gradients
 from .lattice import panel_geometry
 from .solver import OUTPUTS, Condition, VLMError, VLMSystem
@@ -95,10 +95,7 @@ def geometry_sensitivities(system: VLMSystem, cond: Condition):
     # --- dy/dgamma: direct, through the induced velocity at the bound midpoints, Trefftz drag
     dy_dgamma = np.einsum("ic,ioc->io", v_local, np.cross(l[:, None, :], c))
     stretch_a, stretch_b = lat.a * S, lat.b * S
-    everywhere = np.arange(n)
     u_stretched = u.transpose(0, 2, 1) * S[None, :, None]  # (n, 3, m): physical u . W = (S u) . W_s
-    for _, sel, core in system.receiving(everywhere):
-        dy_dgamma += _induced_transpose(lat.mid[sel] * S, stretch_a, stretch_b, core, u_stretched[sel])
     # --- trailing-leg forces (solver.leg_loads): linear in each panel's own circulation and geometry
     dy_dgamma += _leg_contributions(system, f_panel, m_dir, np.ones(n), v, omega)
     g["te_x"] = np.zeros((n, 2, m))
@@ -115,7 +112,10 @@ def geometry_sensitivities(system: VLMSystem, cond: Condition):
     g["a"][:, :, i_cdi] += ga_t * scale_cdi
     g["b"][:, :, i_cdi] += gb_t * scale_cdi
     # --- induced velocity at the midpoints depends on mid, a, b
-    gm, ga, gb, _, g_cores = _receiving_pair_gradients(system, lat.mid * S, stretch_a, stretch_b, u_stretched, gamma)
+    # the induced velocity at the midpoints: its dependence on mid, a, b, the cores and gamma
+    gm, ga, gb, _, g_cores, g_strength = _receiving_pair_gradients(system, lat.mid * S, stretch_a, stretch_b,
+                                                                   u_stretched, gamma)
+    dy_dgamma += g_strength
     g["mid"] += gm * S[None, :, None]
     g["a"] += ga * S[None, :, None]
     g["b"] += gb * S[None, :, None]
@@ -123,8 +123,8 @@ def geometry_sensitivities(system: VLMSystem, cond: Condition):
     # --- adjoint of the circulation equations
     psi = system.solve_linear(dy_dgamma, trans=1)  # (n, m)
     n_scaled = lat.normal * S
-    fw = -(psi[:, None, :] * n_scaled[:, :, None])  # field weights of -psi^T (A gamma)
-    gc, ga, gb, induced_cp, g_cores = _receiving_pair_gradients(system, lat.cp * S, stretch_a, stretch_b, fw, gamma)
+    fw = (n_scaled, -psi)  # field weights of -psi^T (A gamma), rank one: -n_i psi_io
+    gc, ga, gb, induced_cp, g_cores, _ = _receiving_pair_gradients(system, lat.cp * S, stretch_a, stretch_b, fw, gamma)
     g["cp"] += gc * S[None, :, None]
     g["a"] += ga * S[None, :, None]
     g["b"] += gb * S[None, :, None]
@@ -151,34 +151,28 @@ def _receiving_pair_gradients(system: VLMSystem, fields, a, b, field_weights, so
     """biot_savart.pair_gradients with every panel's field point seeing the cores of its own surface (the
     junction rule): the field gradients and induced velocities by rows, the source gradients summed, and
     the gradients with respect to each horseshoe's core as its own surface sees it and as the others do
-    (both as passed: stretched)."""
+    (both as passed: stretched), and sum_i fw_i . V_ij for each source j (d/d its circulation).
+    field_weights: (N, 3, R), or (normals, scalars) for rank-one weights (pair_gradients)."""
     lat = system.lattice
     n = len(fields)
-    m = field_weights.shape[2]
+    rank_one = isinstance(field_weights, tuple)
+    m = field_weights[1].shape[1] if rank_one else field_weights.shape[2]
     g_field = np.zeros((n, 3, m))
     induced = np.zeros((n, 3))
     g_a = np.zeros((len(a), 3, m))
     g_b = np.zeros_like(g_a)
-    g_own, g_other = np.zeros((len(a), m)), np.zeros((len(a), m))
+    g_own, g_other, g_strength = np.zeros((len(a), m)), np.zeros((len(a), m)), np.zeros((len(a), m))
     for k, sel, core in system.receiving(np.arange(n)):
-        gf, ga, gb, ind, gc = pair_gradients(fields[sel], a, b, core, field_weights[sel], source_weights)
+        weights = tuple(w[sel] for w in field_weights) if rank_one else field_weights[sel]
+        gf, ga, gb, ind, gc, gs = pair_gradients(fields[sel], a, b, core, weights, source_weights)
+        g_strength += gs
         g_field[sel], induced[sel] = gf, ind
         g_a += ga
         g_b += gb
         own = (lat.surface == k)[:, None]
         g_own += np.where(own, gc, 0.0)
         g_other += np.where(own, 0.0, gc)
-    return g_field, g_a, g_b, induced, (g_own, g_other)
-
-
-def _induced_transpose(fields, a, b, core, field_weights):
-    """sum_i fw_io . V(field_i; a_j, b_j) for each source j: (M, m)."""
-    out = np.zeros((len(a), field_weights.shape[2]))
-    for rows in _row_blocks(len(fields), len(a)):
-        vx, vy, vz = _block(fields[rows], a, b, core, True)
-        fw = field_weights[rows]
-        out += vx.T @ fw[:, 0, :] + vy.T @ fw[:, 1, :] + vz.T @ fw[:, 2, :]
-    return out
+    return g_field, g_a, g_b, induced, (g_own, g_other), g_strength
 
 
 def chain_to_mesh(lat, g: dict, node_points: np.ndarray, incidence: np.ndarray):

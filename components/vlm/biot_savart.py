@@ -291,30 +291,45 @@ def _normal_wash_compiled(points, normals, a, b, core2):
 
 def pair_gradients(fields, a, b, core, field_weights, source_weights, chunks: int | None = None):
     """Gradients of  S_o = sum_ij fw_ic,o V_c(field_i; a_j, b_j) sw_j  with respect to every field
-    point and horseshoe end, and the induced velocity sum_j V_ij sw_j, compiled and analytic.
+    point, horseshoe end, core and source weight, and the induced velocity sum_j V_ij sw_j, compiled
+    and analytic.
 
-    fields (N, 3), a and b (M, 3), core (M,), field_weights (N, 3, R), source_weights (M,). Returns
-    dS/dfield (N, 3, R), dS/da (M, 3, R), dS/db (M, 3, R), the induced velocity (N, 3) and dS/dcore
-    (M, R), each horseshoe's core radius. The pair
-    velocity is a function of r1 = p - a and r2 = p - b alone (the bound length is |r1 - r2| and the
-    legs are parallel to +x), so dV/da = -dV/dr1, dV/db = -dV/dr2 and dV/dp = dV/dr1 + dV/dr2.
-    `chunks`: source blocks run in parallel, each with its own field accumulator (default: threads).
+    fields (N, 3), a and b (M, 3), core (M,), source_weights (M,); field_weights (N, 3, R), or a pair
+    (normals (N, 3), scalars (N, R)) meaning fw_ic,o = normals_ic scalars_io (the adjoint's weights at
+    the control points, contracted in 3 instead of 9 products per pair). Returns dS/dfield (N, 3, R),
+    dS/da (M, 3, R), dS/db (M, 3, R), the induced velocity (N, 3), dS/dcore (M, R) and dS/dsw (M, R).
+    The pair velocity is a function of r1 = p - a and r2 = p - b alone (the bound length is
+    |r1 - r2| and the legs are parallel to +x), so dV/da = -dV/dr1, dV/db = -dV/dr2 and
+    dV/dp = dV/dr1 + dV/dr2. `chunks`: source blocks run in parallel, each with its own field
+    accumulator (default: threads).
     """
-    args = [np.ascontiguousarray(x, dtype=float) for x in (fields, a, b, core, field_weights, source_weights)]
-    fields_, a_, b_, core_, fw, sw = args
+    rank_one = isinstance(field_weights, tuple)
+    if rank_one:
+        normals, scalars = (np.ascontiguousarray(x, dtype=float) for x in field_weights)
+        fw = np.zeros((1, 1, 1))
+    else:
+        fw = np.ascontiguousarray(field_weights, dtype=float)
+        normals, scalars = np.zeros((1, 3)), np.zeros((1, fw.shape[2]))
+    fields_, a_, b_, core_, sw = (np.ascontiguousarray(x, dtype=float) for x in (fields, a, b, core, source_weights))
     blocks = max(1, min(len(a_), chunks or THREADS))
-    g_a, g_b, g_core2, field_jac, induced = _pair_gradients_compiled(fields_, a_, b_, core_ * core_, fw, sw, blocks)
+    g_a, g_b, g_core2, g_sw, field_jac, induced = _pair_gradients_compiled(
+        fields_, a_, b_, core_ * core_, fw, normals, scalars, rank_one, sw, blocks)
     # field_jac[i] = sum_j sw_j (dV/dr1 + dV/dr2): contract with the field weights once per point
-    g_field = np.einsum("ick,ico->iko", field_jac, fw)
-    return g_field, g_a, g_b, induced, 2.0 * core_[:, None] * g_core2
+    if rank_one:
+        g_field = np.einsum("ic,ick,io->iko", normals, field_jac, scalars)
+    else:
+        g_field = np.einsum("ick,ico->iko", field_jac, fw)
+    return g_field, g_a, g_b, induced, 2.0 * core_[:, None] * g_core2, g_sw
 
 
 @njit(cache=True, parallel=True, error_model="numpy", fastmath=False)
-def _pair_gradients_compiled(points, a, b, core2, fw, sw, blocks):
-    n, m, r_out = points.shape[0], a.shape[0], fw.shape[2]
+def _pair_gradients_compiled(points, a, b, core2, fw, normals, scalars, rank_one, sw, blocks):
+    n, m = points.shape[0], a.shape[0]
+    r_out = scalars.shape[1] if rank_one else fw.shape[2]
     g_a = np.zeros((m, 3, r_out))
     g_b = np.zeros((m, 3, r_out))
     g_core2 = np.zeros((m, r_out))
+    g_sw = np.zeros((m, r_out))
     field_parts = np.zeros((blocks, n, 3, 3))
     induced_parts = np.zeros((blocks, n, 3))
     size = (m + blocks - 1) // blocks
@@ -428,19 +443,35 @@ def _pair_gradients_compiled(points, a, b, core2, fw, sw, blocks):
                         jac[2, 1] += r1[0] * kk
                 for c in range(3):
                     induced[i, c] += s * v[c]
-                    wc = s * dv_core2[c]
-                    for o in range(r_out):
-                        g_core2[j, o] += wc * fw[i, c, o]
                     for k in range(3):
                         field_jac[i, c, k] += s * (j1[c, k] + j2[c, k])
-                        w1 = s * j1[c, k]
-                        w2 = s * j2[c, k]
+                if rank_one:
+                    nv = normals[i, 0] * v[0] + normals[i, 1] * v[1] + normals[i, 2] * v[2]
+                    nc2 = normals[i, 0] * dv_core2[0] + normals[i, 1] * dv_core2[1] + normals[i, 2] * dv_core2[2]
+                    for k in range(3):
+                        w1 = s * (normals[i, 0] * j1[0, k] + normals[i, 1] * j1[1, k] + normals[i, 2] * j1[2, k])
+                        w2 = s * (normals[i, 0] * j2[0, k] + normals[i, 1] * j2[1, k] + normals[i, 2] * j2[2, k])
                         for o in range(r_out):
-                            g_a[j, k, o] -= w1 * fw[i, c, o]
-                            g_b[j, k, o] -= w2 * fw[i, c, o]
+                            g_a[j, k, o] -= w1 * scalars[i, o]
+                            g_b[j, k, o] -= w2 * scalars[i, o]
+                    for o in range(r_out):
+                        g_core2[j, o] += s * nc2 * scalars[i, o]
+                        g_sw[j, o] += nv * scalars[i, o]
+                else:
+                    for c in range(3):
+                        wc = s * dv_core2[c]
+                        for o in range(r_out):
+                            g_core2[j, o] += wc * fw[i, c, o]
+                            g_sw[j, o] += v[c] * fw[i, c, o]
+                        for k in range(3):
+                            w1 = s * j1[c, k]
+                            w2 = s * j2[c, k]
+                            for o in range(r_out):
+                                g_a[j, k, o] -= w1 * fw[i, c, o]
+                                g_b[j, k, o] -= w2 * fw[i, c, o]
     field_jac_total = np.zeros((n, 3, 3))
     induced_total = np.zeros((n, 3))
     for blk in range(blocks):
         field_jac_total += field_parts[blk]
         induced_total += induced_parts[blk]
-    return g_a, g_b, g_core2, field_jac_total, induced_total
+    return g_a, g_b, g_core2, g_sw, field_jac_total, induced_total

@@ -155,7 +155,7 @@ def test_compiled_pair_gradients_against_complex_step():
         v = _block(fields, a, b, core, True)
         return sum(np.einsum("ij,j,io->o", v[c], sw, fw[:, c]) for c in range(3))
 
-    g_field, g_a, g_b, induced, g_core = pair_gradients(fields, a, b, core, fw, sw)
+    g_field, g_a, g_b, induced, g_core, g_sw = pair_gradients(fields, a, b, core, fw, sw)
     v = _block(fields, a, b, core, True)
     assert np.allclose(induced, np.stack([v[c] @ sw for c in range(3)], axis=1), rtol=0, atol=1e-13)
     for arr, grad, k in ((fields, g_field, 0), (a, g_a, 1), (b, g_b, 2)):
@@ -170,3 +170,10 @@ def test_compiled_pair_gradients_against_complex_step():
         shifted = core.astype(complex)
         shifted[j] += 1j * H
         assert np.allclose(g_core[j], total(fields, a, b, shifted).imag / H, rtol=1e-10, atol=1e-10)
+    # d S / d sw_j = sum_i fw_i . V_ij
+    assert np.allclose(g_sw, sum(v[c].T @ fw[:, c] for c in range(3)), rtol=1e-12, atol=1e-12)
+    # rank-one weights fw_ic,o = n_ic s_io give the same as the full tensor
+    normals, scalars = rng.normal(size=(n, 3)), rng.normal(size=(n, r))
+    full = pair_gradients(fields, a, b, core, normals[:, :, None] * scalars[:, None, :], sw)
+    for x, y in zip(full, pair_gradients(fields, a, b, core, (normals, scalars), sw)):
+        assert np.allclose(x, y, rtol=1e-12, atol=1e-12)
