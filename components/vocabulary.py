@@ -90,6 +90,16 @@ VARIABLES: tuple[Variable, ...] = (
     Variable("aero:Cn_body", None, _COEFFICIENT, "bodies' yawing moment (Raymer 16.50)"),
     Variable("aero:CY_body", None, _COEFFICIENT, "bodies' side force (DATCOM 5.2.1.1)"),
     Variable("aero:Cm_aircraft", None, _COEFFICIENT, "the aircraft's pitching moment: aero:Cm + aero:Cm_body"),
+    # loads: dimensional, for a larger framework (components.aero.component.LoadsComp)
+    Variable("aero:reference_area", "m**2", "1", "reference area S_ref of every coefficient"),
+    Variable("aero:reference_chord", "m", "1", "reference chord c_ref (pitching moment, pitch rate)"),
+    Variable("aero:reference_span", "m", "1", "reference span b_ref (rolling and yawing moments, their rates)"),
+    Variable("aero:lift", "N", "1", "lift q S CL, normal to the free stream"),
+    Variable("aero:drag", "N", "1", "drag q S CD, along the free stream"),
+    Variable("aero:side_force", "N", "1", "side force q S CY (with the bodies' CY_body where the model has it)"),
+    Variable("aero:roll_moment", "N*m", "1", "rolling moment q S b Cl, stability axes, about the reference point"),
+    Variable("aero:pitch_moment", "N*m", "1", "pitching moment q S c Cm (with Cm_body), about the reference point"),
+    Variable("aero:yaw_moment", "N*m", "1", "yawing moment q S b Cn (with Cn_body), stability axes"),
     # trim
     Variable("mass:weight", "N", "1", "aircraft weight the trim balances (lift = weight)"),
     Variable("trim:CL_required", None, "1", "lift coefficient of level flight, weight / (q S_ref)"),

@@ -532,17 +532,20 @@ def cmd_run(args) -> int:
 
 
 def cmd_results(args) -> int:
-    from .report.plots import history_plot
-    from .studies.run import case_files, summarise
+    from .studies.run import case_files, results_text, study_plots, study_table, summarise
 
     folder = Path(args.folder)
     files = case_files(folder)
     if not files:
         raise CliError(f"mdao results: no case database (*.sql) in {folder}")
     summary = summarise(files)
-    history_plot(files, folder / "history.png")
-    summary["history_plot"] = str(folder / "history.png")
-    print(json.dumps(summary, indent=2))
+    summary.update(study_plots(files, folder))
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        text = results_text(summary, study_table(files))
+        plots = [summary[k] for k in ("history_plot", "scatter_plot") if k in summary]
+        print(text + "".join(f"plot: {p}\n" for p in plots), end="")
     return 0
 
 
@@ -610,6 +613,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("results", help="summarise a study's case database and plot its history")
     p.add_argument("folder")
+    p.add_argument("--json", action="store_true", help="the summary as JSON (default: a table with units)")
     p.set_defaults(func=cmd_results)
 
     p = sub.add_parser("analyze", help="aerodynamic analysis at one condition")

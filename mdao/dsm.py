@@ -212,6 +212,14 @@ def _build_drag_total(ctx: PointContext) -> om.System:
     return DragTotalComp(parts=drag_parts(ctx))
 
 
+def _build_loads(ctx: PointContext) -> om.System:
+    from components.aero.component import LoadsComp
+
+    ref = reference_of(ctx.aircraft)
+    return LoadsComp(area=float(ref.area), chord=float(ref.chord), span=float(ref.span),
+                     bodies=body_terms_of_point(ctx) is not None)
+
+
 def _build_stability(ctx: PointContext) -> om.System:
     from components.stability.component import StabilityComp
 
@@ -274,6 +282,16 @@ def _buildup_io(ctx):
 
 def _drag_io(ctx):
     return {"aero:CL"} | set(drag_parts(ctx)), {"aero:CD", "aero:L_over_D"}
+
+
+def _loads_io(ctx):
+    from components.aero.component import LOADS
+
+    inputs = {"flight:dynamic_pressure"} | {c for _, c, _, _ in LOADS}
+    if body_terms_of_point(ctx) is not None:
+        inputs |= {b for *_, b in LOADS if b}
+    outputs = {o for o, *_ in LOADS} | {f"aero:reference_{k}" for k in ("area", "chord", "span")}
+    return inputs, outputs
 
 
 def _stability_io(ctx):
@@ -380,6 +398,8 @@ DISCIPLINES: tuple[Discipline, ...] = (
                _body_io, fidelity_key="semi_empirical", applies=lambda ctx: body_terms_of_point(ctx) is not None),
     Discipline("drag", "total drag: the sum of the drag parts the built stages give, and L/D",
                {"sum": Method(_build_drag_total, "analytic partials")}, _drag_io),
+    Discipline("loads", "dimensional forces and moments and the reference quantities, for a larger framework",
+               {"dimensional": Method(_build_loads, "q S C and q S l C, analytic partials")}, _loads_io),
     Discipline("stability", "static stability derivatives, neutral point, static margin",
                {"none": Method(None, "not in the model (fidelity.stability.method derivatives adds it; "
                                      "`mdao stability` gives the full derivative set)"),

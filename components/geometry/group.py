@@ -91,6 +91,8 @@ class GeometryComp(om.ExplicitComponent):
             # Strip stations follow the current arclength and attachment stations, so incidence does too.
             twist_inputs = [f"{name}:twist"] + ([f"{name}:twist_cp"] if name in self._twist_basis else [])
             self.declare_partials(f"{name}:incidence", twist_inputs + shape_inputs, method="cs")
+        # checks against central differences (the partials themselves are complex steps)
+        self.set_check_partial_options(wrt="*", method="fd", form="central", step=1e-6)
 
     def _shape_inputs(self, name: str) -> list[str]:
         chord = ["chord", "chord_cp"] if name in self._chord_basis else ["chord"]

@@ -125,6 +125,8 @@ class LiftingLineComp(om.ExplicitComponent):
         self.declare_partials("*", source.cs_wrt, method="cs")
         self.declare_partials("*", ["flight:speed", "flight:kinematic_viscosity"], method="fd", form="central",
                               step=1e-6, step_calc="rel")
+        # checks: central differences above the Newton solve's round-off (a user's plain check_partials())
+        self.set_check_partial_options(wrt=source.cs_wrt, method="fd", form="central", step=1e-5)
 
     def compute(self, inputs, outputs, discrete_inputs=None, discrete_outputs=None):
         line = self.options["source"].prepare(inputs, discrete_inputs)

@@ -41,6 +41,8 @@ class DragBuildupComp(om.ExplicitComponent):
         for out in OUTPUTS:
             add_output(self, f"aero:{out}", val=0.0)
         self.declare_partials("*", "*", method="cs")
+        # checks: relative central steps (the inputs range from a viscosity of 1e-5 to areas of 1e2)
+        self.set_check_partial_options(wrt="*", method="fd", form="central", step=1e-6, step_calc="rel_avg")
 
     def compute(self, inputs, outputs):
         areas = {n: inputs[f"{n}:area"][0] for n in self.surfaces}

@@ -119,6 +119,7 @@ class LatticeCache:
         for out in outputs:
             comp.declare_partials(out, self.wrt)
             comp.declare_partials(out, "flight:mach", method="fd", form="central", step=1e-5)
+        declare_check_steps(comp, self)
 
     def slope_partials(self, inputs, slopes: dict) -> dict:
         """d(slope)/d(input) for slopes {name: (variable, output)} (variable alpha or beta, per rad):
@@ -137,6 +138,21 @@ class LatticeCache:
         return out
 
 
+def declare_check_steps(comp: om.ExplicitComponent, cache: LatticeCache):
+    """The finite-difference checks that suit the lattice's outputs (a user's plain check_partials()):
+    central differences, steps well above the outputs' round-off (about 1e-13 of their size) and
+    below their curvature, and directional checks on the meshes and incidences, whose thousands of
+    columns would otherwise each cost two solves (the TBW-I: 621 s; directional: one direction per
+    input). The default forward step of 1e-6 on an incidence in degrees gave an apparent 6 % error."""
+    names = cache.names
+    comp.set_check_partial_options(wrt=[f"{n}:mesh" for n in names], method="fd", form="central", step=1e-5,
+                                   directional=True)
+    comp.set_check_partial_options(wrt=[f"{n}:incidence" for n in names], method="fd", form="central", step=1e-4,
+                                   directional=True)
+    others = [f"flight:{k}" for k in FLIGHT] + [f"control:{c}" for c in cache.controls]
+    comp.set_check_partial_options(wrt=others, method="fd", form="central", step=1e-5)
+
+
 class VLMComp(om.ExplicitComponent):
     def initialize(self):
         self.options.declare("lattice", types=LatticeCache, desc="the point's factorised-lattice cache")
@@ -149,6 +165,7 @@ class VLMComp(om.ExplicitComponent):
             add_output(self, f"aero:{out}", val=0.0)
             self.declare_partials(f"aero:{out}", cache.wrt)
             self.declare_partials(f"aero:{out}", "flight:mach", method="fd", form="central", step=1e-5)
+        declare_check_steps(self, cache)
 
     def compute(self, inputs, outputs):
         cache = self.options["lattice"]

@@ -308,7 +308,10 @@ class Aircraft(StrictModel):
 class AnalysisPoint(StrictModel):
     name: str = Field(min_length=1)
     mach: Optional[Annotated[float, Field(ge=0)]] = None
-    alpha: Optional[FiniteFloat] = None
+    alpha: Optional[FiniteFloat] = Field(None, description="Angle of attack, deg (with CL: the starting guess).")
+    CL: Optional[FiniteFloat] = Field(
+        None, description="Fixed lift coefficient: the point solves alpha for it at every evaluation (a balance "
+        "with a Newton solver), so a DOE or an optimisation compares designs at equal lift.")
     beta: Optional[FiniteFloat] = None
     altitude: Optional[FiniteFloat] = None
 
@@ -388,6 +391,8 @@ class Driver(StrictModel):
 class Recorder(StrictModel):
     file: str = "cases.sql"
     record_derivatives: bool = False
+    record: list[str] = Field(default_factory=list, description="Further outputs to record in every driver "
+                              "case, at every point that has them, e.g. [aero:L_over_D, aero:CD].")
 
 
 class Study(StrictModel):

@@ -165,19 +165,103 @@ def sweep_plot(out: dict, path) -> None:
     fig.savefig(path, dpi=110)
 
 
-def history_plot(case_files, path: Path) -> Path:
-    """The objective of every driver case of a study's case databases, in case order."""
-    from ..studies.run import _driver_cases
+def _label(name: str, entry: dict, index: int | None = None) -> str:
+    short = name.split(".", 2)[-1] if name.startswith("points.") else name
+    if name.startswith("points."):
+        short = f"{short} @{name.split('.')[1]}"
+    units = entry.get("units")
+    return f"{short}{'' if index is None else f'[{index}]'}" + (f" ({units})" if units else "")
 
-    values = []
-    for _, case in _driver_cases(case_files):
-        objectives = case.get_objectives()
-        values.append(float(np.sum(next(iter(objectives.values())))) if objectives else np.nan)
-    fig, ax = _figure(figsize=(7, 4))
-    ax.plot(np.arange(1, len(values) + 1), values, ".-")
-    ax.set_xlabel("driver case")
-    ax.set_ylabel("objective")
-    ax.grid(alpha=0.3)
+
+def history_plot(table: dict, path: Path) -> Path:
+    """A study's history (mdao.studies.run.study_table). Optimisation: the objective, each constraint
+    against its bound, and each design variable as a fraction of its bounds, against the driver case.
+    DOE: the objective of every case (infeasible cases hollow)."""
+    variables = table["variables"]
+    cases = np.arange(1, len(table["cases"]) + 1)
+    feasible = np.asarray(table["feasible"], bool)
+    objective = [(n, e) for n, e in variables.items() if e["kind"] == "objective"]
+    constraints = [(n, e) for n, e in variables.items() if e["kind"] == "constraint"]
+    design = [(n, e) for n, e in variables.items() if e["kind"] == "design variable"]
+    panels = 1 if table["driver"] == "doe" else 1 + bool(constraints) + bool(design)
+    fig, axes = _figure(panels, 1, figsize=(11, 2.8 * panels + 0.6), sharex=True, squeeze=False)
+    axes = axes[:, 0]
+    for name, entry in objective:
+        values = entry["values"][:, 0]
+        axes[0].plot(cases, values, "-", color="0.6", lw=0.8)
+        axes[0].plot(cases[feasible], values[feasible], "o", ms=4, color="C0", label="feasible")
+        axes[0].plot(cases[~feasible], values[~feasible], "o", ms=4, mfc="none", color="C3", label="infeasible")
+        axes[0].set_ylabel(_label(name, entry))
+        axes[0].set_title(f"objective: {_label(name, entry)}", fontsize=10)
+        axes[0].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    k = 1
+    if table["driver"] != "doe" and constraints:
+        ax = axes[k]
+        k += 1
+        for c, (name, entry) in enumerate(constraints):
+            equals, lower, upper = entry["bounds"] or (None, None, None)
+            for i in range(entry["values"].shape[1]):
+                ax.plot(cases, entry["values"][:, i], ".-", color=f"C{c}", label=_label(name, entry, None if
+                        entry["values"].shape[1] == 1 else i))
+            for bound, style in ((equals, "-"), (lower, "--"), (upper, "--")):
+                if bound is not None:
+                    for b in np.atleast_1d(bound):
+                        ax.axhline(float(b), color=f"C{c}", ls=style, lw=0.8, alpha=0.6)
+        ax.set_ylabel("constraint value")
+        ax.set_title("constraints (lines: their bounds)", fontsize=10)
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    if table["driver"] != "doe" and design:
+        ax = axes[k]
+        c = 0
+        for name, entry in design:
+            lower, upper = entry["bounds"]
+            values = entry["values"]
+            lo = np.broadcast_to(np.asarray(lower if lower is not None else values.min(0), float), values.shape[1:])
+            hi = np.broadcast_to(np.asarray(upper if upper is not None else values.max(0), float), values.shape[1:])
+            span = np.where(hi > lo, hi - lo, 1.0)
+            for i in range(values.shape[1]):
+                ax.plot(cases, (values[:, i] - lo[i]) / span[i], ".-", lw=1, ms=3, color=f"C{c % 10}",
+                        label=_label(name, entry, None if values.shape[1] == 1 else i))
+                c += 1
+        ax.set_ylim(-0.05, 1.05)
+        ax.set_ylabel("fraction of its bounds")
+        ax.set_title("design variables (0: lower bound, 1: upper bound)", fontsize=10)
+        ax.legend(fontsize=6, ncol=1 + len(ax.lines) // 16, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    axes[-1].set_xlabel("driver case")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    return path
+
+
+def doe_scatter_plot(table: dict, path: Path) -> Path:
+    """A DOE's objective against each design variable (one panel per scalar component), feasible cases
+    filled, infeasible hollow, the best feasible case starred."""
+    variables = table["variables"]
+    feasible = np.asarray(table["feasible"], bool)
+    (obj_name, obj), = [(n, e) for n, e in variables.items() if e["kind"] == "objective"]
+    y = obj["values"][:, 0]
+    columns = [(n, e, i) for n, e in variables.items() if e["kind"] == "design variable"
+               for i in range(e["values"].shape[1])]
+    ncol = min(3, len(columns))
+    nrow = int(np.ceil(len(columns) / ncol))
+    fig, axes = _figure(nrow, ncol, figsize=(4.2 * ncol, 3.4 * nrow), squeeze=False, sharey=True)
+    best = np.flatnonzero(feasible)[np.argmin(y[feasible])] if feasible.any() else None
+    for ax, (name, entry, i) in zip(axes.ravel(), columns):
+        x = entry["values"][:, i]
+        ax.plot(x[feasible], y[feasible], "o", color="C0", label="feasible")
+        ax.plot(x[~feasible], y[~feasible], "o", mfc="none", color="C3", label="infeasible")
+        if best is not None:
+            ax.plot(x[best], y[best], "*", ms=14, color="C1", label="best")
+        ax.set_xlabel(_label(name, entry, None if entry["values"].shape[1] == 1 else i))
+        ax.grid(alpha=0.3)
+    for ax in axes[:, 0]:
+        ax.set_ylabel(_label(obj_name, obj))
+    for ax in axes.ravel()[len(columns):]:
+        ax.set_visible(False)
+    axes.ravel()[0].legend(fontsize=8)
+    fig.suptitle(f"{len(y)} cases: {_label(obj_name, obj)} against each design variable", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     return path

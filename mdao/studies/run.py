@@ -12,6 +12,7 @@ import contextlib
 import io
 import json
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -66,9 +67,30 @@ def build_study_model(loaded: LoadedStudy) -> om.Group:
     for point in loaded.study.points:
         mach = ac.si.flight.mach if point.mach is None else point.mach
         group = point_group(ac, None, mach)
+        if point.CL is not None:
+            _fix_lift(group, point, ac)
         points.add_subsystem(point.name, group, promotes_inputs=[n for n in shared if _point_reads(n, ctx)])
     model.add_subsystem("points", points, promotes_inputs=[n for n in shared if _point_reads(n, ctx)])
     return model
+
+
+def _fix_lift(group: om.Group, point, ac) -> None:
+    """A point at fixed CL: a balance makes flight:alpha the angle that gives point.CL, converged at every
+    evaluation by Broyden's method on that one state (a secant: CL is nearly linear in alpha). Newton
+    would linearise the whole point at every iteration, the lattice's mesh adjoint included: 3.3 s a
+    case on the TBW-I DOE instead of about 0.5 s."""
+    if ac.config.fidelity.trim.method != "none":
+        raise StudyError(f"point '{point.name}': CL is fixed by the trim stage already (fidelity.trim)")
+    alpha0 = point.alpha if point.alpha is not None else ac.si.flight.alpha
+    balance = om.BalanceComp()
+    balance.add_balance("flight:alpha", units="deg", val=alpha0, lhs_name="aero:CL", rhs_val=point.CL,
+                        lower=-20.0, upper=30.0, desc=f"angle of attack for CL {point.CL:g}")
+    group.add_subsystem("lift_balance", balance, promotes=["*"])
+    broyden = om.BroydenSolver(state_vars=["flight:alpha"], compute_jacobian=False, maxiter=30, atol=1e-10,
+                               rtol=1e-12, iprint=-1, err_on_non_converge=True, diverge_limit=1e6)
+    broyden.options["alpha"] = 10.0  # first step dalpha = 10 deg per unit CL residual (CL_alpha ~ 0.1/deg)
+    group.nonlinear_solver = broyden
+    group.linear_solver = om.DirectSolver()
 
 
 def _point_reads(name: str, ctx) -> bool:
@@ -126,7 +148,11 @@ def build_problem(loaded: LoadedStudy, recorder_path: Path | None = None) -> om.
     prob = om.Problem(build_study_model(loaded), reports=False, comm=comm)
     model = prob.model
     _refuse_ignored_design_variables(loaded)
+    fixed_lift = {p.name for p in study.points if p.CL is not None}
     for dv in study.design_variables:
+        if dv.name == "flight:alpha" and (dv.point in fixed_lift or (dv.point is None and fixed_lift)):
+            raise StudyError(f"design variable flight:alpha: point '{dv.point or next(iter(fixed_lift))}' has a fixed "
+                             "CL, which solves alpha")
         model.add_design_var(_path(dv.name, dv.point, study), lower=dv.lower, upper=dv.upper, units=dv.units,
                              ref=dv.ref, indices=dv.indices)
     for con in study.constraints:
@@ -144,9 +170,11 @@ def build_problem(loaded: LoadedStudy, recorder_path: Path | None = None) -> om.
     if recorder_path is not None:
         prob.driver.add_recorder(om.SqliteRecorder(str(recorder_path)))
         prob.driver.recording_options["record_derivatives"] = study.recorder.record_derivatives
+        prob.driver.recording_options["includes"] = [f"*{name}" for name in study.recorder.record]
     try:
-        prob.setup()
-        prob.final_setup()  # names that do not exist surface here
+        with _quiet_relevance():
+            prob.setup()
+            prob.final_setup()  # names that do not exist surface here
     except Exception as exc:
         lines = [line.strip() for line in str(exc).splitlines() if line.strip()]
         raise StudyError(lines[-1].split(">: ", 1)[-1] if lines else type(exc).__name__) from None
@@ -155,13 +183,23 @@ def build_problem(loaded: LoadedStudy, recorder_path: Path | None = None) -> om.
     ac = _aircraft_for(loaded)
     for point in study.points:
         base = f"points.{point.name}"
-        values = {"flight:alpha": point.alpha if point.alpha is not None else ac.si.flight.alpha,
-                  "flight:beta": point.beta if point.beta is not None else ac.si.flight.beta}
+        values = {"flight:beta": point.beta if point.beta is not None else ac.si.flight.beta}
+        if point.CL is None:
+            values["flight:alpha"] = point.alpha if point.alpha is not None else ac.si.flight.alpha
         mach = ac.si.flight.mach if point.mach is None else point.mach
         for name, value in values.items():
             prob.set_val(f"{base}.{name}", value, units="deg")
         prob.set_val(f"{base}.flight:mach", mach)
     return prob
+
+
+@contextlib.contextmanager
+def _quiet_relevance():
+    """A fixed-CL point is a group with its own solver, which OpenMDAO's relevance graph treats as one
+    unit and says so at every setup: true, and nothing for the user to act on."""
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="The following groups have a nonlinear solver")
+        yield
 
 
 def doe_cases(prob: om.Problem, study, seed: int = 0) -> list:
@@ -255,7 +293,7 @@ def run_study(loaded: LoadedStudy, out: Path | None = None, resume: bool = False
         prob.driver.options["generator"] = om.ListGenerator(my_share(todo))
     start = time.perf_counter()
     chatter = io.StringIO()
-    with contextlib.redirect_stdout(chatter):  # the optimiser's own printout goes into the summary
+    with contextlib.redirect_stdout(chatter), _quiet_relevance():  # the optimiser's printout goes into the summary
         result = prob.run_driver()
     seconds = time.perf_counter() - start
     prob.cleanup()
@@ -273,11 +311,20 @@ def run_study(loaded: LoadedStudy, out: Path | None = None, resume: bool = False
                                            if line.strip() and not line.startswith("---")))
     (folder / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     summary["ranks"] = mpi_size()
-    from ..report.plots import history_plot
-
-    history_plot(case_files(folder), folder / "history.png")
+    summary.update(study_plots(case_files(folder), folder))
     summary["folder"] = str(folder)
     return summary
+
+
+def study_plots(files, folder: Path) -> dict:
+    """The history plot (and a DOE's scatter) of a study's case databases: {kind: path}."""
+    from ..report.plots import doe_scatter_plot, history_plot
+
+    table = study_table(files)
+    out = {"history_plot": str(history_plot(table, folder / "history.png"))}
+    if table["driver"] == "doe" and any(e["kind"] == "objective" for e in table["variables"].values()):
+        out["scatter_plot"] = str(doe_scatter_plot(table, folder / "doe_scatter.png"))
+    return out
 
 
 def _finished_design_points(files) -> list[dict]:
@@ -351,3 +398,81 @@ def summarise(case_files, study=None) -> dict:
                        "design_variables": {k: np.asarray(v).tolist() for k, v in best.get_design_vars().items()},
                        "constraints": {k: np.asarray(v).tolist() for k, v in best.get_constraints().items()}}
     return out
+
+
+def _units_of(name: str, recorded: dict) -> str | None:
+    """The units a driver variable is recorded in: its declared units, else the vocabulary's."""
+    from components.vocabulary import lookup
+
+    units = (recorded.get(name) or {}).get("units")
+    if units is not None:
+        return units
+    try:
+        return lookup(name.rsplit(".", 1)[-1]).units
+    except KeyError:
+        return None
+
+
+def study_table(case_files) -> dict:
+    """Every driver case of a study's case databases, for reports and plots: the driver kind, and per
+    variable its kind (design variable, objective, constraint), units, bounds and the values of every
+    case in order, with each case's feasibility."""
+    files = [case_files] if isinstance(case_files, (str, Path)) else list(case_files)
+    recorded = om.CaseReader(str(files[0])).problem_metadata.get("variables", {})
+    bounds = {k: (m.get("equals"), m.get("lower"), m.get("upper")) for k, m in recorded.items()
+              if isinstance(m, dict) and m.get("type") == "con"}
+    table = {"driver": None, "variables": {}, "feasible": [], "cases": []}
+    for _, case in _driver_cases(files):
+        table["driver"] = table["driver"] or ("doe" if "DOEDriver" in case.name else "optimize")
+        table["cases"].append(case.name)
+        constraints = case.get_constraints()
+        table["feasible"].append(_feasible(constraints, bounds))
+        for kind, values in (("design variable", case.get_design_vars()), ("objective", case.get_objectives()),
+                             ("constraint", constraints)):
+            for name, value in values.items():
+                entry = table["variables"].setdefault(name, {
+                    "kind": kind, "units": _units_of(name, recorded), "values": [],
+                    "bounds": bounds.get(name) if kind == "constraint" else
+                    ((recorded.get(name) or {}).get("lower"), (recorded.get(name) or {}).get("upper"))})
+                entry["values"].append(np.atleast_1d(np.asarray(value, float)).copy())
+    for entry in table["variables"].values():
+        entry["values"] = np.array(entry["values"])
+    return table
+
+
+def results_text(summary: dict, table: dict) -> str:
+    """`mdao results` for people: the best case's variables with their units and bounds."""
+    def fmt(values):
+        values = np.atleast_1d(np.asarray(values, float))
+        return ", ".join(f"{v:.6g}" for v in values) if values.size > 1 else f"{values[0]:.6g}"
+
+    def bound_text(kind, b):
+        if b is None:
+            return ""
+        if kind == "constraint":
+            equals, lower, upper = b
+            return (f"equals {fmt(equals)}" if equals is not None else
+                    " ".join(t for t in (f">= {fmt(lower)}" if lower is not None else "",
+                                         f"<= {fmt(upper)}" if upper is not None else "") if t))
+        lower, upper = b
+        return f"{fmt(lower)} .. {fmt(upper)}" if lower is not None and upper is not None else ""
+
+    lines = [f"{table['driver'] or 'driver'}: {summary['cases']} cases, {summary['feasible_cases']} feasible"]
+    best = summary.get("best")
+    if best is None:
+        lines.append("no feasible case")
+        return "\n".join(lines) + "\n"
+    lines.append(f"best case: {best['case']}")
+    groups = {"objective": {}, "design variable": best["design_variables"], "constraint": best["constraints"]}
+    groups["objective"] = {n: best["objective"] for n, e in table["variables"].items() if e["kind"] == "objective"}
+    width = max(len(n) for g in groups.values() for n in g) if any(groups.values()) else 10
+    for kind, values in groups.items():
+        if not values:
+            continue
+        lines.append(f"{kind}s:" if kind != "objective" else "objective:")
+        for name, value in values.items():
+            entry = table["variables"].get(name, {})
+            units = entry.get("units") or "-"
+            b = bound_text(kind, entry.get("bounds"))
+            lines.append(f"  {name:<{width}} [{units}] = {fmt(value)}" + (f"   ({b})" if b else ""))
+    return "\n".join(lines) + "\n"

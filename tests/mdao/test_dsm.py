@@ -42,7 +42,7 @@ def test_absent_and_outside_stages_are_listed_not_built():
     text = matrix_text(matrix)
     assert "trim: none [ABSENT, coupled block 'trim']" in text
     assert "simulation: six_dof [ABSENT]" in text
-    assert [r.name for r in matrix.in_group] == ["flight", "geometry", "aero", "drag_buildup", "drag"]
+    assert [r.name for r in matrix.in_group] == ["flight", "geometry", "aero", "drag_buildup", "drag", "loads"]
     matrix, _ = matrix_of(ac, {"stability": "derivatives"})
     assert ("geometry", "stability") in matrix.couplings
     matrix, prob = matrix_of(ac, {"trim": "balance"})

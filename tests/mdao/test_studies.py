@@ -33,7 +33,7 @@ def test_optimisation_meets_its_constraint_and_lowers_the_objective(tmp_path, ca
     assert prob.get_val("points.cruise.aero:CL")[0] == pytest.approx(0.3, abs=1e-4)
     assert best["objective"] < prob.get_val("points.cruise.aero:CDi")[0]
     assert (tmp_path / "cases.sql").is_file() and (tmp_path / "history.png").is_file()
-    assert main(["results", str(tmp_path)]) == 0
+    assert main(["results", str(tmp_path), "--json"]) == 0
     again = json.loads(capsys.readouterr().out)
     assert again["best"]["objective"] == pytest.approx(best["objective"], rel=1e-12)
 
@@ -50,6 +50,21 @@ def test_doe_records_every_case(tmp_path, capsys):
     assert summary["cases"] == 3 and summary["driver"] == "doe"
     spans = summary["best"]["design_variables"]["wing:span"][0]
     assert 160.0 <= spans <= 190.0
+    # posed at fixed CL (issue 19): every case solved alpha for CL 0.5, and recorded its constraint and L/D
+    import openmdao.api as om
+
+    cases = om.CaseReader(str(tmp_path / "cases.sql")).get_cases("driver")
+    alphas = set()
+    for case in cases:
+        lift = case.get_val("points.cruise.aero:L_over_D")[0] * case.get_val("points.cruise.aero:CD")[0]
+        assert lift == pytest.approx(0.5, abs=1e-8)
+        assert "points.cruise.aero:CL_strut" in case.get_constraints()
+        alphas.add(round(case.get_val("points.cruise.flight:alpha")[0], 6))
+    assert len(alphas) == 3  # alpha differs between the designs: it was solved, not fixed
+    assert (tmp_path / "doe_scatter.png").is_file() and (tmp_path / "history.png").is_file()
+    assert main(["results", str(tmp_path)]) == 0
+    text = capsys.readouterr().out
+    assert "wing:span" in text and "[ft]" in text and "(160 .. 190)" in text and "(<= 0.1)" in text
 
 
 def test_unknown_design_variable_is_a_clear_error(tmp_path, capsys):
