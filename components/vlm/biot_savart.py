@@ -21,7 +21,8 @@ so that points on a vortex line give zero instead of 0/0. The junction rule:
   8.35, 8.68 for meshes x1, x2, x3). The wide core smooths what a surface sees of another surface's
   lattice over a width that shrinks with the mesh, so the converged limit is unchanged.
 - The width, 0.5, is the TBW-I mesh study's (tests/components/vlm: with junction-clustered strips,
-  CL_alpha 8.528, 8.529, 8.507 for meshes x1, x2, x3; widths 0.25, 0.35 and 0.75 give 8.54, 8.50 and
+  CL_alpha 8.528, 8.529, 8.507 for meshes x1, x2, x3 (8.518, 8.517 for x1, x2 since the own core is
+  capped at 1 % of the bound segment); widths 0.25, 0.35 and 0.75 give 8.54, 8.50 and
   8.61 at x2, each tending to about 8.5 as the mesh refines). No reference value entered the choice.
 - In the geometry, a host surface gets a strip edge wherever a strut or jury meets it, so a member's
   trailing leg coincides with one of the host's.

@@ -138,7 +138,8 @@ def test_tbw_junction_mesh_convergence():
     """Issue 15's mesh study: the TBW-I at alpha 2.5 deg, Mach 0.7 (Prandtl-Glauert), on its own mesh
     and with every surface's and plate's panels doubled spanwise and chordwise (1324 -> 5232 panels).
     CL_alpha moves by at most 0.5 % and every surface's share of it by at most 2 % of the total.
-    Measured: 8.5282 -> 8.5286 /rad; strut 0.987 -> 0.909, wing 6.560 -> 6.594; x3 8.507, x4 8.538. Before
+    Measured: 8.5179 -> 8.5173 /rad; strut 0.988 -> 0.910, wing 6.551 -> 6.582 (before the own core
+    was capped at 1 % of the bound segment: 8.5282 -> 8.5286; x3 8.507, x4 8.538). Before
     the junction rule (biot_savart: the wider core seen from another surface, strips clustered at
     junctions) the same study gave 8.807 -> 8.350 -> 8.680, the strut's share 1.03 -> 0.49 -> 0.90."""
     ac = load_aircraft(CONFIGS / "tbw")
@@ -176,9 +177,9 @@ def test_tbw_lift_curve_slope_breakdown():
 def test_tbw_section_lift_slope_and_compressibility_rules():
     """TBW-I CL_alpha at 2.5 deg, Mach 0.7, on the converged lattice (issue 15's comparison):
     - thickness factor (components.airfoil.lift_slope: wing sections 1.19, strut and jury 1.29, tails
-      1.16-1.18 at M cos sweep): 9.484 /rad, 1.112 x the thin lattice's 8.528; FUN3D 9.8225 (-3.4 %;
+      1.16-1.18 at M cos sweep): 9.471 /rad, 1.112 x the thin lattice's 8.518; FUN3D 9.8225 (-3.6 %;
       issue 15 hoped for 2.5 % with the old, mesh-dependent junction, which added about 0.3);
-    - vspaero (VSPAERO 6's VLM-mode rule): 9.280, against the thesis's VSPAERO 9.742 (-4.7 %), and at
+    - vspaero (VSPAERO 6's VLM-mode rule): 9.264, against the thesis's VSPAERO 9.742 (-4.9 %), and at
       Mach 0.8 11.14 against the thesis's 12.16 (Table 4.4, slope of CL at 2-3 deg). Linear in alpha
       as the thesis's is: the two half-degree CL steps over 2-3 deg differ by 0.14 %.
     The bands hold the measured values to 1 % and the references to 5 % / 6 % / 10 %."""
@@ -187,9 +188,9 @@ def test_tbw_section_lift_slope_and_compressibility_rules():
     thick = _lift_slopes(vlm_system(ac, 0.7, "pg", section_lift_slope="thickness"))[0]
     vsp7 = _lift_slopes(vlm_system(ac, 0.7, "vspaero"))[0]
     vsp8 = _lift_slopes(vlm_system(ac, 0.8, "vspaero"))[0]
-    assert thick == pytest.approx(9.484, rel=0.01) and thick / thin == pytest.approx(1.112, rel=0.01)
+    assert thick == pytest.approx(9.471, rel=0.01) and thick / thin == pytest.approx(1.112, rel=0.01)
     assert thick == pytest.approx(9.8225, rel=0.05)
-    assert vsp7 == pytest.approx(9.280, rel=0.01) and vsp7 == pytest.approx(9.742, rel=0.06)
+    assert vsp7 == pytest.approx(9.264, rel=0.01) and vsp7 == pytest.approx(9.742, rel=0.06)
     assert vsp8 == pytest.approx(11.14, rel=0.01) and vsp8 == pytest.approx(12.16, rel=0.10)
     system = vlm_system(ac, 0.7, "vspaero")
     lift = [system.solve(Condition(alpha=a)).coefficients["CL"] for a in (2.0, 2.5, 3.0)]
