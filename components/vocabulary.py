@@ -90,6 +90,9 @@ VARIABLES: tuple[Variable, ...] = (
     Variable("aero:Cn_body", None, _COEFFICIENT, "bodies' yawing moment (Raymer 16.50)"),
     Variable("aero:CY_body", None, _COEFFICIENT, "bodies' side force (DATCOM 5.2.1.1)"),
     Variable("aero:Cm_aircraft", None, _COEFFICIENT, "the aircraft's pitching moment: aero:Cm + aero:Cm_body"),
+    Variable("<surface>:strip_force", "N", "(strips, 3)", "each lattice strip's aerodynamic force, geometry axes"),
+    Variable("<surface>:strip_moment", "N*m", "(strips, 3)", "each strip's aerodynamic moment about its point"),
+    Variable("<surface>:strip_point", "m", "(strips, 3)", "each strip's quarter-chord point at its control station"),
     # loads: dimensional, for a larger framework (components.aero.component.LoadsComp)
     Variable("aero:reference_area", "m**2", "1", "reference area S_ref of every coefficient"),
     Variable("aero:reference_chord", "m", "1", "reference chord c_ref (pitching moment, pitch rate)"),

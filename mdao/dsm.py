@@ -216,8 +216,19 @@ def _build_loads(ctx: PointContext) -> om.System:
     from components.aero.component import LoadsComp
 
     ref = reference_of(ctx.aircraft)
-    return LoadsComp(area=float(ref.area), chord=float(ref.chord), span=float(ref.span),
-                     bodies=body_terms_of_point(ctx) is not None)
+    totals = LoadsComp(area=float(ref.area), chord=float(ref.chord), span=float(ref.span),
+                       bodies=body_terms_of_point(ctx) is not None)
+    if ctx.fidelity.loads.method == "totals":
+        return totals
+    if ctx.aero != "vlm":
+        raise ValueError("fidelity.loads.method spanwise needs fidelity.aero.method vlm (the lifting line's station "
+                         "loads are not an output yet)")
+    from components.vlm.component import SpanLoadsComp
+
+    group = om.Group()
+    group.add_subsystem("totals", totals, promotes=["*"])
+    group.add_subsystem("span", SpanLoadsComp(lattice=lattice_cache(ctx)), promotes=["*"])
+    return group
 
 
 def _build_stability(ctx: PointContext) -> om.System:
@@ -291,6 +302,9 @@ def _loads_io(ctx):
     if body_terms_of_point(ctx) is not None:
         inputs |= {b for *_, b in LOADS if b}
     outputs = {o for o, *_ in LOADS} | {f"aero:reference_{k}" for k in ("area", "chord", "span")}
+    if ctx.fidelity.loads.method == "spanwise":  # the strip loads (SpanLoadsComp) read what the lattice reads
+        inputs |= _aero_inputs(ctx)
+        outputs |= {f"{n}:strip_{k}" for n in lattice_cache(ctx).names for k in ("force", "moment", "point")}
     return inputs, outputs
 
 
@@ -398,8 +412,12 @@ DISCIPLINES: tuple[Discipline, ...] = (
                _body_io, fidelity_key="semi_empirical", applies=lambda ctx: body_terms_of_point(ctx) is not None),
     Discipline("drag", "total drag: the sum of the drag parts the built stages give, and L/D",
                {"sum": Method(_build_drag_total, "analytic partials")}, _drag_io),
-    Discipline("loads", "dimensional forces and moments and the reference quantities, for a larger framework",
-               {"dimensional": Method(_build_loads, "q S C and q S l C, analytic partials")}, _loads_io),
+    Discipline("loads", "dimensional forces and moments, the reference quantities and (VLM) each surface's "
+               "spanwise loads, for a larger framework",
+               {"totals": Method(_build_loads, "q S C and q S l C, analytic partials"),
+                "spanwise": Method(_build_loads, "the totals, and each surface's strip forces and moments (VLM); "
+                                                 "mesh partials by central differences")}, _loads_io,
+               fidelity_key="loads"),
     Discipline("stability", "static stability derivatives, neutral point, static margin",
                {"none": Method(None, "not in the model (fidelity.stability.method derivatives adds it; "
                                      "`mdao stability` gives the full derivative set)"),

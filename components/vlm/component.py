@@ -180,3 +180,74 @@ class VLMComp(om.ExplicitComponent):
         for wrt, columns in cache.sensitivities(inputs, cache.condition(inputs)).items():  # (input size, outputs)
             for k, out in enumerate(self._outputs_all):
                 J[f"aero:{out}", wrt] = columns[:, k].reshape(1, -1)
+
+
+class SpanLoadsComp(om.ExplicitComponent):
+    """Spanwise loads of every lifting surface, sized for coupling to a structural model (as
+    OpenAeroStruct's section forces): per lattice strip, the force (N) and the moment about the strip's
+    quarter-chord point (N m) of its panels and trailing legs, geometry axes (x aft, y right, z up),
+    and that point (m). Summed over all strips and plates, they are the lattice's total force.
+
+    Partials: exact (complex step through the post-solve) for the flight condition and controls,
+    analytic for the dynamic pressure; central differences for the meshes and incidences (each
+    column rebuilds and factorises the lattice: about 0.1 s on the TBW-I, so a study that couples the
+    loads to mesh design variables pays a lattice per mesh coordinate), and for Mach.
+    It shares the point's LatticeCache with VLMComp, so it adds no factorisation of its own."""
+
+    def initialize(self):
+        self.options.declare("lattice", types=LatticeCache, desc="the point's factorised-lattice cache")
+
+    def setup(self):
+        cache = self.options["lattice"]
+        cache.declare_inputs(self)
+        add_input(self, "flight:dynamic_pressure", val=1.0)
+        lattice = build_lattice(cache.meshes + cache.fixed_meshes)
+        self._strips = {m.name: np.flatnonzero(lattice.strip_surface == lattice.surfaces.index(m.name))
+                        for m in cache.meshes}
+        shape_inputs = [f"{n}:{v}" for n in cache.names for v in ("mesh", "incidence")]
+        condition = [f"flight:{k}" for k in FLIGHT] + [f"control:{c}" for c in cache.controls]
+        for name, strips in self._strips.items():
+            for kind in ("force", "moment", "point"):
+                add_output(self, f"{name}:strip_{kind}", val=np.zeros((len(strips), 3)))
+            for kind in ("force", "moment"):
+                out = f"{name}:strip_{kind}"
+                self.declare_partials(out, condition + ["flight:dynamic_pressure"])
+                self.declare_partials(out, shape_inputs + ["flight:mach"], method="fd", form="central", step=1e-6)
+            self.declare_partials(f"{name}:strip_point", [f"{name}:mesh"], method="fd", form="central", step=1e-6)
+        self.set_check_partial_options(wrt=condition, method="fd", form="central", step=1e-5)
+
+    def _loads(self, inputs, cond=None):
+        cache = self.options["lattice"]
+        system = cache.system(inputs)
+        force, moment = system.strip_loads(cond or cache.condition(inputs))
+        return system, force, moment
+
+    def compute(self, inputs, outputs):
+        system, force, moment = self._loads(inputs)
+        scale = 2.0 * inputs["flight:dynamic_pressure"][0]  # rho V^2: the solver's loads are per rho = V = 1
+        if not (np.all(np.isfinite(force)) and np.all(np.isfinite(moment))):
+            raise om.AnalysisError(f"{self.pathname}: the vortex lattice returned non-finite strip loads")
+        for name, strips in self._strips.items():
+            outputs[f"{name}:strip_force"] = scale * force[strips]
+            outputs[f"{name}:strip_moment"] = scale * moment[strips]
+            outputs[f"{name}:strip_point"] = system.lattice.strip_centre[strips]
+
+    def compute_partials(self, inputs, J):
+        cache = self.options["lattice"]
+        cond = cache.condition(inputs)
+        q = inputs["flight:dynamic_pressure"][0]
+        _, force, moment = self._loads(inputs, cond)
+        columns = {}
+        for key in FLIGHT:
+            perturbed = dataclasses.replace(cond, **{key: getattr(cond, key) + 1j * 1e-30})
+            columns[f"flight:{key}"] = self._loads(inputs, perturbed)[1:]
+        for ctl in cache.controls:
+            deflections = {**cond.deflections, ctl: cond.deflections.get(ctl, 0.0) + 1j * 1e-30}
+            columns[f"control:{ctl}"] = self._loads(inputs, dataclasses.replace(cond, deflections=deflections))[1:]
+        for name, strips in self._strips.items():
+            for kind, base in (("force", force), ("moment", moment)):
+                k = 0 if kind == "force" else 1
+                out = f"{name}:strip_{kind}"
+                J[out, "flight:dynamic_pressure"] = 2.0 * base[strips].ravel()
+                for wrt, loads in columns.items():
+                    J[out, wrt] = 2.0 * q * (loads[k][strips].imag / 1e-30).ravel()

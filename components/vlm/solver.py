@@ -316,6 +316,25 @@ class VLMSystem:
         y[OUTPUTS.index("CDi")] = self.trefftz_drag(gamma, weights)[0] / (0.5 * self.reference.area)
         return y
 
+    def strip_loads(self, cond: Condition) -> tuple[np.ndarray, np.ndarray]:
+        """Each strip's load resultant (rho = 1, V = 1; geometry axes): force (strips, 3), the sum of its
+        panels' Kutta-Joukowski forces and trailing-leg forces, and moment (strips, 3) about the strip's
+        centre (lattice.strip_centre: its quarter-chord point at the control station), where a beam
+        model would take it. Complex-step safe in the condition."""
+        lat = self.lattice
+        weights, v, omega, gamma, force = self.panel_forces(cond)
+        leg_force, leg_moment = self.leg_loads(gamma, v, omega)
+        centre = lat.strip_centre[lat.strip]
+        # leg moments come about the reference point: move them to each strip's centre
+        moment = (np.cross(lat.mid - centre, force) + leg_moment
+                  - np.cross(centre - self.reference.point, leg_force))
+        n = len(lat.strip_rep)
+        out_f = np.zeros((n, 3), dtype=force.dtype)
+        out_m = np.zeros((n, 3), dtype=force.dtype)
+        np.add.at(out_f, lat.strip, force + leg_force)
+        np.add.at(out_m, lat.strip, moment)
+        return out_f, out_m
+
     @single_threaded_below(lambda self: self.lattice.n_panels)
     def solve(self, cond: Condition) -> "VLMResult":
         weights, v, omega, gamma, force = self.panel_forces(cond)

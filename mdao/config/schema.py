@@ -220,6 +220,15 @@ class StabilityFidelity(StrictModel):
         "a study that names a stab:* variable switches it on).")
 
 
+class LoadsFidelity(StrictModel):
+    """The dimensional loads a larger framework couples to."""
+
+    method: Literal["totals", "spanwise"] = Field(
+        "totals", description="totals (aero:lift, drag, side force and moments in N and N m, the reference "
+        "quantities) | spanwise (also each surface's strip forces and moments, <surface>:strip_force, VLM; "
+        "their mesh partials are central differences, a lattice per mesh coordinate).")
+
+
 class DragFidelity(StrictModel):
     """The drag build-up of the parts the aerodynamic model does not hold (components.semi_empirical.drag)."""
 
@@ -273,6 +282,7 @@ class Fidelity(StrictModel):
     trim: TrimFidelity = Field(default_factory=TrimFidelity)
     drag: DragFidelity = Field(default_factory=DragFidelity)
     semi_empirical: SemiEmpiricalFidelity = Field(default_factory=SemiEmpiricalFidelity)
+    loads: LoadsFidelity = Field(default_factory=LoadsFidelity)
 
     @model_validator(mode="before")
     @classmethod

@@ -69,3 +69,57 @@ def test_plugin_group_takes_splines():
         prob.run_model()
         values.append(prob.get_val("ac.aero:CL")[0])
     assert values[0] == pytest.approx(values[1], rel=1e-9)
+
+
+def test_spanwise_loads_sum_to_the_total_and_take_moments_about_their_points():
+    """The strip loads (SpanLoadsComp) of every surface and plate sum to the lattice's total force:
+    lift = q S CL within round-off (the plates' strips carry the rest); each strip's moment is about
+    its quarter-chord point, so the total moment about the reference point is sum(r x F) + sum(M),
+    which gives q S c Cm_b (body axes). Partials with respect to the flight condition against
+    central differences. Reference: Kutta-Joukowski per panel, the lattice's own totals."""
+    from components.vlm.component import VLMComp
+    from components.vlm.solver import freestream
+
+    ac = load_aircraft(CONFIGS / "tbw")
+    prob = om.Problem(build_group(ac, {"loads": "spanwise"}), reports=False)
+    prob.setup()
+    prob.set_val("flight:alpha", 2.5)
+    prob.set_val("flight:beta", 1.5)
+    prob.run_model()
+    comp = next(prob.model.system_iter(recurse=True, typ=VLMComp))
+    cache = comp.options["lattice"]
+    inputs = {n: prob.get_val(f"{comp.pathname}.{n}") for n in comp._var_rel_names["input"]}
+    system = cache.system(inputs)
+    q = prob.get_val("flight:dynamic_pressure")[0]
+    force, moment = system.strip_loads(cache.condition(inputs))
+    surfaces = cache.names
+    total_force = sum(prob.get_val(f"{s}:strip_force").sum(axis=0) for s in surfaces)
+    plates = 2 * q * sum(force[system.lattice.strip_surface == k].sum(axis=0)
+                         for k, name in enumerate(system.lattice.surfaces) if name not in surfaces)
+    ref = reference_of(ac)
+    alpha, beta = np.radians(2.5), np.radians(1.5)
+    lift_dir = np.array([-np.sin(alpha), 0.0, np.cos(alpha)])  # normal to the free stream, in x-z
+    assert (total_force + plates) @ lift_dir == pytest.approx(q * ref.area * prob.get_val("aero:CL")[0], rel=1e-9)
+    assert np.allclose(freestream(2.5, 1.5), [np.cos(alpha) * np.cos(beta), -np.sin(beta), np.sin(alpha) * np.cos(beta)])
+    strip_m = 2 * q * (np.cross(system.lattice.strip_centre - ref.point, force) + moment).sum(axis=0)
+    # body-axis pitching moment: geometry y is body y (x aft, z up in geometry; Cm nose up positive)
+    assert strip_m[1] == pytest.approx(q * ref.area * ref.chord * prob.get_val("aero:Cm_b")[0], rel=1e-8)
+    # partials for the flight condition against central differences (the mesh columns are themselves
+    # central differences, declared so; checking them would only compare a difference with itself)
+    for wrt in ("flight:alpha", "flight:beta", "control:aileron", "flight:density"):
+        base = {s: prob.get_val(f"{s}:strip_force").copy() for s in ("wing", "strut")}
+        step = 1e-4 if wrt != "flight:density" else 1e-5
+        value = prob.get_val(wrt)[0]
+        prob.set_val(wrt, value + step)
+        prob.run_model()
+        moved = {s: prob.get_val(f"{s}:strip_force").copy() for s in ("wing", "strut")}
+        prob.set_val(wrt, value - step)
+        prob.run_model()
+        back = {s: prob.get_val(f"{s}:strip_force").copy() for s in ("wing", "strut")}
+        prob.set_val(wrt, value)
+        prob.run_model()
+        J = prob.compute_totals([f"{s}:strip_force" for s in ("wing", "strut")], [wrt], return_format="dict")
+        for s in ("wing", "strut"):
+            fd = ((moved[s] - back[s]) / (2 * step)).ravel()
+            analytic = J[f"{s}:strip_force"][wrt].ravel()
+            assert np.allclose(analytic, fd, rtol=1e-5, atol=1e-6 * np.abs(base[s]).max()), (s, wrt)
