@@ -37,10 +37,10 @@ def _aircraft_for(loaded: LoadedStudy):
     names += [study.objective.name] if study.objective else []
     if any(n.startswith("stab:") for n in names):  # the stability stage only when the study uses it
         fidelity = fidelity.model_copy(update={"stability": StabilityFidelity(method="derivatives")})
-    return with_splines(with_fidelity(ac, fidelity), study_splines(study))
+    return with_splines(with_fidelity(ac, fidelity), study_splines(study, ac.surfaces))
 
 
-def study_splines(study) -> dict:
+def study_splines(study, surfaces: dict) -> dict:
     """{surface: {"twist" | "chord": SplineSpec}} of the study's B-spline design variables."""
     from components.geometry.bspline import SplineSpec
 
@@ -48,6 +48,9 @@ def study_splines(study) -> dict:
     for dv in study.design_variables:
         if dv.bspline is not None:
             surface, _, kind = dv.name.partition(":")
+            if surface not in surfaces:
+                raise StudyError(f"design variable '{dv.name}': the aircraft has no surface '{surface}' "
+                                 f"({', '.join(surfaces)})")
             out.setdefault(surface, {})[kind.removesuffix("_cp")] = SplineSpec(dv.bspline.control_points,
                                                                                dv.bspline.degree)
     return out

@@ -67,6 +67,23 @@ def test_doe_records_every_case(tmp_path, capsys):
     assert "wing:span" in text and "[ft]" in text and "(160 .. 190)" in text and "(<= 0.1)" in text
 
 
+def test_bad_bspline_design_variables_are_clear_errors(tmp_path, capsys):
+    """A B-spline on a surface the aircraft lacks, too few control points for the degree, or bspline on
+    a variable that is not a control-point vector: one line naming the file and the variable, exit 2."""
+    base = (CONFIGS / "tbw" / "optimize.yaml").read_text().replace(
+        "aircraft: aircraft.yaml", f"aircraft: {CONFIGS / 'tbw' / 'aircraft.yaml'}")
+    cases = [(base.replace("wing:twist_cp", "wingx:twist_cp"), "no surface 'wingx'"),
+             (base.replace("bspline: {control_points: 8}", "bspline: {control_points: 3}"), "at least 4 control points"),
+             (base.replace("upper: 0.90}", "upper: 0.90, bspline: {control_points: 4}}"),
+              "bspline applies to <surface>:twist_cp")]
+    for k, (text, reason) in enumerate(cases):
+        study = tmp_path / f"bad{k}.yaml"
+        study.write_text(text)
+        assert main(["run", str(study), "--out", str(tmp_path / f"out{k}")]) == 2
+        err = capsys.readouterr().err
+        assert reason in err and str(study) in err and "Traceback" not in err, err
+
+
 def test_unknown_design_variable_is_a_clear_error(tmp_path, capsys):
     study = minimal_study(tmp_path / "bad.yaml", **{"wing:twist": "wing:twirl"})
     assert main(["run", str(study), "--out", str(tmp_path)]) == 2
