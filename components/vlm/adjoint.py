@@ -8,12 +8,12 @@ psi = A^-T (dy/dgamma)^T (one transposed solve with the stored LU factors, all o
 
 The Biot-Savart kernel's own gradients are analytic, compiled and contracted on the fly
 (biot_savart.pair_gradients), so no n x n x 3 x 3 tensor is stored; everything else is
-differentiated by hand or by complex step on per-panel quantities. The panel geometry's dependence on its four mesh corners
-and its strip incidence is taken by complex step per panel (each panel depends on its own corners
+differentiated by hand or by complex step on per-panel quantities. The panel geometry's dependence
+on its four mesh corners and its strip incidence is taken by complex step per panel (each panel depends on its own corners
 only, so one perturbation covers all panels) and scattered to the mesh nodes.
 
-The vortex cores follow the geometry (own: the panel's chordwise length; junction: its bound
-segment's y-z width, lattice.panel_geometry) and are differentiated with it, so the component gives
+The vortex cores follow the geometry (own: the shorter of the panel's chordwise length and its
+bound segment; junction: the bound segment's y-z width; lattice.panel_geometry) and are differentiated with it, so the component gives
 what `mdao analyze` gives at any design. Not here: the Mach number (its partial is taken by central
 differences of the whole analysis). Not available for
 compressibility 'kt', whose per-panel rule is not differentiated here.
@@ -111,8 +111,7 @@ def geometry_sensitivities(system: VLMSystem, cond: Condition):
     dy_dgamma[:, i_cdi] = dD_dgamma * scale_cdi
     g["a"][:, :, i_cdi] += ga_t * scale_cdi
     g["b"][:, :, i_cdi] += gb_t * scale_cdi
-    # --- induced velocity at the midpoints depends on mid, a, b
-    # the induced velocity at the midpoints: its dependence on mid, a, b, the cores and gamma
+    # --- the induced velocity at the midpoints: its dependence on mid, a, b, the cores and gamma
     gm, ga, gb, _, g_cores, g_strength = _receiving_pair_gradients(system, lat.mid * S, stretch_a, stretch_b,
                                                                    u_stretched, gamma)
     dy_dgamma += g_strength

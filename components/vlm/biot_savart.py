@@ -219,46 +219,6 @@ def _leg_factor(x, r, h2, core2):
     return num
 
 
-def trefftz_normal_wash(a, b, core, weights: np.ndarray, span_fraction: np.ndarray | None = None,
-                        rows: np.ndarray | None = None) -> np.ndarray:
-    """Trefftz-plane normal wash times strip width, (M, R), for R circulation solutions (M, R).
-
-    The wake of horseshoe j is the strip between its legs' (y, z) positions; each leg is a 2D point
-    vortex (+gamma at b, -gamma at a, vorticity along +x). The normal wash is evaluated on each strip
-    at `span_fraction` between a and b (the cosine-angle midpoint the control points use) and returned
-    as w . n |ds| with n = (-dz, dy)/|ds|, so induced drag = -rho/2 sum gamma (w . n |ds|).
-    rows: evaluate on these strips only (default all).
-    """
-    f = 0.5 if span_fraction is None else span_fraction
-    ya, za, yb, zb = a[:, 1], a[:, 2], b[:, 1], b[:, 2]
-    ym, zm = ya + f * (yb - ya), za + f * (zb - za)
-    dyn, dzn = yb - ya, zb - za
-    if rows is not None:
-        ym, zm, dyn, dzn = ym[rows], zm[rows], dyn[rows], dzn[rows]
-    core2 = (core * core)[None, :]
-    out = np.empty((len(ym), weights.shape[1]))
-
-    def work(rows):
-        out[rows] = trefftz_pair_wash(ym[rows], zm[rows], dyn[rows], dzn[rows], ya, za, yb, zb, core2) @ weights
-
-    _for_row_blocks(len(ym), len(a), work)
-    return out
-
-
-def trefftz_pair_wash(ym, zm, dyn, dzn, ya, za, yb, zb, core2):
-    """(strips, wakes) Trefftz normal wash x width at sampling points (ym, zm) with width vectors
-    (dyn, dzn), from each wake's two 2D point vortices (+1 at b, -1 at a, vorticity along +x) with a
-    core; complex-step safe (the adjoint differentiates it)."""
-    total = 0.0
-    for y0, z0, sign in ((yb, zb, 1.0), (ya, za, -1.0)):
-        dy = ym[:, None] - y0[None, :]
-        dz = zm[:, None] - z0[None, :]
-        r2 = dy * dy + dz * dz + core2
-        # point vortex: (vy, vz) = gamma/(2 pi r^2) (-dz, dy); dotted with (-dzn, dyn)
-        total = total + sign * (dz * dzn[:, None] + dy * dyn[:, None]) / (2 * np.pi * r2)
-    return total
-
-
 @njit(cache=True, parallel=True, error_model="numpy")
 def _normal_wash_compiled(points, normals, a, b, core2):
     """The same horseshoe formulas as _block, pair by pair, rows across threads."""

@@ -54,8 +54,9 @@ def test_dimensional_loads_and_reference_quantities():
 
 
 def test_plugin_group_takes_splines():
-    """AircraftGroup(splines=...) adds <surface>:twist_cp; a uniform change of 1 deg equals adding
-    1 deg to every section's twist (the B-spline basis is a partition of unity)."""
+    """AircraftGroup(splines=...) adds <surface>:twist_cp, and the lifting line (the ASW-24's default)
+    takes it at its stations: a uniform change of 1 deg equals adding 1 deg to every section's twist
+    (the B-spline basis is a partition of unity), to the solver's tolerance."""
     from mdao.plugin import AircraftGroup
 
     values = []

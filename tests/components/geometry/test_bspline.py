@@ -76,20 +76,3 @@ def test_group_lattice_is_a_fresh_lattice_at_any_design():
     c = fresh.solve(Condition(alpha=2.3)).coefficients
     for name in ("CL", "CDi", "Cm"):
         assert prob.get_val(f"aero:{name}")[0] == pytest.approx(c[name], rel=1e-10), name
-
-
-def test_lifting_line_takes_the_twist_spline():
-    """On the lifting line (ASW-24), wing:twist_cp changes every station's twist by the spline's value
-    there: a uniform +1 deg change equals +1 deg on every section's twist, to the solver's tolerance."""
-    ac = load_aircraft(CONFIGS / "asw24")
-    spline = with_splines(ac, {"wing": {"twist": SplineSpec(5)}})
-    results = []
-    for aircraft, inputs in ((spline, {"wing:twist_cp": np.ones(5)}),
-                             (ac, {"wing:twist": ac.surfaces["wing"].twist + 1.0})):
-        prob = om.Problem(build_group(aircraft), reports=False)
-        prob.setup()
-        for k, v in inputs.items():
-            prob.set_val(k, v)
-        prob.run_model()
-        results.append(prob.get_val("aero:CL")[0])
-    assert results[0] == pytest.approx(results[1], rel=1e-9)
