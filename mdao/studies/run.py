@@ -81,7 +81,7 @@ def _fix_lift(group: om.Group, point, ac) -> None:
     """A point at fixed CL: a balance makes flight:alpha the angle that gives point.CL, converged at every
     evaluation by Broyden's method on that one state (a secant: CL is nearly linear in alpha). Newton
     would linearise the whole point at every iteration, the lattice's mesh adjoint included: 3.3 s a
-    case on the TBW-I DOE instead of about 0.5 s."""
+    case on the TBW-I DOE instead of 0.16 s."""
     if ac.config.fidelity.trim.method != "none":
         raise StudyError(f"point '{point.name}': CL is fixed by the trim stage already (fidelity.trim)")
     alpha0 = point.alpha if point.alpha is not None else ac.si.flight.alpha

@@ -104,10 +104,12 @@ def test_a_planform_variable_the_lifting_line_ignores_is_refused(tmp_path, capsy
     assert "wing:span" in err and "does not reach the lifting line" in err
 
 
-def test_tbw_study_total_derivatives():
-    """check_totals on the shipped TBW optimisation: adjoint + complex-step totals against central
-    differences, within 1e-5 of each Jacobian's largest entry."""
-    prob = build_problem(load_study(CONFIGS / "tbw" / "optimize.yaml"))
+@pytest.mark.parametrize("study", ["tbw/optimize.yaml", "asw24/optimize.yaml"])
+def test_shipped_study_total_derivatives(study):
+    """check_totals on the shipped optimisations (issue 19): the TBW's adjoint + complex-step totals and
+    the ASW-24's lifting-line complex steps against central differences, within 1e-5 of each
+    Jacobian's largest entry."""
+    prob = build_problem(load_study(CONFIGS / study))
     prob.run_model()
     totals = prob.check_totals(out_stream=None, form="central", step=1e-6)
     for key, entry in totals.items():
