@@ -174,7 +174,7 @@ def _build_vlm(ctx: PointContext) -> om.System:
 def _build_lifting_line(ctx: PointContext) -> om.System:
     from components.lifting_line.component import LiftingLineComp
 
-    return LiftingLineComp(source=line_source(ctx))
+    return LiftingLineComp(source=line_source(ctx), span_loads=ctx.fidelity.loads.method == "spanwise")
 
 
 def drag_parts(ctx: PointContext) -> tuple[str, ...]:
@@ -218,11 +218,8 @@ def _build_loads(ctx: PointContext) -> om.System:
     ref = reference_of(ctx.aircraft)
     totals = LoadsComp(area=float(ref.area), chord=float(ref.chord), span=float(ref.span),
                        bodies=body_terms_of_point(ctx) is not None)
-    if ctx.fidelity.loads.method == "totals":
-        return totals
-    if ctx.aero != "vlm":
-        raise ValueError("fidelity.loads.method spanwise needs fidelity.aero.method vlm (the lifting line's station "
-                         "loads are not an output yet)")
+    if ctx.fidelity.loads.method == "totals" or ctx.aero != "vlm":
+        return totals  # the lifting line gives its station loads itself (LiftingLineComp span_loads)
     from components.vlm.component import SpanLoadsComp
 
     group = om.Group()
@@ -278,6 +275,9 @@ def _aero_io(ctx):
         outputs |= {f"aero:CL_{s}" for s in lattice_cache(ctx).surfaces}
     else:
         outputs.add("aero:CDp")
+        if ctx.fidelity.loads.method == "spanwise":  # the station loads, from the line itself
+            outputs |= {f"{n}:strip_{k}" for n in line_source(ctx).names for k in ("force", "moment", "point")}
+            return _aero_inputs(ctx) | {"flight:dynamic_pressure"}, outputs
     return _aero_inputs(ctx), outputs
 
 
@@ -302,7 +302,7 @@ def _loads_io(ctx):
     if body_terms_of_point(ctx) is not None:
         inputs |= {b for *_, b in LOADS if b}
     outputs = {o for o, *_ in LOADS} | {f"aero:reference_{k}" for k in ("area", "chord", "span")}
-    if ctx.fidelity.loads.method == "spanwise":  # the strip loads (SpanLoadsComp) read what the lattice reads
+    if ctx.fidelity.loads.method == "spanwise" and ctx.aero == "vlm":  # SpanLoadsComp reads what the lattice reads
         inputs |= _aero_inputs(ctx)
         outputs |= {f"{n}:strip_{k}" for n in lattice_cache(ctx).names for k in ("force", "moment", "point")}
     return inputs, outputs

@@ -16,7 +16,7 @@ condition's `flight:speed`, `flight:density`, `flight:dynamic_pressure`, `flight
 dimensional loads `aero:lift`, `aero:drag`, `aero:side_force` (N), `aero:roll_moment`,
 `aero:pitch_moment`, `aero:yaw_moment` (N m, stability axes, about the reference point) and the
 reference quantities `aero:reference_area` (m**2), `aero:reference_chord`, `aero:reference_span` (m);
-with fidelity={"loads": "spanwise"} (VLM) each surface's `<surface>:strip_force` (N),
+with fidelity={"loads": "spanwise"} each surface's `<surface>:strip_force` (N),
 `<surface>:strip_moment` (N m) and `<surface>:strip_point` (m).
 Every component declares the finite-difference check that suits it, so a plain `check_partials()`
 passes (about 5 s on the TBW-I).

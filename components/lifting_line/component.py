@@ -114,17 +114,34 @@ class LineSource:
 
 
 class LiftingLineComp(om.ExplicitComponent):
+    """The lifting line's coefficients; with span_loads, also each surface's station loads for a
+    structural model (<s>:strip_force, N; <s>:strip_moment about <s>:strip_point, the station's
+    quarter-chord point, N m; geometry axes), which need flight:dynamic_pressure."""
+
     def initialize(self):
         self.options.declare("source", types=LineSource)
+        self.options.declare("span_loads", types=bool, default=False)
 
     def setup(self):
         source = self.options["source"]
         source.declare_inputs(self)
         for out in LL_OUTPUTS:
             add_output(self, f"aero:{out}", val=0.0)
-        self.declare_partials("*", source.cs_wrt, method="cs")
-        self.declare_partials("*", ["flight:speed", "flight:kinematic_viscosity"], method="fd", form="central",
-                              step=1e-6, step_calc="rel")
+        st = source.line.st
+        self._stations = {name: np.flatnonzero(st.surface == k) for k, name in enumerate(st.names)}
+        if self.options["span_loads"]:
+            add_input(self, "flight:dynamic_pressure", val=1.0)
+            for name, rows in self._stations.items():
+                for kind in ("force", "moment", "point"):
+                    add_output(self, f"{name}:strip_{kind}", val=np.zeros((len(rows), 3)))
+        outputs = [f"aero:{out}" for out in LL_OUTPUTS]
+        loads = ([f"{n}:strip_{k}" for n in self._stations for k in ("force", "moment")]
+                 if self.options["span_loads"] else [])
+        self.declare_partials(outputs + loads, source.cs_wrt, method="cs")
+        self.declare_partials(outputs + loads, ["flight:speed", "flight:kinematic_viscosity"], method="fd",
+                              form="central", step=1e-6, step_calc="rel")
+        if loads:
+            self.declare_partials(loads, "flight:dynamic_pressure", method="cs")
         # checks: central differences above the Newton solve's round-off (a user's plain check_partials())
         self.set_check_partial_options(wrt=source.cs_wrt, method="fd", form="central", step=1e-5)
 
@@ -140,3 +157,10 @@ class LiftingLineComp(om.ExplicitComponent):
         y = line.coefficient_dict(alpha, beta, G, v)
         for out in LL_OUTPUTS:
             outputs[f"aero:{out}"] = y[out]
+        if self.options["span_loads"]:
+            force, moment = line.station_loads(v, G)
+            scale = 2.0 * inputs["flight:dynamic_pressure"][0]  # rho V^2: the solver's loads are per rho = V = 1
+            for name, rows in self._stations.items():
+                outputs[f"{name}:strip_force"] = scale * force[rows]
+                outputs[f"{name}:strip_moment"] = scale * moment[rows]
+                outputs[f"{name}:strip_point"] = np.real(line.st.cp[rows])

@@ -463,7 +463,7 @@ class LiftingLine:
     def _result(self, flow, G, ok, its, res, method, continued_from):
         alpha, beta = flow.alpha, flow.beta
         coefficients, loads = self._loads(flow, G)
-        force_total, local_alpha, cl, cd, clipped = loads
+        force_total, local_alpha, cl, cd, clipped, _ = loads
         surface_CL = self._surface_lift(alpha, force_total)
         stalled = local_alpha > self.alpha_stall
         return LLResult(alpha, beta, bool(ok), int(its), float(res), method,
@@ -485,8 +485,16 @@ class LiftingLine:
             y.update({f"CL_{name}": v for name, v in self._surface_lift(alpha, loads[0]).items()})
         return y
 
+    def station_loads(self, flow: Flow, G):
+        """Each station's load resultant (rho = 1, V = 1; geometry axes): force (n, 3), Kutta-Joukowski
+        plus the section drag, and moment (n, 3) about the station's control point st.cp (its quarter
+        chord): the section pitching moment about the span axis. Complex-step safe."""
+        loads = self._loads(flow, G)[1]
+        return loads[0], loads[5]
+
     def _loads(self, flow: Flow, G):
-        """(coefficients, (station forces incl. profile drag, local alpha, cl, cd, Re-clipped flag)).
+        """(coefficients, (station forces incl. profile drag, local alpha, cl, cd, Re-clipped flag,
+        section moments about each station's control point)).
 
         Forces with rho = 1 and |V| = 1: Kutta-Joukowski on each bound vortex with its local velocity,
         plus the section drag along the local flow; moments about the reference point with the
@@ -501,14 +509,15 @@ class LiftingLine:
         w_hat = W / np.sqrt(np.sum(W * W, axis=1, keepdims=True))
         profile = (0.5 * cd * flow.q * st.area)[:, None] * w_hat
         r = st.cp - ref.point
-        moment = np.cross(r, force + profile) + (0.5 * cm * flow.q * st.area * st.chord)[:, None] * st.base_axes[2]
+        section_moment = (0.5 * cm * flow.q * st.area * st.chord)[:, None] * st.base_axes[2]
+        moment = np.cross(r, force + profile) + section_moment
         f_dir, m_dir = output_directions(ref, alpha)
         y = dict(zip(OUTPUTS, f_dir @ (force + profile).sum(axis=0) + m_dir @ moment.sum(axis=0)))
         qS = 0.5 * ref.area
         y["CDi"] = force.sum(axis=0) @ v / qS
         y["CDp"] = profile.sum(axis=0) @ v / qS
         y["CD"] = y["CDi"] + y["CDp"]
-        return y, (force + profile, local_alpha, cl, cd, clipped)
+        return y, (force + profile, local_alpha, cl, cd, clipped, section_moment)
 
     def output_vector(self, alpha, beta, G) -> np.ndarray:
         """(CL, CD, CDi, CDp, CY, Cl, Cm, Cn) of a solved circulation; complex-step safe."""

@@ -225,8 +225,9 @@ class LoadsFidelity(StrictModel):
 
     method: Literal["totals", "spanwise"] = Field(
         "totals", description="totals (aero:lift, drag, side force and moments in N and N m, the reference "
-        "quantities) | spanwise (also each surface's strip forces and moments, <surface>:strip_force, VLM; "
-        "their mesh partials are central differences, a lattice per mesh coordinate).")
+        "quantities) | spanwise (also each surface's strip or station forces and moments, <surface>:strip_force "
+        "and strip_moment about strip_point; on the lattice their mesh partials are central differences, a "
+        "lattice per mesh coordinate).")
 
 
 class DragFidelity(StrictModel):

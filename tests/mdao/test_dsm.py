@@ -14,7 +14,8 @@ from tests.conftest import CONFIGS
 CASES = [(name, None) for name in ("cantilever", "sbw", "tbw", "tbw2", "p92j", "asw24")]
 CASES += [("tbw", {"stability": "derivatives"}), ("p92j", {"aero": "vlm"}),
           ("asw24", {"stability": "derivatives"}), ("sbw", {"aero": "lifting_line"}),
-          ("asw24", {"trim": "balance"}), ("p92j", {"trim": "balance", "aero": "vlm"}), ("tbw", {"loads": "spanwise"})]
+          ("asw24", {"trim": "balance"}), ("p92j", {"trim": "balance", "aero": "vlm"}), ("tbw", {"loads": "spanwise"}),
+          ("asw24", {"loads": "spanwise"})]
 
 
 @pytest.mark.parametrize("name, override", CASES, ids=[f"{n}-{o}" if o else n for n, o in CASES])

@@ -124,3 +124,32 @@ def test_spanwise_loads_sum_to_the_total_and_take_moments_about_their_points():
             fd = ((moved[s] - back[s]) / (2 * step)).ravel()
             analytic = J[f"{s}:strip_force"][wrt].ravel()
             assert np.allclose(analytic, fd, rtol=1e-5, atol=1e-6 * np.abs(base[s]).max()), (s, wrt)
+
+
+def test_lifting_line_station_loads_sum_to_its_coefficients():
+    """On the lifting line (ASW-24), fidelity.loads spanwise gives each surface's station loads: their
+    forces sum to the line's lift, q S CL (Kutta-Joukowski plus section drag per station), and each
+    station's moment is its section pitching moment about its quarter-chord point, so
+    sum(r x F) + sum(M) about the reference point is q S c Cm. Partials (complex step through the
+    Newton solve) against central differences for alpha."""
+    ac = load_aircraft(CONFIGS / "asw24")
+    prob = om.Problem(build_group(ac, {"loads": "spanwise"}), reports=False)
+    prob.setup()
+    prob.run_model()
+    q = prob.get_val("flight:dynamic_pressure")[0]
+    ref = reference_of(ac)
+    alpha = np.radians(prob.get_val("flight:alpha", units="deg")[0])
+    lift_dir = np.array([-np.sin(alpha), 0.0, np.cos(alpha)])
+    names = [n for n in ac.surfaces if f"{n}:strip_force" in
+             {m["prom_name"] for m in prob.model.get_io_metadata(iotypes="output").values()}]
+    assert "wing" in names
+    force = sum(prob.get_val(f"{n}:strip_force").sum(axis=0) for n in names)
+    assert force @ lift_dir == pytest.approx(q * ref.area * prob.get_val("aero:CL")[0], rel=1e-9)
+    moment = sum((np.cross(prob.get_val(f"{n}:strip_point") - ref.point, prob.get_val(f"{n}:strip_force"))
+                  + prob.get_val(f"{n}:strip_moment")).sum(axis=0) for n in names)
+    assert moment[1] == pytest.approx(q * ref.area * ref.chord * prob.get_val("aero:Cm")[0], rel=1e-6)
+    data = prob.check_partials(out_stream=None, includes=["aero"], compact_print=True)
+    data = {c: {k: v for k, v in pairs.items() if k[0].endswith(("strip_force", "strip_moment"))
+                and k[1] in ("flight:alpha", "flight:dynamic_pressure")} for c, pairs in data.items()}
+    assert any(data.values())
+    assert_check_partials(data, atol=1e-6, rtol=1e-5)
