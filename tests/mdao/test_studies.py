@@ -104,7 +104,7 @@ def test_a_planform_variable_the_lifting_line_ignores_is_refused(tmp_path, capsy
     assert "wing:span" in err and "does not reach the lifting line" in err
 
 
-@pytest.mark.parametrize("study", ["tbw/optimize.yaml", "asw24/optimize.yaml"])
+@pytest.mark.parametrize("study", ["tbw/optimize.yaml", "asw24/optimize.yaml", "asw24/trimmed_glide.yaml"])
 def test_shipped_study_total_derivatives(study):
     """check_totals on the shipped optimisations (issue 19): the TBW's adjoint + complex-step totals and
     the ASW-24's lifting-line complex steps against central differences, within 1e-5 of each
