@@ -412,11 +412,12 @@ DISCIPLINES: tuple[Discipline, ...] = (
                _body_io, fidelity_key="semi_empirical", applies=lambda ctx: body_terms_of_point(ctx) is not None),
     Discipline("drag", "total drag: the sum of the drag parts the built stages give, and L/D",
                {"sum": Method(_build_drag_total, "analytic partials")}, _drag_io),
-    Discipline("loads", "dimensional forces and moments, the reference quantities and (VLM) each surface's "
-               "spanwise loads, for a larger framework",
+    Discipline("loads", "dimensional forces and moments, the reference quantities and each surface's spanwise "
+               "loads, for a larger framework",
                {"totals": Method(_build_loads, "q S C and q S l C, analytic partials"),
-                "spanwise": Method(_build_loads, "the totals, and each surface's strip forces and moments (VLM); "
-                                                 "mesh partials by central differences")}, _loads_io,
+                "spanwise": Method(_build_loads, "the totals, and each surface's strip forces and moments (lattice: "
+                                                 "mesh partials by central differences; lifting line: its stations, "
+                                                 "from the aero stage)")}, _loads_io,
                fidelity_key="loads"),
     Discipline("stability", "static stability derivatives, neutral point, static margin",
                {"none": Method(None, "not in the model (fidelity.stability.method derivatives adds it; "
