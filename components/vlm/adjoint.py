@@ -23,24 +23,26 @@ from __future__ import annotations
 import numpy as np
 
 from .biot_savart import pair_gradients
-from .trefftz import drag_gradients
+from .trefftz import drag_gradients, strip_circulation
 from .lattice import panel_geometry
 from .solver import OUTPUTS, Condition, VLMError, VLMSystem
 
 H = 1e-30  # complex step
 
 
-def condition_sensitivities(system: VLMSystem, cond: Condition) -> dict[str, np.ndarray]:
-    """d(outputs)/d(alpha deg, beta deg, p_hat, q_hat, r_hat, each deflection deg), by complex step
-    through the post-solve (the unit solutions do not depend on the condition)."""
+def condition_sensitivities(system: VLMSystem, cond: Condition, evaluate=None) -> dict[str, np.ndarray]:
+    """d(evaluate(condition))/d(alpha deg, beta deg, p_hat, q_hat, r_hat, each deflection deg), by
+    complex step through the post-solve (the unit solutions do not depend on the condition).
+    evaluate: condition -> array, complex-step safe (default: system.output_vector)."""
+    evaluate = evaluate or system.output_vector
     out = {}
     for name in ("alpha", "beta", "p_hat", "q_hat", "r_hat"):
         perturbed = Condition(**{**cond.__dict__, name: getattr(cond, name) + 1j * H})
-        out[name] = system.output_vector(perturbed).imag / H
+        out[name] = evaluate(perturbed).imag / H
     for ctl in system.lattice.control_names:
         deflections = dict(cond.deflections)
         deflections[ctl] = deflections.get(ctl, 0.0) + 1j * H
-        out[f"control:{ctl}"] = system.output_vector(Condition(**{**cond.__dict__, "deflections": deflections})).imag / H
+        out[f"control:{ctl}"] = evaluate(Condition(**{**cond.__dict__, "deflections": deflections})).imag / H
     return out
 
 
@@ -49,8 +51,7 @@ def _trefftz_gradients(system: VLMSystem, gamma):
     (only the strips' representative panels carry the wake) and to its circulation."""
     lat = system.lattice
     rep = lat.strip_rep
-    G = np.bincount(lat.strip, gamma, len(rep))
-    _, dD_dG, dD_da, dD_db = drag_gradients(system.wake, G)
+    _, dD_dG, dD_da, dD_db = drag_gradients(system.wake, strip_circulation(system, gamma))
     g_a, g_b = np.zeros((len(gamma), 3)), np.zeros((len(gamma), 3))
     g_a[rep, 1:], g_b[rep, 1:] = dD_da, dD_db
     return g_a, g_b, dD_dG[lat.strip]

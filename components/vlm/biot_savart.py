@@ -250,7 +250,7 @@ def _normal_wash_compiled(points, normals, a, b, core2):
     return out
 
 
-def pair_gradients(fields, a, b, core, field_weights, source_weights, chunks: int | None = None):
+def pair_gradients(fields, a, b, core, field_weights, source_weights):
     """Gradients of  S_o = sum_ij fw_ic,o V_c(field_i; a_j, b_j) sw_j  with respect to every field
     point, horseshoe end, core and source weight, and the induced velocity sum_j V_ij sw_j, compiled
     and analytic.
@@ -261,8 +261,8 @@ def pair_gradients(fields, a, b, core, field_weights, source_weights, chunks: in
     dS/da (M, 3, R), dS/db (M, 3, R), the induced velocity (N, 3), dS/dcore (M, R) and dS/dsw (M, R).
     The pair velocity is a function of r1 = p - a and r2 = p - b alone (the bound length is
     |r1 - r2| and the legs are parallel to +x), so dV/da = -dV/dr1, dV/db = -dV/dr2 and
-    dV/dp = dV/dr1 + dV/dr2. `chunks`: source blocks run in parallel, each with its own field
-    accumulator (default: threads).
+    dV/dp = dV/dr1 + dV/dr2. Blocks of sources run in parallel (one per thread), each with its own
+    field accumulator.
     """
     rank_one = isinstance(field_weights, tuple)
     if rank_one:
@@ -272,7 +272,7 @@ def pair_gradients(fields, a, b, core, field_weights, source_weights, chunks: in
         fw = np.ascontiguousarray(field_weights, dtype=float)
         normals, scalars = np.zeros((1, 3)), np.zeros((1, fw.shape[2]))
     fields_, a_, b_, core_, sw = (np.ascontiguousarray(x, dtype=float) for x in (fields, a, b, core, source_weights))
-    blocks = max(1, min(len(a_), chunks or THREADS))
+    blocks = max(1, min(len(a_), THREADS))
     g_a, g_b, g_core2, g_sw, field_jac, induced = _pair_gradients_compiled(
         fields_, a_, b_, core_ * core_, fw, normals, scalars, rank_one, sw, blocks)
     # field_jac[i] = sum_j sw_j (dV/dr1 + dV/dr2): contract with the field weights once per point

@@ -48,6 +48,7 @@ class LatticeCache:
         baseline = build_lattice(meshes + fixed_meshes)
         self.controls = tuple(baseline.control_names)
         self.surfaces = tuple(baseline.surfaces)
+        self.strip_surface = baseline.strip_surface
         self.names = [m.name for m in meshes]
         self._key = None
 
@@ -201,8 +202,7 @@ class SpanLoadsComp(om.ExplicitComponent):
         cache = self.options["lattice"]
         cache.declare_inputs(self)
         add_input(self, "flight:dynamic_pressure", val=1.0)
-        lattice = build_lattice(cache.meshes + cache.fixed_meshes)
-        self._strips = {m.name: np.flatnonzero(lattice.strip_surface == lattice.surfaces.index(m.name))
+        self._strips = {m.name: np.flatnonzero(cache.strip_surface == cache.surfaces.index(m.name))
                         for m in cache.meshes}
         shape_inputs = [f"{n}:{v}" for n in cache.names for v in ("mesh", "incidence")]
         condition = [f"flight:{k}" for k in FLIGHT] + [f"control:{c}" for c in cache.controls]
@@ -236,18 +236,12 @@ class SpanLoadsComp(om.ExplicitComponent):
         cache = self.options["lattice"]
         cond = cache.condition(inputs)
         q = inputs["flight:dynamic_pressure"][0]
-        _, force, moment = self._loads(inputs, cond)
-        columns = {}
-        for key in FLIGHT:
-            perturbed = dataclasses.replace(cond, **{key: getattr(cond, key) + 1j * 1e-30})
-            columns[f"flight:{key}"] = self._loads(inputs, perturbed)[1:]
-        for ctl in cache.controls:
-            deflections = {**cond.deflections, ctl: cond.deflections.get(ctl, 0.0) + 1j * 1e-30}
-            columns[f"control:{ctl}"] = self._loads(inputs, dataclasses.replace(cond, deflections=deflections))[1:]
+        system, force, moment = self._loads(inputs, cond)
+        columns = condition_sensitivities(system, cond, lambda c: np.stack(system.strip_loads(c)))
         for name, strips in self._strips.items():
-            for kind, base in (("force", force), ("moment", moment)):
-                k = 0 if kind == "force" else 1
+            for k, (kind, base) in enumerate((("force", force), ("moment", moment))):
                 out = f"{name}:strip_{kind}"
                 J[out, "flight:dynamic_pressure"] = 2.0 * base[strips].ravel()
-                for wrt, loads in columns.items():
-                    J[out, wrt] = 2.0 * q * (loads[k][strips].imag / 1e-30).ravel()
+                for key, column in columns.items():
+                    wrt = key if key.startswith("control:") else f"flight:{key}"
+                    J[out, wrt] = 2.0 * q * column[k][strips].ravel()

@@ -92,11 +92,12 @@ def _log_kernel(wake: Wake):
 
 def drag_matrix(wake: Wake) -> np.ndarray:
     """M (S, S), symmetric: induced drag D = G^T M G (rho = 1, V = 1); complex-step safe."""
-    L = _log_kernel(wake)[0]
-    S = wake.n_strips
-    # kappa = P G with P = [-I; I]: M = -1/(8 pi) P^T L P
-    M = L[S:, S:] - L[S:, :S] - L[:S, S:] + L[:S, :S]
-    return -M / (8 * np.pi)
+    return _fold(_log_kernel(wake)[0], wake.n_strips)
+
+
+def _fold(L: np.ndarray, S: int) -> np.ndarray:
+    """-1/(8 pi) P^T L P, P = [-I; I]: the end-pair kernel as a form in the strips' circulations."""
+    return -(L[S:, S:] - L[S:, :S] - L[:S, S:] + L[:S, :S]) / (8 * np.pi)
 
 
 def lift_vector(wake: Wake) -> np.ndarray:
@@ -110,7 +111,7 @@ def drag_gradients(wake: Wake, G: np.ndarray):
     S = wake.n_strips
     kappa = np.concatenate([-G, G])
     D = -kappa @ L @ kappa / (8 * np.pi)
-    M = -(L[S:, S:] - L[S:, :S] - L[:S, S:] + L[:S, :S]) / (8 * np.pi)
+    M = _fold(L, S)
     weight = kappa[:, None] * kappa[None, :] / den  # (2S, 2S)
     # positions: each pair appears twice in the double sum
     dD_dend = -(1 / (2 * np.pi)) * np.einsum("kl,klc->kc", weight, diff)
@@ -136,14 +137,14 @@ class OptimalLoad:
 def minimum_induced_drag(system, CL: float, surfaces: list[str] | None = None,
                          fixed_circulation: np.ndarray | None = None) -> OptimalLoad:
     """The least induced drag at Trefftz lift coefficient CL over every load distribution on the wakes of
-    `surfaces` (default: every surface of the lattice), the other strips carrying fixed_circulation
-    (strips,) (default none): minimise G^T M G subject to c . G = L (Munk's problem as a linear
-    system, as Blackwell's and Kroo's optimal-load methods pose it). With the others' loads given, it
-    is the best the free surfaces can do beside them: the outside check of a design that can shape
-    only those. A closed loop of circulation is free in D and in L, so M can be singular on the free
-    strips; the least-norm solution is taken, which leaves the minimum unchanged."""
-    lat = system.lattice
-    wake = wake_of(lat.a[lat.strip_rep], lat.b[lat.strip_rep])
+    `surfaces` (default: every surface of the lattice; system: a solver.VLMSystem, whose wake it is),
+    the other strips carrying fixed_circulation (strips,) (default none): minimise G^T M G subject to
+    c . G = L (Munk's problem as a linear system, as Blackwell's and Kroo's optimal-load methods pose
+    it). With the others' loads given, it is the best the free surfaces can do beside them: the
+    outside check of a design that can shape only those. A closed loop of circulation is free in D
+    and in L, so M can be singular on the free strips; the least-norm solution is taken, which leaves
+    the minimum unchanged."""
+    lat, wake = system.lattice, system.wake
     names = np.asarray(lat.surfaces)[lat.strip_surface]
     free = np.ones(wake.n_strips, bool) if surfaces is None else np.isin(names, surfaces)
     if not free.any():
