@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -16,16 +15,12 @@ from threadpoolctl import ThreadpoolController
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+from timing import run_times  # noqa: E402  (benchmarks/timing.py)
 
 
 def _times(work, threads, repeats=5):
     with ThreadpoolController().limit(limits=threads, user_api="blas"):
-        work()
-        out = []
-        for _ in range(repeats):
-            t = time.perf_counter()
-            work()
-            out.append(time.perf_counter() - t)
+        out = run_times(work, repeats)
     return 1e3 * min(out), 1e3 * max(out)
 
 

@@ -5,7 +5,6 @@ Run on demand: .venv/bin/python benchmarks/performance_speed.py    Target: both 
 from __future__ import annotations
 
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +14,7 @@ sys.path.insert(0, str(ROOT))
 from components.performance.trim import speed_polar, trim_at_alpha  # noqa: E402
 from mdao.config import load_aircraft  # noqa: E402
 from mdao.studies.performance import G0, pitch_control, speed_models  # noqa: E402
+from timing import run_times  # noqa: E402  (benchmarks/timing.py)
 
 
 def main():
@@ -28,12 +28,7 @@ def main():
                                               for a in np.linspace(-4, 14, 30)]),
         ("speed polar, 40 speeds", lambda: speed_polar(model_at, np.linspace(75, 200, 40) / 3.6, 350 * G0, 1.225,
                                                         area, control, (-25, 25)))):
-        best = np.inf
-        for _ in range(3):
-            t = time.perf_counter()
-            work()
-            best = min(best, time.perf_counter() - t)
-        rows.append((name, best))
+        rows.append((name, min(run_times(work, warm_up=False))))
     total = sum(t for _, t in rows)
     print(f"{'work':<28}{'time s':>8}")
     for name, t in rows:

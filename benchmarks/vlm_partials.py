@@ -5,7 +5,7 @@ gradients), for 400, 1300 and 1600 panels; then the shipped TBW-I optimisation t
     .venv/bin/python benchmarks/vlm_partials.py [--no-study]
 
 Targets (issue 19): the partials cost at most 3 solves; configs/tbw/optimize.yaml converges (SLSQP
-success) in under 60 s. Minimum of 3 repeats; the first call of each size is a warm-up (compiles).
+success) in under 60 s. Minimum of 7 repeats; the first call of each size is a warm-up (compiles).
 """
 from __future__ import annotations
 
@@ -23,18 +23,9 @@ sys.path.insert(0, str(ROOT))
 from components.geometry.surface import SurfaceGeometry, surface_mesh  # noqa: E402
 from components.vlm import Condition, Reference, VLMSystem, build_lattice  # noqa: E402
 from components.vlm.adjoint import chain_to_mesh, condition_sensitivities, geometry_sensitivities  # noqa: E402
+from timing import run_times  # noqa: E402  (benchmarks/timing.py)
 
 LAYOUTS = {400: (8, 25), 1300: (13, 50), 1600: (16, 50)}  # chordwise, strips per half (AR 6 wing)
-
-
-def _best(fn, repeats=3):
-    fn()
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def one_case(panels: int):
@@ -54,8 +45,8 @@ def one_case(panels: int):
         chain_to_mesh(system.lattice, geometry_sensitivities(system, cond), mesh.points.reshape(-1, 3), mesh.incidence)
         condition_sensitivities(system, cond)
 
-    t_solve = _best(solve)
-    t_partials = _best(partials)
+    t_solve = min(run_times(solve, repeats=7))
+    t_partials = min(run_times(partials, repeats=7))
     return holder["system"].lattice.n_panels, t_solve, t_partials
 
 

@@ -538,12 +538,12 @@ def cmd_results(args) -> int:
     files = case_files(folder)
     if not files:
         raise CliError(f"mdao results: no case database (*.sql) in {folder}")
-    summary = summarise(files)
-    summary.update(study_plots(files, folder))
+    summary, table = summarise(files), study_table(files)
+    summary.update(study_plots(table, folder))
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
-        text = results_text(summary, study_table(files))
+        text = results_text(summary, table)
         plots = [summary[k] for k in ("history_plot", "scatter_plot") if k in summary]
         print(text + "".join(f"plot: {p}\n" for p in plots), end="")
     return 0

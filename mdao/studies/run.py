@@ -314,16 +314,15 @@ def run_study(loaded: LoadedStudy, out: Path | None = None, resume: bool = False
                                            if line.strip() and not line.startswith("---")))
     (folder / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     summary["ranks"] = mpi_size()
-    summary.update(study_plots(case_files(folder), folder))
+    summary.update(study_plots(study_table(case_files(folder)), folder))
     summary["folder"] = str(folder)
     return summary
 
 
-def study_plots(files, folder: Path) -> dict:
-    """The history plot (and a DOE's scatter) of a study's case databases: {kind: path}."""
+def study_plots(table: dict, folder: Path) -> dict:
+    """The history plot (and a DOE's scatter) of a study's cases (study_table): {kind: path}."""
     from ..report.plots import doe_scatter_plot, history_plot
 
-    table = study_table(files)
     out = {"history_plot": str(history_plot(table, folder / "history.png"))}
     if table["driver"] == "doe" and any(e["kind"] == "objective" for e in table["variables"].values()):
         out["scatter_plot"] = str(doe_scatter_plot(table, folder / "doe_scatter.png"))
