@@ -39,9 +39,11 @@ def test_elliptic_planform_induced_drag_in_the_energy_form():
 
 
 def test_rectangular_wing_efficiency_converges_on_any_chordwise_count():
-    """AR 6 flat rectangular wing: the span efficiency converges as the strips refine, whatever the
-    chordwise count (own core at most 1 % of the bound segment). Lifting-surface value for AR 6,
-    Katz & Plotkin fig. 12.12: e about 0.98; measured 0.988, 0.985, 0.983 for 50, 100, 200 strips."""
+    """AR 6 flat rectangular wing at 4 deg: the span efficiency converges as the strips refine, whatever
+    the chordwise count (own core at most 1 % of the bound segment). Measured 0.988, 0.985, 0.983 for
+    50, 100, 200 strips per side. Peer: AeroSandbox 4.2.10's vortex lattice (near-field drag, 8
+    chordwise panels, cosine strips), run here: e 0.994, 0.989, 0.987 for 50, 100, 200 strips per
+    side, CL 0.2942 at 200 (this project: 0.2935)."""
     e = {}
     for nc in (4, 16):
         for ns in (50, 200):
@@ -49,7 +51,7 @@ def test_rectangular_wing_efficiency_converges_on_any_chordwise_count():
             c = VLMSystem(lat, Reference(6.0, 1.0, 6.0, np.zeros(3)), 0.0, "none").solve(Condition(alpha=4.0)).coefficients
             e[nc, ns] = c["CL"] ** 2 / (np.pi * 6.0 * c["CDi"])
     assert e[4, 200] == pytest.approx(e[16, 200], abs=0.002)
-    assert e[4, 200] == pytest.approx(0.98, abs=0.01)
+    assert e[4, 200] == pytest.approx(0.987, abs=0.01)  # AeroSandbox, 200 strips
     assert abs(e[4, 200] - e[4, 50]) < 0.01
 
 
