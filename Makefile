@@ -4,7 +4,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test install clean mpi mpi-ci
+.PHONY: demo test install clean mpi mpi-ci browser browser-ci
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -26,7 +26,7 @@ demo: $(STAMP)
 	$(BIN)/mdao compare configs/sbw configs/tbw configs/tbw2 --alpha 2 2.5 3 --mach 0.7 0.8 --out results/compare
 	$(BIN)/mdao run configs/tbw/doe.yaml --out results/tbw/doe --overwrite
 
-test: $(STAMP) mpi-ci
+test: $(STAMP) mpi-ci browser-ci
 	$(BIN)/ruff check .
 	$(BIN)/python -m pytest -q
 
@@ -39,6 +39,15 @@ mpi: $(STAMP)
 mpi-ci: $(STAMP)
 	@if [ "$$CI" = "true" ] && [ "$$(id -u)" = "0" ] && command -v apt-get >/dev/null; then \
 		$(MAKE) --no-print-directory mpi || echo "MPI could not be installed: the MPI test will skip"; fi
+
+# Debian's Chromium and ChromeDriver for the report page test (tests/mdao/report/test_page.py), the same
+# way: `make browser` on request, in CI by `make test`; without them the test skips and says why.
+browser: $(STAMP)
+	(command -v chromium && command -v chromedriver) >/dev/null || (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver)
+
+browser-ci: $(STAMP)
+	@if [ "$$CI" = "true" ] && [ "$$(id -u)" = "0" ] && command -v apt-get >/dev/null; then \
+		$(MAKE) --no-print-directory browser || echo "Chromium could not be installed: the report page test will skip"; fi
 
 clean:
 	rm -rf $(VENV) results .pytest_cache

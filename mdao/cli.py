@@ -670,7 +670,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--altitude", type=float, help="ISA altitude in the config's length unit (default: config)")
     p.add_argument("--compressibility", choices=["none", "pg", "kt", "vspaero"])
     p.add_argument("--fidelity", choices=["vlm", "lifting_line"], help="override fidelity.aero.method")
-    p.add_argument("--out", help="folder for the .stab, .csv and .json files (default results/<name>)")
+    p.add_argument("--out", help="folder for the .stab (VSPAERO), .st (AVL), .csv and .json files (default results/<name>)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_stability)
 
@@ -716,6 +716,8 @@ def main(argv=None) -> int:
     except CliError as exc:
         print(str(exc), file=sys.stderr)
         return EXIT_ERROR
+    except BrokenPipeError:  # `mdao schema | head`: the reader has all it wanted; not an error
+        return closed_pipe_exit()
     except (ValueError, OSError) as exc:
         if os.environ.get("MDAO_DEBUG"):
             raise
@@ -730,6 +732,17 @@ def main(argv=None) -> int:
         text = str(exc).strip().splitlines()
         print(f"mdao: {type(exc).__name__}: {text[0] if text else ''}", file=sys.stderr)
         return EXIT_ERROR
+
+
+EXIT_CLOSED_PIPE = 141  # 128 + SIGPIPE, as `yes | head` ends under `set -o pipefail`
+
+
+def closed_pipe_exit() -> int:
+    """Quiet end on a closed standard output: the rest of the output goes nowhere, so the interpreter's
+    final flush cannot raise a second BrokenPipeError at exit (Python's signal documentation)."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+    return EXIT_CLOSED_PIPE
 
 
 if __name__ == "__main__":

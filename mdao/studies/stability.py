@@ -1,5 +1,5 @@
 """The stability stage of a configuration at one condition (the `mdao stability` verb): any aero model.
-Its files (.stab, CSV, JSON) are written by mdao.io.stab."""
+Its files (VSPAERO .stab, AVL .st, CSV, JSON) are written by mdao.io.stab."""
 from __future__ import annotations
 
 from dataclasses import dataclass
