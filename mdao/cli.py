@@ -51,7 +51,8 @@ def cmd_check(args) -> int:
 
             folder = Path(args.plot)
             folder.mkdir(parents=True, exist_ok=True)
-            path = geometry_plot(ac, folder / f"{ac.name}_geometry.png", ac.config.units.length, length_factor(ac.config))
+            path = geometry_plot(ac, folder / f"{ac.name}_geometry.png", ac.config.units.length, length_factor(ac.config),
+                                 panels=args.panels)
             print(f"  plot: {path}")
     return EXIT_ERROR if failed else 0
 
@@ -134,7 +135,14 @@ def cmd_analyze(args) -> int:
     if args.plot:
         import numpy as np
 
-        from .report.plots import delta_cp_plot, lifting_line_spanwise_plot, spanwise_plot
+        from .report.plots import (
+            delta_cp_plot,
+            geometry_plot,
+            lifting_line_spanwise_plot,
+            lifting_line_stall_plot,
+            spanwise_plot,
+            trefftz_plot,
+        )
 
         folder = Path(args.plot)
         folder.mkdir(parents=True, exist_ok=True)
@@ -145,12 +153,15 @@ def cmd_analyze(args) -> int:
                  f"\nCL {out['CL']:.4f}   CDi {out['CDi']:.5f} ({'Trefftz plane' if an.fidelity == 'vlm' else 'vortex force'})   e {e:.3f}")
         tag = f"{ac.name}_a{out['alpha']:g}_m{out['mach']:g}"
         if an.fidelity == "lifting_line":  # stations: no chordwise loading to draw
-            out["plots"] = [str(lifting_line_spanwise_plot(an.result, an.system, folder / f"{tag}_spanwise.png", title,
-                                                           unit, L))]
+            plots = [lifting_line_spanwise_plot(an.result, an.system, folder / f"{tag}_spanwise.png", title, unit, L),
+                     lifting_line_stall_plot(an.result, an.system, folder / f"{tag}_stall.png", title, unit, L)]
         else:
-            out["plots"] = [str(spanwise_plot(an.result, an.system.lattice, folder / f"{tag}_spanwise.png", title, unit,
-                                              L)),
-                            str(delta_cp_plot(an.result, an.system.lattice, folder / f"{tag}_dcp.png", title, unit, L))]
+            lattice = an.system.lattice
+            plots = [spanwise_plot(an.result, lattice, folder / f"{tag}_spanwise.png", title, unit, L),
+                     trefftz_plot(an.result, an.system, folder / f"{tag}_trefftz.png", title, unit, L),
+                     delta_cp_plot(an.result, lattice, folder / f"{tag}_dcp.png", title, unit, L)]
+        plots.append(geometry_plot(ac, folder / f"{ac.name}_geometry.png", unit, L))
+        out["plots"] = [str(p) for p in plots]
         (folder / f"{tag}.json").write_text(json.dumps(out, indent=2) + "\n")
     if args.json:
         print(json.dumps(out))
@@ -565,7 +576,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("check", help="validate aircraft configs and print derived planform quantities")
     p.add_argument("configs", nargs="+", metavar="CONFIG", help="aircraft.yaml or its folder")
-    p.add_argument("--plot", metavar="DIR", help="write each configuration's three-view geometry PNG there")
+    p.add_argument("--plot", metavar="DIR", help="write each configuration's geometry PNG there (three views and 3-D)")
+    p.add_argument("--panels", action="store_true", help="draw every lattice panel on the geometry plot")
     p.set_defaults(func=cmd_check)
 
     p = sub.add_parser("schema", help="print the JSON Schema of aircraft (or study) YAML")
@@ -624,7 +636,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--fidelity", choices=["vlm", "lifting_line"])
     p.add_argument("--compressibility", choices=["none", "pg", "kt", "vspaero"])
     p.add_argument("--json", action="store_true")
-    p.add_argument("--plot", metavar="DIR")
+    p.add_argument("--plot", metavar="DIR", help="write there the loading plots (spanwise, Trefftz, dCp; lifting line: "
+                   "spanwise and stall), the geometry and the JSON")
     p.set_defaults(func=cmd_analyze)
 
     p = sub.add_parser("sweep", help="alpha sweep with continuation (lift curve, stall, CL_max)")
@@ -634,7 +647,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--fidelity", choices=["vlm", "lifting_line"])
     p.add_argument("--compressibility", choices=["none", "pg", "kt", "vspaero"])
     p.add_argument("--json", action="store_true")
-    p.add_argument("--plot", metavar="FILE", help="CL-alpha and drag-polar PNG")
+    p.add_argument("--plot", metavar="FILE", help="PNG: CL-alpha, drag polar, Cm-alpha and L/D-CL, stall marked")
     p.set_defaults(func=cmd_sweep)
 
     p = sub.add_parser("performance", help="trimmed polars, speed polar, best glide, minimum sink, stall speed")

@@ -65,6 +65,7 @@ class Lattice:
     strip_centre: np.ndarray
     strip_span_dir: np.ndarray
     strip_rep: np.ndarray  # (n_strips,) the strip's last chordwise panel: where the Trefftz plane samples it
+    nodes: np.ndarray | None = None  # (nodes, 3) every mesh node, in the corners' numbering: panel outlines
 
     @property
     def n_panels(self) -> int:
@@ -123,6 +124,7 @@ def build_lattice(meshes: list[SurfaceMesh]) -> Lattice:
     keys = ("a", "b", "cp", "mid", "normal", "tilt", "area", "core", "junction_core", "te_x", "te_nodes", "claf", "strip",
             "surface", "gain", "fraction", "camber", "corners", "incidence_index")
     parts = {k: [] for k in keys}
+    nodes = []
     strips = {k: [] for k in ("surface", "chord", "width", "centre", "span", "rep")}
     strip_offset = node_offset = 0
     for s_index, m in enumerate(meshes):
@@ -177,6 +179,7 @@ def build_lattice(meshes: list[SurfaceMesh]) -> Lattice:
         strips["span"].append((le_r - le_l) / np.linalg.norm(le_r - le_l, axis=-1, keepdims=True))
         strip_offset += ns
         node_offset += P.shape[0] * n_nodes
+        nodes.append(P.reshape(-1, 3))
     cat = {k: np.concatenate(v, axis=-1 if k == "gain" else 0) for k, v in parts.items()}
     lattice = Lattice(
         surfaces=tuple(m.name for m in meshes), roles=tuple(m.role for m in meshes),
@@ -189,6 +192,7 @@ def build_lattice(meshes: list[SurfaceMesh]) -> Lattice:
         strip_surface=np.concatenate(strips["surface"]), strip_chord=np.concatenate(strips["chord"]),
         strip_width=np.concatenate(strips["width"]), strip_centre=np.concatenate(strips["centre"]),
         strip_span_dir=np.concatenate(strips["span"]), strip_rep=np.concatenate(strips["rep"]),
+        nodes=np.concatenate(nodes),
     )
     _check_coincident(lattice)
     return lattice

@@ -168,3 +168,26 @@ def strip_circulation(system, gamma: np.ndarray) -> np.ndarray:
     """Each strip's circulation (the sum over its chordwise panels) of a panel circulation gamma."""
     lat = system.lattice
     return np.bincount(lat.strip, gamma, len(lat.strip_rep))
+
+
+@dataclass(frozen=True)
+class TrefftzDistribution:
+    """The wake of one solution in the Trefftz plane, per strip (S,): circulation G (m^2/s per m/s of
+    free stream); the induced angle alpha_i = (M G)_s / width_s (rad): half the strip-mean normal wash
+    through the strip's wake segment far downstream over the free stream, taken from the same
+    stream-function form as the drag, i.e. the induced angle at the lifting line (the far wake's wash
+    is twice it). Positive against the strip's normal (downwash on a strip numbered left to right), so
+    that D = sum_s G_s alpha_i,s width_s = G^T M G exactly, and the least-drag load of a planar wake
+    has one alpha_i everywhere (Munk), CL / (pi AR) for the elliptic load."""
+
+    circulation: np.ndarray
+    induced_angle: np.ndarray
+    width: np.ndarray
+    drag: float  # D = G^T M G (rho = 1, V = 1)
+
+
+def trefftz_distribution(system, gamma: np.ndarray) -> TrefftzDistribution:
+    """The Trefftz-plane distribution of a solution's panel circulation gamma (system: VLMSystem)."""
+    G = strip_circulation(system, np.real(gamma))
+    MG = drag_matrix(system.wake) @ G
+    return TrefftzDistribution(G, MG / system.wake.width, system.wake.width, float(G @ MG))

@@ -84,34 +84,162 @@ def spanwise_pieces(y: np.ndarray) -> list[np.ndarray]:
     return np.split(np.arange(len(y)), breaks)
 
 
+def panel_quads(lattice) -> np.ndarray:
+    """(panels, 4, 3) outline of every panel, its mesh corners in drawing order p00, p01, p11, p10."""
+    return lattice.nodes[lattice.corners[:, [0, 1, 3, 2]]]
+
+
+def _surface_plane(normals: np.ndarray) -> tuple[int, int, str]:
+    """The view that shows a surface face-on, from its panels' normals: x-y (from above) when they
+    point more along z than along y, x-z (from the left) otherwise (a fin, a jury, a vertical plate)."""
+    mean = np.mean(np.abs(np.real(normals)), axis=0)
+    return (0, 1, "from above") if mean[2] >= mean[1] else (0, 2, "from the left")
+
+
+def delta_cp_figure(result, lattice, title: str, length_unit: str = "m", scale: float = 1.0) -> Figure:
+    """dCp on every panel: an oblique 3-D view of the whole aircraft, then one face-on view per surface
+    (lifting surfaces and body plates) on a shared colour scale, so a strut under a wing or a plate
+    inside a fuselage is seen on its own."""
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    quads = panel_quads(lattice) / scale
+    dcp = np.real(result.delta_cp)
+    low, high = np.percentile(dcp, [2, 98]) if len(dcp) > 1 else (dcp.min(), dcp.max())
+    clim = (min(0.0, float(low)), max(float(high), float(low) + 1e-9))
+    n = len(lattice.surfaces)
+    ncols = min(3, n + 1)
+    nrows = int(np.ceil((n + 1) / ncols))
+    fig = Figure(figsize=(5.2 * ncols, 4.0 * nrows), layout="constrained")
+    ax3 = fig.add_subplot(nrows, ncols, 1, projection="3d")
+    coll3 = Poly3DCollection(quads, array=dcp, cmap="viridis", edgecolors="none")
+    coll3.set_clim(*clim)
+    ax3.add_collection3d(coll3)
+    lo, hi = quads.reshape(-1, 3).min(axis=0), quads.reshape(-1, 3).max(axis=0)
+    centre, half = 0.5 * (lo + hi), 0.5 * max(np.max(hi - lo), 1e-9)
+    ax3.set(xlim=(centre[0] - half, centre[0] + half), ylim=(centre[1] - half, centre[1] + half),
+            zlim=(centre[2] - half, centre[2] + half), xlabel=f"x ({length_unit})", ylabel=f"y ({length_unit})",
+            zlabel=f"z ({length_unit})", title="oblique view")
+    ax3.view_init(elev=25, azim=-125)
+    for k, name in enumerate(lattice.surfaces):
+        ax = fig.add_subplot(nrows, ncols, k + 2)
+        own = lattice.surface == k
+        i, j, view = _surface_plane(lattice.normal[own])
+        coll = PolyCollection(quads[own][:, :, [i, j]], array=dcp[own], cmap="viridis", edgecolors="none")
+        coll.set_clim(*clim)
+        coll.set_gid(name)
+        ax.add_collection(coll)
+        ax.autoscale()
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set(xlabel=f"x ({length_unit})", ylabel=f"{'xyz'[j]} ({length_unit})",
+               title=f"{name} ({lattice.roles[k]}), {view}")
+        ax.grid(alpha=0.3)
+    fig.colorbar(coll3, ax=fig.axes, label="dCp (bound-vortex loading)", shrink=0.6, aspect=30)
+    fig.suptitle(title, fontsize=10)
+    return fig
+
+
 def delta_cp_plot(result, lattice, path: Path, title: str, length_unit: str = "m", scale: float = 1.0) -> Path:
-    """Top view of every panel coloured by its loading dCp (panels drawn from their bound/control geometry)."""
-    fig, ax = _figure(figsize=(10, 7))
-    a, b, cp = lattice.a / scale, lattice.b / scale, lattice.cp / scale
-    # Panel outline in x-y: bound segment ends, pushed fore/aft by half the bound-to-control distance x 2.
-    dx = (cp[:, 0] - 0.5 * (a[:, 0] + b[:, 0])) * 2.0
-    quads = np.stack([
-        np.column_stack([a[:, 0] - 0.5 * dx, a[:, 1]]),
-        np.column_stack([b[:, 0] - 0.5 * dx, b[:, 1]]),
-        np.column_stack([b[:, 0] + 1.5 * dx, b[:, 1]]),
-        np.column_stack([a[:, 0] + 1.5 * dx, a[:, 1]]),
-    ], axis=1)
-    horizontal = np.abs(lattice.normal[:, 2]) > 0.3
-    dcp = result.delta_cp
-    lim = np.percentile(np.abs(dcp[horizontal]), 98) if np.any(horizontal) else 1.0
-    coll = PolyCollection(quads[horizontal][:, :, ::-1], array=dcp[horizontal], cmap="viridis",
-                          edgecolors="none", clim=(min(0.0, dcp[horizontal].min()), lim))
-    ax.add_collection(coll)
-    ax.autoscale()
-    ax.set_aspect("equal")
-    ax.invert_yaxis()
-    ax.set_xlabel(f"y ({length_unit})")
-    ax.set_ylabel(f"x ({length_unit}), aft down")
-    fig.colorbar(coll, ax=ax, label="dCp")
-    ax.set_title(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=130)
-    return path
+    """delta_cp_figure written as a PNG."""
+    delta_cp_figure(result, lattice, title, length_unit, scale).savefig(path, dpi=100)
+    return Path(path)
+
+
+def trefftz_figure(result, system, title: str, length_unit: str = "m", scale: float = 1.0) -> Figure:
+    """AVL's Trefftz-plane plot: each strip's wake loading c cl / c_ref = 2 G / (V c_ref) and normal cl
+    = 2 G / (V c), and the induced angle alpha_i at the lifting line (downwash, deg: half the far wake's
+    wash through the strip's wake segment; components.vlm.trefftz), against y;
+    each surface's pieces drawn apart; the title carries CL, CDi (the sum of these strips' Trefftz drag)
+    and e."""
+    from components.vlm.trefftz import trefftz_distribution
+
+    lat, ref = system.lattice, system.reference
+    wake = trefftz_distribution(system, result.gamma)
+    y = np.real(lat.strip_centre[:, 1]) / scale
+    z = np.real(lat.strip_centre[:, 2]) / scale
+    fig, axes = _figure(3, 1, figsize=(9, 9), sharex=True)
+    colours = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
+    series = (2 * wake.circulation / ref.chord, 2 * wake.circulation / lat.strip_chord, np.degrees(wake.induced_angle))
+    vertical = []
+    for k, name in enumerate(lat.surfaces):
+        if lat.roles[k] == "body":
+            continue
+        sel = np.flatnonzero(lat.strip_surface == k)
+        if np.ptp(y[sel]) < 0.05 * max(np.ptp(z[sel]), 1e-12):
+            vertical.append(name)
+            continue
+        for ax, values in zip(axes, series):
+            for p, piece in enumerate(spanwise_pieces(y[sel])):
+                line, = ax.plot(y[sel][piece], values[sel][piece], ".-", ms=2, lw=1.1, color=colours[k % len(colours)],
+                                label=name if p == 0 else None)
+                line.set_gid(f"{name}:{p}")
+    CL, CDi = result.coefficients["CL"], wake.drag / (0.5 * ref.area)
+    aspect = ref.span**2 / ref.area
+    e = CL**2 / (np.pi * aspect * CDi) if CDi > 0 else float("nan")
+    for ax, label in zip(axes, ("c cl / c_ref (wake)", "cl normal (wake)", "induced angle alpha_i (deg, down +)")):
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7, ncol=2)
+    axes[-1].set_xlabel(f"y ({length_unit})")
+    axes[0].set_title(f"{title}\nTrefftz plane: CL {CL:.4f}   CDi {CDi:.5f}   e {e:.4f}", fontsize=10)
+    if vertical:
+        fig.text(0.01, 0.005, f"vertical surfaces, no extent in y (not drawn): {', '.join(vertical)}", fontsize=7)
+    fig.tight_layout(rect=(0, 0.02, 1, 1))
+    return fig
+
+
+def trefftz_plot(result, system, path: Path, title: str, length_unit: str = "m", scale: float = 1.0) -> Path:
+    """trefftz_figure written as a PNG."""
+    trefftz_figure(result, system, title, length_unit, scale).savefig(path, dpi=100)
+    return Path(path)
+
+
+def lifting_line_stall_figure(result, line, title: str, length_unit: str = "m", scale: float = 1.0) -> Figure:
+    """Which station stalls first: each station's section cl against its section cl_max (at the
+    station's Reynolds number, from its polars), and its local angle of attack against the angle of
+    cl_max; the station nearest its stall angle is marked."""
+    st = line.st
+    y, z = st.cp[:, 1] / scale, st.cp[:, 2] / scale
+    fig, (ax_cl, ax_a) = _figure(2, 1, figsize=(9, 6.5), sharex=True)
+    colours = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
+    vertical = []
+    for k, name in enumerate(st.names):
+        sel = np.flatnonzero(st.surface == k)
+        if not len(sel):
+            continue
+        if np.ptp(y[sel]) < 0.05 * max(np.ptp(z[sel]), 1e-12):
+            vertical.append(name)
+            continue
+        colour = colours[k % len(colours)]
+        for p, piece in enumerate(spanwise_pieces(y[sel])):
+            idx = sel[piece]
+            ax_cl.plot(y[idx], result.cl[idx], "-", color=colour, label=f"{name} cl" if p == 0 else None, gid=f"{name}:cl")
+            ax_cl.plot(y[idx], line.clmax[idx], "--", color=colour, lw=0.9, label=f"{name} cl_max" if p == 0 else None,
+                       gid=f"{name}:clmax")
+            ax_a.plot(y[idx], result.local_alpha[idx], "-", color=colour, label=f"{name} local alpha" if p == 0 else None,
+                      gid=f"{name}:alpha")
+            ax_a.plot(y[idx], line.alpha_stall[idx], "--", color=colour, lw=0.9,
+                      label=f"{name} alpha at cl_max" if p == 0 else None, gid=f"{name}:alpha_stall")
+    margin = line.alpha_stall - result.local_alpha
+    first = int(np.argmin(margin))
+    ax_a.plot(y[first], result.local_alpha[first], "rv", ms=9, gid="first_to_stall",
+              label=f"nearest its stall: {st.names[st.surface[first]]} y {y[first]:.2f} ({margin[first]:+.2f} deg)")
+    ax_cl.set_ylabel("section cl")
+    ax_a.set_ylabel("local angle of attack (deg)")
+    ax_a.set_xlabel(f"y ({length_unit})")
+    for ax in (ax_cl, ax_a):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, ncol=2)
+    ax_cl.set_title(f"{title}\n{int(result.stalled.sum())} stations past cl_max", fontsize=10)
+    if vertical:
+        fig.text(0.01, 0.005, f"vertical surfaces (not drawn): {', '.join(vertical)}", fontsize=7)
+    fig.tight_layout(rect=(0, 0.02, 1, 1))
+    return fig
+
+
+def lifting_line_stall_plot(result, line, path: Path, title: str, length_unit: str = "m", scale: float = 1.0) -> Path:
+    """lifting_line_stall_figure written as a PNG."""
+    lifting_line_stall_figure(result, line, title, length_unit, scale).savefig(path, dpi=100)
+    return Path(path)
 
 
 def polar_plot(rows: list[dict], path: str, title: str) -> None:
@@ -139,21 +267,36 @@ def polar_plot(rows: list[dict], path: str, title: str) -> None:
     fig.savefig(path, dpi=120)
 
 
-def sweep_plot(out: dict, path) -> None:
+def sweep_figure(out: dict) -> Figure:
     """Four panels of an alpha sweep: CL-alpha, the drag polar, Cm-alpha (about the reference point) and
-    L/D against CL; points that did not converge are marked, never joined into the curves."""
+    L/D against CL; points that did not converge are marked, never joined into the curves; where the
+    sweep has a stall (the lifting line), CL_max and the angle at which the first station reaches its
+    section cl_max are marked on the lift curve and the polar."""
     points = out["points"]
     good = [p for p in points if p["converged"]]
     bad = [p for p in points if not p["converged"]]
     fig, ((ax_cl, ax_cd), (ax_cm, ax_ld)) = _figure(2, 2, figsize=(11, 8))
     a = [p["alpha"] for p in good]
-    ax_cl.plot(a, [p["CL"] for p in good], ".-")
-    ax_cd.plot([p["CD"] for p in good], [p["CL"] for p in good], ".-")
-    ax_cm.plot(a, [p["Cm"] for p in good], ".-")
+    ax_cl.plot(a, [p["CL"] for p in good], ".-", gid="CL-alpha")
+    ax_cd.plot([p["CD"] for p in good], [p["CL"] for p in good], ".-", gid="polar")
+    ax_cm.plot(a, [p["Cm"] for p in good], ".-", gid="Cm-alpha")
     lift = [p for p in good if p["CD"] > 0]
-    ax_ld.plot([p["CL"] for p in lift], [p["CL"] / p["CD"] for p in lift], ".-")
+    ax_ld.plot([p["CL"] for p in lift], [p["CL"] / p["CD"] for p in lift], ".-", gid="L/D")
     if bad:
         ax_cl.plot([p["alpha"] for p in bad], [p["CL"] for p in bad], "rx", label="not converged")
+    summary = out.get("summary", {})
+    if "CL_max" in summary:
+        top = next(p for p in good if p["alpha"] == summary["alpha_CL_max"])
+        ax_cl.plot(top["alpha"], top["CL"], "r^", ms=9, gid="CL_max",
+                   label=f"CL_max {summary['CL_max']:.3f} at {summary['alpha_CL_max']:g} deg")
+        ax_cd.plot(top["CD"], top["CL"], "r^", ms=9)
+        first = summary.get("alpha_first_station_stall")
+        if first is not None:
+            ax_cl.axvline(first, color="r", ls=":", lw=1, gid="first_station_stall",
+                          label=f"first station at cl_max: {first:.2f} deg")
+            for ax in (ax_cm,):
+                ax.axvline(first, color="r", ls=":", lw=1)
+    if ax_cl.get_legend_handles_labels()[0]:
         ax_cl.legend(fontsize=8)
     labels = ((ax_cl, "alpha (deg)", "CL"), (ax_cd, "CD", "CL"), (ax_cm, "alpha (deg)", "Cm (reference point)"),
               (ax_ld, "CL", "L/D"))
@@ -162,7 +305,13 @@ def sweep_plot(out: dict, path) -> None:
         ax.grid(alpha=0.3)
     fig.suptitle(f"{out['aircraft']}: {out['fidelity']}, Mach {out['mach']:g}")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    return fig
+
+
+def sweep_plot(out: dict, path) -> Path:
+    """sweep_figure written as a PNG."""
+    sweep_figure(out).savefig(path, dpi=110)
+    return Path(path)
 
 
 def _label(name: str, entry: dict, index: int | None = None) -> str:
@@ -369,26 +518,43 @@ def performance_plot(out: dict, path, reference_polar: list | None = None) -> Pa
     return Path(path)
 
 
-def geometry_plot(ac, path, length_unit: str = "m", scale: float = 1.0) -> Path:
-    """Three views of a configuration (top x-y, rear y-z, side x-z; geometry axes, x aft, z up): every
-    lifting surface's lattice mesh (outline and chordwise strips) and every body's outline, so struts,
-    juries and fins under or behind a wing are seen."""
+def geometry_figure(ac, length_unit: str = "m", scale: float = 1.0, panels: bool = False) -> Figure:
+    """Three views of a configuration (top x-y, rear y-z, side x-z; geometry axes, x aft, z up) and an
+    oblique 3-D view: every lifting surface's lattice mesh (outline and spanwise strip edges; with
+    `panels`, the chordwise panel edges too) and every body's outline, so struts, juries and fins under
+    or behind a wing are seen."""
     from components.geometry.aircraft import aircraft_distributions, aircraft_meshes
     from components.semi_empirical.bodies import radius_along
 
     meshes = aircraft_meshes(ac.surfaces, distributions=aircraft_distributions(ac.surfaces))
-    fig, axes = _figure(1, 3, figsize=(15, 5))
+    fig = Figure(figsize=(16, 9), layout="constrained")
+    grid = fig.add_gridspec(2, 3)
+    axes = [fig.add_subplot(grid[0, k]) for k in range(3)]
+    ax3 = fig.add_subplot(grid[1, :], projection="3d")
     views = ((0, 1, "x", "y", "top (from above, nose left)"), (1, 2, "y", "z", "from behind (y right)"),
              (0, 2, "x", "z", "side (from the left, nose left)"))
     colours = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
+    extent = []
     for k, mesh in enumerate(meshes):
         p = mesh.points / scale  # (chordwise + 1, spanwise + 1, 3)
+        colour = colours[k % len(colours)]
         outline = np.concatenate([p[0], p[1:, -1], p[-1, ::-1], p[::-1, 0]])
+        extent.append(outline)
         for ax, (i, j, *_rest) in zip(axes, views):
-            ax.plot(outline[:, i], outline[:, j], "-", color=colours[k % len(colours)], lw=1.0,
-                    label=mesh.name if ax is axes[0] else None)
-            for s in range(p.shape[1]):
-                ax.plot(p[:, s, i], p[:, s, j], "-", color=colours[k % len(colours)], lw=0.3, alpha=0.5)
+            ax.plot(outline[:, i], outline[:, j], "-", color=colour, lw=1.0, label=mesh.name if ax is axes[0] else None,
+                    gid=f"{mesh.name}:outline")
+            for s_ in range(p.shape[1]):
+                ax.plot(p[:, s_, i], p[:, s_, j], "-", color=colour, lw=0.3, alpha=0.5)
+            if panels:
+                for c in range(1, p.shape[0] - 1):
+                    ax.plot(p[c, :, i], p[c, :, j], "-", color=colour, lw=0.3, alpha=0.5)
+        ax3.plot(*outline.T, "-", color=colour, lw=1.0, label=mesh.name, gid=f"{mesh.name}:outline3d")
+        for s_ in range(p.shape[1]):
+            ax3.plot(*p[:, s_].T, "-", color=colour, lw=0.3, alpha=0.5)
+        if panels:
+            for c in range(1, p.shape[0] - 1):
+                ax3.plot(*p[c].T, "-", color=colour, lw=0.3, alpha=0.5)
+    ring = np.linspace(0, 2 * np.pi, 48)
     for body in ac.si.bodies:
         x = body.position[0] + np.linspace(0.0, body.length, 200)
         r = radius_along(body, x)
@@ -396,17 +562,36 @@ def geometry_plot(ac, path, length_unit: str = "m", scale: float = 1.0) -> Path:
             y0, z0 = sign * body.position[1], body.position[2]
             for ax, (i, j, *_rest) in zip(axes, views):
                 if (i, j) == (1, 2):  # front: the largest cross-section
-                    t = np.linspace(0, 2 * np.pi, 60)
-                    ax.plot((y0 + r.max() * np.cos(t)) / scale, (z0 + r.max() * np.sin(t)) / scale, "k-", lw=0.8)
+                    ax.plot((y0 + r.max() * np.cos(ring)) / scale, (z0 + r.max() * np.sin(ring)) / scale, "k-", lw=0.8)
                 else:
                     centre = y0 if j == 1 else z0
                     ax.plot(x / scale, (centre + r) / scale, "k-", x / scale, (centre - r) / scale, "k-", lw=0.8)
+            for xs in np.linspace(x[0], x[-1], 9)[1:-1]:
+                rs = float(radius_along(body, np.array([xs]))[0])
+                ax3.plot(np.full_like(ring, xs) / scale, (y0 + rs * np.cos(ring)) / scale, (z0 + rs * np.sin(ring)) / scale,
+                         "k-", lw=0.5)
+            for angle in (0, 0.5 * np.pi, np.pi, 1.5 * np.pi):
+                ax3.plot(x / scale, (y0 + r * np.cos(angle)) / scale, (z0 + r * np.sin(angle)) / scale, "k-", lw=0.5)
+            extent.append(np.column_stack([x, np.full_like(x, y0), np.full_like(x, z0)]) / scale)
     for ax, (_, _, a, b, name) in zip(axes, views):
         ax.set(xlabel=f"{a} ({length_unit})", ylabel=f"{b} ({length_unit})", title=name)
         ax.set_aspect("equal", adjustable="datalim")
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7, loc="best")
-    fig.suptitle(f"{ac.name}: geometry (lattice meshes and bodies)", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    points = np.concatenate(extent)
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    size = np.maximum(hi - lo, 0.05 * np.max(hi - lo))  # one scale on every axis, the box as long as the aircraft
+    centre = 0.5 * (lo + hi)
+    ax3.set(xlim=(centre[0] - size[0] / 2, centre[0] + size[0] / 2), ylim=(centre[1] - size[1] / 2, centre[1] + size[1] / 2),
+            zlim=(centre[2] - size[2] / 2, centre[2] + size[2] / 2), xlabel=f"x ({length_unit})",
+            ylabel=f"y ({length_unit})", zlabel=f"z ({length_unit})", title="oblique view (from the front left, above)")
+    ax3.set_box_aspect(tuple(size), zoom=1.3)
+    ax3.view_init(elev=22, azim=-130)
+    fig.suptitle(f"{ac.name}: geometry (lattice meshes{' and panels' if panels else ''}, and bodies)", fontsize=10)
+    return fig
+
+
+def geometry_plot(ac, path, length_unit: str = "m", scale: float = 1.0, panels: bool = False) -> Path:
+    """geometry_figure written as a PNG."""
+    geometry_figure(ac, length_unit, scale, panels).savefig(path, dpi=100)
     return Path(path)

@@ -1,5 +1,6 @@
 """The `mdao` command contract: verbs, exit statuses, one-line errors."""
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -17,6 +18,25 @@ def test_check_all_six(capsys):
     out = capsys.readouterr().out
     assert out.count(": OK (") == 6
     assert "1588.789" in out and "104.850" in out and "27.000" in out  # tbw wing area, strut and jury span
+
+
+def test_a_closed_pipe_ends_quietly():
+    """`mdao schema | head`: standard output whose reader is already gone (the pipe's read end closed
+    before the command starts, so the first write fails for certain) ends with no message and
+    status 141 (128 + SIGPIPE, as Unix tools under pipefail), not a one-line BrokenPipeError."""
+    import os
+    import subprocess
+    import sys
+
+    read, write = os.pipe()
+    os.close(read)
+    try:
+        done = subprocess.run([sys.executable, "-m", "mdao.cli", "schema"], stdout=write, stderr=subprocess.PIPE,
+                              timeout=120)
+    finally:
+        os.close(write)
+    assert done.returncode == 141
+    assert done.stderr.decode().strip() == ""
 
 
 def test_schema_lists_the_contract_keys(capsys):
@@ -83,12 +103,13 @@ def test_sweep_and_analyze_report_the_same_drag():
 
 
 def test_analyze_plot_on_the_lifting_line(tmp_path, capsys):
-    """`mdao analyze --plot` on a lifting-line configuration draws its stations' spanwise loading (it was
-    refused before): exit 0, one PNG of a readable size."""
+    """`mdao analyze --plot` on a lifting-line configuration draws its stations' spanwise loading, which
+    station stalls first, and the geometry (it was refused before): exit 0, PNGs of a readable size."""
     assert main(["analyze", str(CONFIGS / "asw24"), "--alpha", "4", "--plot", str(tmp_path), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert len(out["plots"]) == 1 and out["plots"][0].endswith("_spanwise.png")
-    assert (tmp_path / "asw24_a4_m0.082_spanwise.png").stat().st_size > 20000
+    assert [Path(p).name for p in out["plots"]] == ["asw24_a4_m0.082_spanwise.png", "asw24_a4_m0.082_stall.png",
+                                                     "asw24_geometry.png"]
+    assert all(Path(p).stat().st_size > 20000 for p in out["plots"])
 
 
 def test_compare_of_configurations_the_thesis_does_not_have(tmp_path, capsys):
