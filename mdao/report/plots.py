@@ -97,7 +97,7 @@ def _surface_plane(normals: np.ndarray) -> tuple[int, int, str]:
 
 
 def delta_cp_figure(result, lattice, title: str, length_unit: str = "m", scale: float = 1.0) -> Figure:
-    """dCp on every panel: an oblique 3-D view of the whole aircraft, then one face-on view per surface
+    """The loading dCp on every panel: an oblique 3-D view of the whole aircraft, then one face-on view per surface
     (lifting surfaces and body plates) on a shared colour scale, so a strut under a wing or a plate
     inside a fuselage is seen on its own."""
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
