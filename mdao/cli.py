@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import sys
 from pathlib import Path
 
@@ -296,6 +297,7 @@ def _viscous_polar(args, shape, panel, alphas) -> int:
     import math
 
     from .report.plots import polar_plot
+    from components.airfoil.polar import viscous_polar, viscous_rows
     from components.airfoil.tables import cached_polar
 
     from .io.polar_csv import write_table_csv
@@ -303,11 +305,26 @@ def _viscous_polar(args, shape, panel, alphas) -> int:
 
     xtr = tuple(args.xtr) if args.xtr else (1.0, 1.0)
     try:
-        rows, from_cache = cached_polar(panel, args.re, alphas, args.ncrit, xtr, args.mach,
-                                        cache_dir=False if args.no_cache else None,
-                                        progress=polar_progress(), post_stall=args.post_stall)
+        if args.surface:  # the distributions are not cached: solve, then draw each converged point
+            points = viscous_polar(panel, args.re, alphas, args.ncrit, xtr, args.mach, polar_progress(), args.post_stall)
+            rows, from_cache = [{**r, "re": float(args.re), "mach": float(args.mach)} for r in viscous_rows(points)], False
+        else:
+            rows, from_cache = cached_polar(panel, args.re, alphas, args.ncrit, xtr, args.mach,
+                                            cache_dir=False if args.no_cache else None,
+                                            progress=polar_progress(), post_stall=args.post_stall)
     except ValueError as exc:
         raise CliError(f"mdao polar: {args.airfoil}: {exc}") from None
+    if args.surface:
+        from .report.plots import airfoil_surface_plot
+
+        folder = Path(args.surface)
+        folder.mkdir(parents=True, exist_ok=True)
+        for point in points:
+            if point.surface is not None:
+                stem = re.sub(r"[^\w.+-]+", "", shape.name.lower())
+                path = airfoil_surface_plot(point, folder / f"{stem}_re{args.re:g}_a{point.alpha_deg:g}_surface.png",
+                                            f"{shape.name} Re {args.re:.3g} M {args.mach} n_crit {args.ncrit}")
+                print(f"written: {path}", file=sys.stderr)
     meta = {"airfoil": shape.name,
             "model": "linear-vorticity panel method coupled with an integral boundary layer (Newton)",
             "re": args.re, "mach": args.mach, "ncrit": args.ncrit, "xtr": list(xtr),
@@ -708,6 +725,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-cache", action="store_true", help="neither read nor write the polar cache")
     p.add_argument("--post-stall", action="store_true",
                    help="add the trailing-edge vortex of the dead-air region to separated points")
+    p.add_argument("--surface", metavar="DIR", help="viscous: write each angle's Cp(x) (viscous and inviscid, "
+                   "transition and separation marked), delta* and cf plot there")
     fmt = p.add_mutually_exclusive_group()
     fmt.add_argument("--json", action="store_true")
     fmt.add_argument("--csv", action="store_true")

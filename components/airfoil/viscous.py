@@ -41,7 +41,7 @@ from .march import (
     march_wake,
 )
 from .newton import structured_step
-from .panels import PanelAirfoil, source_psi, source_velocity, vortex_velocity
+from .panels import PanelAirfoil, karman_tsien, source_psi, source_velocity, vortex_velocity
 
 # fixed-point sweeps tracing the wake streamline (all wake nodes at once per sweep; a node-by-node
 # trace differs by less than 5e-6 chord)
@@ -83,6 +83,27 @@ class ViscousPoint:
     message: str = ""
     vortex_strength: float = 0.0
     separated_arcs: list = field(default_factory=list)
+    surface: "SurfaceDistribution | None" = None  # the converged boundary layer, node by node
+
+
+@dataclass
+class SurfaceDistribution:
+    """The surface distributions of a viscous point, at the panel nodes (n,) in contour order (upper
+    trailing edge, leading edge, lower trailing edge): x, y (chords); cp with the boundary layer (and the
+    post-stall vortex where it is on) and cp_inviscid of the same angle, both Karman-Tsien at the
+    section's Mach; delta_star and theta (chords); cf (on the local edge speed, skin friction over
+    1/2 rho u_e^2 scaled to the free stream: tau / (1/2 rho V^2)); upper and lower the node indices of
+    each side from the stagnation point to the trailing edge."""
+
+    x: np.ndarray
+    y: np.ndarray
+    cp: np.ndarray
+    cp_inviscid: np.ndarray
+    delta_star: np.ndarray
+    theta: np.ndarray
+    cf: np.ndarray
+    upper: np.ndarray
+    lower: np.ndarray
 
 
 @dataclass
@@ -653,11 +674,15 @@ class ViscousAirfoil:
             xt_i = xt[np.nonzero(bl == i)[0][0]]
             f = (xt_i - topo.xi[pidx]) / (topo.xi[i] - topo.xi[pidx])
             xtr.append(float(p.nodes[pidx, 0] + f * (p.nodes[i, 0] - p.nodes[pidx, 0])))
+        surface = SurfaceDistribution(
+            x=p.nodes[:, 0].copy(), y=p.nodes[:, 1].copy(), cp=karman_tsien(1.0 - q**2, self.mach),
+            cp_inviscid=karman_tsien(1.0 - self._geo["q_inv"][:n] ** 2, self.mach), delta_star=u[:n, 2].copy(),
+            theta=u[:n, 1].copy(), cf=2.0 * tau, upper=np.asarray(topo.upper).copy(), lower=np.asarray(topo.lower).copy())
         return ViscousPoint(alpha_deg=float(alpha_deg), cl=float(cl), cd=cd, cdp=cd - cdf, cdf=cdf,
                             cm=float(cm), converged=bool(converged), residual=residual,
                             iterations=iterations, xtr_upper=xtr[0], xtr_lower=xtr[1],
                             separation_upper=sep[0], separation_lower=sep[1], separated_arcs=arcs,
-                            vortex_strength=vortex.strength if vortex is not None else 0.0)
+                            vortex_strength=vortex.strength if vortex is not None else 0.0, surface=surface)
 
 
 def single_threaded_blas():

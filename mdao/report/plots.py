@@ -267,6 +267,53 @@ def polar_plot(rows: list[dict], path: str, title: str) -> None:
     fig.savefig(path, dpi=120)
 
 
+def airfoil_surface_figure(point, title: str) -> Figure:
+    """One viscous airfoil point as XFOIL users read it: Cp(x) with the boundary layer and the inviscid
+    Cp of the same angle (negative up), transition marked on each side and separation/reattachment
+    where there are any; the displacement thickness delta* on each side (with the section outline); and
+    the skin friction cf (free-stream q) on each side. point: components.airfoil.viscous.ViscousPoint."""
+    d = point.surface
+    fig, (ax_cp, ax_ds, ax_cf) = _figure(3, 1, figsize=(9, 10), sharex=True)
+    sides = (("upper", d.upper, "C0"), ("lower", d.lower, "C1"))
+    for name, order, colour in sides:
+        ax_cp.plot(d.x[order], d.cp[order], "-", color=colour, lw=1.3, label=f"{name}, viscous", gid=f"cp:{name}")
+        ax_cp.plot(d.x[order], d.cp_inviscid[order], "--", color=colour, lw=0.9, label=f"{name}, inviscid",
+                   gid=f"cp_inviscid:{name}")
+        ax_ds.plot(d.x[order], d.delta_star[order], "-", color=colour, label=f"{name} delta*", gid=f"delta_star:{name}")
+        ax_cf.plot(d.x[order], d.cf[order], "-", color=colour, label=name, gid=f"cf:{name}")
+        xtr = point.xtr_upper if name == "upper" else point.xtr_lower
+        cp_at = np.interp(xtr, d.x[order][np.argsort(d.x[order])], d.cp[order][np.argsort(d.x[order])])
+        ax_cp.plot([xtr], [cp_at], "o", color=colour, mfc="none", ms=8, gid=f"transition:{name}",
+                   label=f"transition {name} x/c {xtr:.3f}")
+        for kind, x in (point.separation_upper if name == "upper" else point.separation_lower):
+            for ax in (ax_cp, ax_cf):
+                ax.axvline(x, color=colour, ls=":", lw=0.9)
+            ax_cf.plot([x], [0.0], "v" if kind == "separation" else "^", color=colour, ms=7, gid=f"{kind}:{name}",
+                       label=f"{kind} {name} x/c {x:.3f}")
+    ax_ds.plot(d.x, d.y, "k-", lw=0.6, alpha=0.5, label="section")
+    ax_cp.invert_yaxis()
+    ax_cf.axhline(0.0, color="k", lw=0.5)
+    ax_cp.set_ylabel("Cp")
+    ax_ds.set_ylabel("delta* / c   (section y / c)")
+    ax_ds.set_aspect("auto")
+    ax_cf.set_ylabel("cf (free-stream q)")
+    ax_cf.set_xlabel("x / c")
+    for ax in (ax_cp, ax_ds, ax_cf):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, ncol=2)
+    state = "converged" if point.converged else f"NOT converged ({point.message})"
+    ax_cp.set_title(f"{title}\nalpha {point.alpha_deg:g} deg: cl {point.cl:.4f}, cd {point.cd:.5f}, cm {point.cm:.4f}, "
+                    f"{state}", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def airfoil_surface_plot(point, path, title: str) -> Path:
+    """airfoil_surface_figure written as a PNG."""
+    airfoil_surface_figure(point, title).savefig(path, dpi=100)
+    return Path(path)
+
+
 def sweep_figure(out: dict) -> Figure:
     """Four panels of an alpha sweep: CL-alpha, the drag polar, Cm-alpha (about the reference point) and
     L/D against CL; points that did not converge are marked, never joined into the curves; where the

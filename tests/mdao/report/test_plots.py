@@ -151,3 +151,25 @@ def test_sweep_plot_marks_the_stall(tmp_path):
     assert drawn["first_station_stall"].get_xdata()[0] == pytest.approx(s["alpha_first_station_stall"])
     assert np.allclose(drawn["CL-alpha"].get_ydata(), [p["CL"] for p in out["points"] if p["converged"]])
     opened(plots.sweep_plot(out, tmp_path / "w.png"), 1210, 880)
+
+
+def test_airfoil_surface_plot_draws_the_boundary_layer(tmp_path, capsys):
+    """NACA 0012 at Re 2e5, 12 deg (a laminar bubble near the nose): the drawn Cp, inviscid Cp,
+    delta* and cf are the point's own, side by side; transition is marked at the point's x/c; the
+    bubble's separation and reattachment are marked. `mdao polar --surface DIR` writes the PNG."""
+    from components.airfoil.polar import panel_airfoil, section, viscous_polar
+    from mdao.cli import main
+
+    point = viscous_polar(panel_airfoil(section("naca0012"), 160), 2e5, [12.0])[0]
+    d = point.surface
+    fig = plots.airfoil_surface_figure(point, "NACA 0012")
+    drawn = lines_by_gid(fig)
+    for side, order in (("upper", d.upper), ("lower", d.lower)):
+        for gid, values in (("cp", d.cp), ("cp_inviscid", d.cp_inviscid), ("delta_star", d.delta_star), ("cf", d.cf)):
+            assert np.array_equal(drawn[f"{gid}:{side}"].get_xdata(), d.x[order])
+            assert np.array_equal(drawn[f"{gid}:{side}"].get_ydata(), values[order])
+    assert drawn["transition:upper"].get_xdata()[0] == point.xtr_upper
+    assert [kind for kind, _ in point.separation_upper] == ["separation", "reattachment"]
+    assert drawn["separation:upper"].get_xdata()[0] == point.separation_upper[0][1]
+    assert main(["polar", "naca0012", "--re", "2e5", "--alpha", "12", "12", "1", "--surface", str(tmp_path)]) == 0
+    opened(tmp_path / "naca0012_re200000_a12_surface.png", 900, 1000)
