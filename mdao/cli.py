@@ -1,6 +1,7 @@
 """The `mdao` command.
 
-Verbs: check, schema, dsm, run, analyze, sweep, stability, compare, polar, trim, simulate, modes, replay. Every error prints one line on
+Verbs: check, schema, dsm, run, results, report, analyze, sweep, performance, deck, export, stability, compare,
+polar, trim, simulate, modes, replay. Every error prints one line on
 stderr (a configuration file prints one line per problem found) and exits with status 2.
 """
 from __future__ import annotations
@@ -233,9 +234,45 @@ def cmd_compare(args) -> int:
         machs = [0.7, 0.8] if all(ac.name in with_thesis for ac in configs) else sorted(
             {float(ac.si.flight.mach) for ac in configs})
     cmp = run_compare(configs, args.alpha, machs)
-    paths = write_report(cmp, Path(args.out))
+    folder = Path(args.out)
+    paths = write_report(cmp, folder)
+    paths += write_compare_page(configs, folder, args)
     print(markdown(cmp))
     print(f"written: {', '.join(str(p) for p in paths)}")
+    return 0
+
+
+def write_compare_page(configs, folder: Path, args) -> list[Path]:
+    """Each configuration's design structure matrix and N2 page beside the comparison, then the
+    folder's report page."""
+    import openmdao.api as om
+
+    from .dsm import matrix_of, matrix_text
+    from .report.page import write_manifest, write_page
+
+    written = []
+    for ac in configs:
+        matrix, prob = matrix_of(ac)
+        written.append(folder / f"dsm_{ac.name}.txt")
+        written[-1].write_text(matrix_text(matrix) + "\n")
+        prob.final_setup()
+        written.append(folder / f"n2_{ac.name}.html")
+        om.n2(prob, outfile=str(written[-1]), show_browser=False, title=f"{ac.name}: design structure matrix")
+    names = ", ".join(ac.name for ac in configs)
+    command = (f"mdao compare {' '.join(str(ac.path.parent) for ac in configs)} --alpha {' '.join(f'{a:g}' for a in args.alpha)}"
+               + (f" --mach {' '.join(f'{m:g}' for m in args.mach)}" if args.mach else "") + f" --out {folder}")
+    write_manifest(folder, f"Comparison: {names}", "Coefficients, stability derivatives and lift slopes of each "
+                   "configuration, set beside the seed thesis's tables where it has values.", command)
+    return written + [write_page(folder)]
+
+
+def cmd_report(args) -> int:
+    from .report.page import write_page
+
+    folder = Path(args.folder)
+    if not folder.is_dir():
+        raise CliError(f"mdao report: {folder}: no such folder")
+    print(f"written: {write_page(folder, args.title)}")
     return 0
 
 
@@ -639,6 +676,11 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("replay", help="re-run a recorded simulation and check it reproduces its results")
     p.add_argument("record", help="record.json of a run")
     p.set_defaults(func=cmd_replay)
+
+    p = sub.add_parser("report", help="write a results folder's report page (index.html): tables, plots, DSM, links")
+    p.add_argument("folder")
+    p.add_argument("--title", help="page title (default: the folder's report.json, else its name)")
+    p.set_defaults(func=cmd_report)
 
     p = sub.add_parser("results", help="summarise a study's case database and plot its history")
     p.add_argument("folder")

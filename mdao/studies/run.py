@@ -299,6 +299,8 @@ def run_study(loaded: LoadedStudy, out: Path | None = None, resume: bool = False
     with contextlib.redirect_stdout(chatter), _quiet_relevance():  # the optimiser's printout goes into the summary
         result = prob.run_driver()
     seconds = time.perf_counter() - start
+    if mpi_size() == 1:  # the study's own model, as run (under MPI the page draws it from the case database)
+        om.n2(prob, outfile=str(folder / "n2.html"), show_browser=False, title=f"{loaded.study.name}: N2")
     prob.cleanup()
     if mpi_size() > 1:
         from openmdao.utils.mpi import MPI
@@ -316,7 +318,27 @@ def run_study(loaded: LoadedStudy, out: Path | None = None, resume: bool = False
     summary["ranks"] = mpi_size()
     summary.update(study_plots(study_table(case_files(folder)), folder))
     summary["folder"] = str(folder)
+    summary["report"] = str(write_study_page(loaded, folder))
     return summary
+
+
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}{'' if n == 1 else 's'}"
+
+
+def write_study_page(loaded: LoadedStudy, folder: Path) -> Path:
+    """The folder's report page, with the design structure matrix of the study's aircraft model."""
+    from ..dsm import matrix_of, matrix_text
+    from ..report.page import write_manifest, write_page
+
+    matrix, _ = matrix_of(_aircraft_for(loaded))
+    (folder / "dsm.txt").write_text(matrix_text(matrix) + "\n")
+    study = loaded.study
+    write_manifest(folder, f"Study {study.name}: {study.driver.type} on {matrix.aircraft.name}",
+                   f"{loaded.path}: {study.driver.type} driver, {_count(len(study.design_variables), 'design variable')}, "
+                   f"{_count(len(study.constraints), 'constraint')}; the case database is {study.recorder.file}.",
+                   f"mdao run {loaded.path} --out {folder}")
+    return write_page(folder)
 
 
 def study_plots(table: dict, folder: Path) -> dict:
