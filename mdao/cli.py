@@ -203,6 +203,9 @@ def cmd_stability(args) -> int:
                        altitude=altitude, fidelity=args.fidelity)
     out = Path(args.out) if args.out else Path("results") / ac.name
     paths = write_stability(st, out)
+    from .report.plots import geometry_plot
+
+    paths.append(geometry_plot(ac, out / f"{ac.name}_geometry.png", ac.config.units.length, length_factor_of(ac)))
     if args.json:
         print(json.dumps(summary(st)))
     else:

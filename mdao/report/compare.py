@@ -98,7 +98,7 @@ def markdown(cmp: Comparison) -> str:
     if cmp.thesis:
         out += thesis_section(cmp.thesis)
     if cmp.plots:
-        out += ["## Spanwise loading plots", ""] + [f"![{p.stem}]({p.name})" for p in cmp.plots] + [""]
+        out += ["## Spanwise loading and geometry plots", ""] + [f"![{p.stem}]({p.name})" for p in cmp.plots] + [""]
     return "\n".join(out)
 
 
@@ -173,7 +173,7 @@ def lift_slope_csv(cmp: Comparison) -> str:
 
 
 def write_report(cmp: Comparison, folder: Path) -> list[Path]:
-    from ..report.plots import spanwise_plot_cases
+    from ..report.plots import geometry_plot, spanwise_plot_cases
 
     folder.mkdir(parents=True, exist_ok=True)
     cmp.plots.clear()
@@ -187,6 +187,7 @@ def write_report(cmp: Comparison, folder: Path) -> list[Path]:
         spanwise_plot_cases(cases, path, f"{ac.name}: alpha {alpha:g} deg, Mach " + ", ".join(f"{m:g}" for m in cmp.machs),
                             ac.config.units.length, _length(ac), show_cdi=True)
         cmp.plots.append(path)
+        cmp.plots.append(geometry_plot(ac, folder / f"{ac.name}_geometry.png", ac.config.units.length, _length(ac)))
     files = {"compare.md": markdown(cmp), "coefficients.csv": coefficients_csv(cmp),
              "derivatives.csv": derivatives_csv(cmp)}
     if cmp.thesis:

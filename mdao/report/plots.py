@@ -25,42 +25,74 @@ def spanwise_plot(result, lattice, path: Path, title: str, length_unit: str = "m
 
 def spanwise_plot_cases(cases, path: Path, title: str, length_unit: str = "m", scale: float = 1.0,
                         show_cdi: bool = False) -> Path:
+    """spanwise_figure written as a PNG."""
+    spanwise_figure(cases, title, length_unit, scale, show_cdi).savefig(path, dpi=100)
+    return path
+
+
+MEMBER_ROLES = ("strut", "jury")
+
+
+def spanwise_figure(cases, title: str, length_unit: str = "m", scale: float = 1.0, show_cdi: bool = False) -> Figure:
     """Several cases (strips, lattice, label) on one figure: colour per surface, line style per case.
     A surface's separate pieces (the two halves of a strut whose root is off the plane of symmetry) are
-    drawn apart, never joined across the gap; vertical surfaces (a fin in y = 0) have no spanwise extent
-    in y and are named under the plot instead of drawn."""
+    drawn apart, never joined across the gap. Members (struts, juries) and vertical surfaces (a fin in
+    y = 0, which has no extent in y) are drawn again in a last panel against their own span coordinate:
+    the distance in the y-z plane from each piece's inboard strip (the one nearest y = 0; the lowest for
+    a vertical surface)."""
     keys = [("cl", "section cl"), ("ccl_cref", "c cl / c_ref")] + ([("cdi", "section cd_i")] if show_cdi else [])
-    fig, axes = _figure(len(keys), 1, figsize=(9, 3.2 * len(keys)), sharex=True)
+    members = any(role in MEMBER_ROLES or _is_vertical(st, lattice, k, scale)
+                  for st, lattice, _ in cases for k, role in enumerate(lattice.roles) if role != "body")
+    rows = len(keys) + int(members)
+    fig = Figure(figsize=(9, 3.0 * rows))
+    axes = [fig.add_subplot(rows, 1, 1)]
+    axes += [fig.add_subplot(rows, 1, i + 1, sharex=axes[0]) for i in range(1, len(keys))]
+    member_ax = fig.add_subplot(rows, 1, rows) if members else None
     styles = ["-", "--", ":", "-."]
     colours = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
-    vertical = set()
     for c, (st, lattice, label) in enumerate(cases):
         for k, name in enumerate(lattice.surfaces):
             if lattice.roles[k] == "body":
                 continue
             sel = np.flatnonzero(st["surface"] == k)
-            y = st["y"][sel] / scale
-            z = st["z"][sel] / scale
-            if np.ptp(y) < 0.05 * max(np.ptp(z), 1e-12):
-                vertical.add(name)
-                continue
-            for ax, (key, _) in zip(axes, keys):
-                values = st[key][sel]
-                for p, piece in enumerate(spanwise_pieces(y)):
-                    ax.plot(y[piece], values[piece], styles[c % len(styles)], color=colours[k % len(colours)],
-                            label=f"{name} {label}".strip() if p == 0 else None, lw=1.2)
+            y, z = st["y"][sel] / scale, st["z"][sel] / scale
+            style = dict(ls=styles[c % len(styles)], color=colours[k % len(colours)], lw=1.2)
+            tag = f"{name} {label}".strip()
+            vertical = _is_vertical(st, lattice, k, scale)
+            pieces = [np.argsort(z)] if vertical else spanwise_pieces(y)
+            if not vertical:
+                for ax, (key, _) in zip(axes, keys):
+                    for p, piece in enumerate(pieces):
+                        ax.plot(y[piece], st[key][sel][piece], label=tag if p == 0 else None, gid=f"{tag}:{key}:{p}",
+                                **style)
+            if member_ax is not None and (vertical or lattice.roles[k] in MEMBER_ROLES):
+                for p, piece in enumerate(pieces):
+                    yz = np.column_stack([y[piece], z[piece]])
+                    root = int(np.argmin(z[piece])) if vertical else int(np.argmin(np.abs(y[piece])))
+                    span = np.linalg.norm(yz - yz[root], axis=1)
+                    order = np.argsort(span)
+                    member_ax.plot(span[order], st["ccl_cref"][sel][piece][order], marker=".", ms=3,
+                                   label=tag if p == 0 else None, gid=f"{tag}:member:{p}", **style)
     for ax, (_, ylabel) in zip(axes, keys):
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7, ncol=2)
-    axes[-1].set_xlabel(f"y ({length_unit})")
+    axes[len(keys) - 1].set_xlabel(f"y ({length_unit})")
     axes[0].set_title(title, fontsize=10)
-    if vertical:
-        fig.text(0.01, 0.005, f"vertical surfaces, no extent in y (not drawn): {', '.join(sorted(vertical))}",
-                 fontsize=7)
-    fig.tight_layout(rect=(0, 0.02, 1, 1))
-    fig.savefig(path, dpi=100)
-    return path
+    if member_ax is not None:
+        member_ax.set(xlabel=f"distance along the member or vertical surface from its inboard (lowest) strip "
+                             f"({length_unit})", ylabel="c cl / c_ref")
+        member_ax.grid(alpha=0.3)
+        member_ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    return fig
+
+
+def _is_vertical(st, lattice, k: int, scale: float) -> bool:
+    """A surface with no extent in y (a fin in y = 0): under 5 % of its extent in z."""
+    sel = st["surface"] == k
+    y, z = st["y"][sel] / scale, st["z"][sel] / scale
+    return bool(len(y)) and np.ptp(y) < 0.05 * max(np.ptp(z), 1e-12)
 
 
 def lifting_line_spanwise_plot(result, line, path: Path, title: str, length_unit: str = "m",
@@ -568,12 +600,14 @@ def performance_plot(out: dict, path, reference_polar: list | None = None) -> Pa
 def geometry_figure(ac, length_unit: str = "m", scale: float = 1.0, panels: bool = False) -> Figure:
     """Three views of a configuration (top x-y, rear y-z, side x-z; geometry axes, x aft, z up) and an
     oblique 3-D view: every lifting surface's lattice mesh (outline and spanwise strip edges; with
-    `panels`, the chordwise panel edges too) and every body's outline, so struts, juries and fins under
-    or behind a wing are seen."""
+    `panels`, the chordwise panel edges too), the bodies' lattice plates in grey where the aero stage
+    models bodies as plates, and every body's outline, so struts, juries and fins under or behind a wing
+    are seen."""
     from components.geometry.aircraft import aircraft_distributions, aircraft_meshes
     from components.semi_empirical.bodies import radius_along
 
-    meshes = aircraft_meshes(ac.surfaces, distributions=aircraft_distributions(ac.surfaces))
+    meshes = aircraft_meshes(ac.surfaces, ac.si.bodies, ac.config.fidelity.aero.bodies,
+                             distributions=aircraft_distributions(ac.surfaces))
     fig = Figure(figsize=(16, 9), layout="constrained")
     grid = fig.add_gridspec(2, 3)
     axes = [fig.add_subplot(grid[0, k]) for k in range(3)]
@@ -582,20 +616,23 @@ def geometry_figure(ac, length_unit: str = "m", scale: float = 1.0, panels: bool
              (0, 2, "x", "z", "side (from the left, nose left)"))
     colours = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
     extent = []
+    plates = 0
     for k, mesh in enumerate(meshes):
         p = mesh.points / scale  # (chordwise + 1, spanwise + 1, 3)
-        colour = colours[k % len(colours)]
+        colour = "0.55" if mesh.role == "body" else colours[k % len(colours)]
+        label = mesh.name if mesh.role != "body" else ("body plates (lattice)" if plates == 0 else None)
+        plates += mesh.role == "body"
         outline = np.concatenate([p[0], p[1:, -1], p[-1, ::-1], p[::-1, 0]])
         extent.append(outline)
         for ax, (i, j, *_rest) in zip(axes, views):
-            ax.plot(outline[:, i], outline[:, j], "-", color=colour, lw=1.0, label=mesh.name if ax is axes[0] else None,
+            ax.plot(outline[:, i], outline[:, j], "-", color=colour, lw=1.0, label=label if ax is axes[0] else None,
                     gid=f"{mesh.name}:outline")
             for s_ in range(p.shape[1]):
                 ax.plot(p[:, s_, i], p[:, s_, j], "-", color=colour, lw=0.3, alpha=0.5)
             if panels:
                 for c in range(1, p.shape[0] - 1):
                     ax.plot(p[c, :, i], p[c, :, j], "-", color=colour, lw=0.3, alpha=0.5)
-        ax3.plot(*outline.T, "-", color=colour, lw=1.0, label=mesh.name, gid=f"{mesh.name}:outline3d")
+        ax3.plot(*outline.T, "-", color=colour, lw=1.0, label=label, gid=f"{mesh.name}:outline3d")
         for s_ in range(p.shape[1]):
             ax3.plot(*p[:, s_].T, "-", color=colour, lw=0.3, alpha=0.5)
         if panels:

@@ -173,3 +173,29 @@ def test_airfoil_surface_plot_draws_the_boundary_layer(tmp_path, capsys):
     assert drawn["separation:upper"].get_xdata()[0] == point.separation_upper[0][1]
     assert main(["polar", "naca0012", "--re", "2e5", "--alpha", "12", "12", "1", "--surface", str(tmp_path)]) == 0
     opened(tmp_path / "naca0012_re200000_a12_surface.png", 900, 1000)
+
+
+def test_spanwise_plot_draws_the_strip_values_and_never_crosses_the_centre(tmp_path):
+    """P92-J, lattice at 4 deg: every drawn point of the c cl / c_ref panel is a strip's own value at its
+    own y; the strut is two lines, each on one side of y = 0 (no segment across the centreline); the
+    strut and the fin are drawn again against their own span coordinate, from 0 at their inboard end."""
+    an = analyze(load_aircraft(CONFIGS / "p92j"), alpha=4.0, fidelity="vlm")
+    st, lat = an.result.strips, an.system.lattice
+    fig = plots.spanwise_figure([(st, lat, "")], "p92j")
+    drawn = lines_by_gid(fig)
+    for name, pieces in (("wing", 1), ("strut", 2), ("stabilator", 1)):
+        k = lat.surfaces.index(name)
+        lines = [drawn[f"{name}:ccl_cref:{p}"] for p in range(pieces)]
+        assert f"{name}:ccl_cref:{pieces}" not in drawn
+        x = np.concatenate([ln.get_xdata() for ln in lines])
+        v = np.concatenate([ln.get_ydata() for ln in lines])
+        own = st["surface"] == k
+        assert np.allclose(np.sort(x), np.sort(st["y"][own])) and np.allclose(np.sort(v), np.sort(st["ccl_cref"][own]))
+        for ln in lines:
+            assert np.all(np.sign(ln.get_xdata()) == np.sign(ln.get_xdata()[0])) or name != "strut"
+    assert "fin:ccl_cref:0" not in drawn  # a vertical surface has no extent in y
+    for gid in ("strut:member:0", "strut:member:1", "fin:member:0"):
+        assert drawn[gid].get_xdata()[0] == 0.0 and np.all(np.diff(drawn[gid].get_xdata()) > 0)
+    fin = lat.surfaces.index("fin")
+    assert np.allclose(np.sort(drawn["fin:member:0"].get_ydata()), np.sort(st["ccl_cref"][st["surface"] == fin]))
+    opened(plots.spanwise_plot(an.result, lat, tmp_path / "s.png", "p92j"), 900, 900)
