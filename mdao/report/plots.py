@@ -41,7 +41,7 @@ def spanwise_figure(cases, title: str, length_unit: str = "m", scale: float = 1.
     the distance in the y-z plane from each piece's inboard strip (the one nearest y = 0; the lowest for
     a vertical surface)."""
     keys = [("cl", "section cl"), ("ccl_cref", "c cl / c_ref")] + ([("cdi", "section cd_i")] if show_cdi else [])
-    members = any(role in MEMBER_ROLES or _is_vertical(st, lattice, k, scale)
+    members = any(role in MEMBER_ROLES or _is_vertical(st, k)
                   for st, lattice, _ in cases for k, role in enumerate(lattice.roles) if role != "body")
     rows = len(keys) + int(members)
     fig = Figure(figsize=(9, 3.0 * rows))
@@ -58,7 +58,7 @@ def spanwise_figure(cases, title: str, length_unit: str = "m", scale: float = 1.
             y, z = st["y"][sel] / scale, st["z"][sel] / scale
             style = dict(ls=styles[c % len(styles)], color=colours[k % len(colours)], lw=1.2)
             tag = f"{name} {label}".strip()
-            vertical = _is_vertical(st, lattice, k, scale)
+            vertical = _is_vertical(st, k)
             pieces = [np.argsort(z)] if vertical else spanwise_pieces(y)
             if not vertical:
                 for ax, (key, _) in zip(axes, keys):
@@ -88,11 +88,21 @@ def spanwise_figure(cases, title: str, length_unit: str = "m", scale: float = 1.
     return fig
 
 
-def _is_vertical(st, lattice, k: int, scale: float) -> bool:
-    """A surface with no extent in y (a fin in y = 0): under 5 % of its extent in z."""
+def _is_vertical(st, k: int) -> bool:
+    """A surface whose strips have no extent in y (see _no_extent_in_y)."""
     sel = st["surface"] == k
-    y, z = st["y"][sel] / scale, st["z"][sel] / scale
-    return bool(len(y)) and np.ptp(y) < 0.05 * max(np.ptp(z), 1e-12)
+    return bool(np.any(sel)) and _no_extent_in_y(st["y"][sel], st["z"][sel])
+
+
+def _no_extent_in_y(y: np.ndarray, z: np.ndarray) -> bool:
+    """Points with no extent in y (a fin in y = 0): under 5 % of their extent in z."""
+    return np.ptp(y) < 0.05 * max(np.ptp(z), 1e-12)
+
+
+def _note_vertical(fig: Figure, names) -> None:
+    """Name, under the figure, the vertical surfaces a plot against y cannot draw."""
+    if names:
+        fig.text(0.01, 0.005, f"vertical surfaces, no extent in y (not drawn): {', '.join(sorted(names))}", fontsize=7)
 
 
 def lifting_line_spanwise_plot(result, line, path: Path, title: str, length_unit: str = "m",
@@ -196,7 +206,7 @@ def trefftz_figure(result, system, title: str, length_unit: str = "m", scale: fl
         if lat.roles[k] == "body":
             continue
         sel = np.flatnonzero(lat.strip_surface == k)
-        if np.ptp(y[sel]) < 0.05 * max(np.ptp(z[sel]), 1e-12):
+        if _no_extent_in_y(y[sel], z[sel]):
             vertical.append(name)
             continue
         for ax, values in zip(axes, series):
@@ -213,8 +223,7 @@ def trefftz_figure(result, system, title: str, length_unit: str = "m", scale: fl
     axes[0].legend(fontsize=7, ncol=2)
     axes[-1].set_xlabel(f"y ({length_unit})")
     axes[0].set_title(f"{title}\nTrefftz plane: CL {CL:.4f}   CDi {CDi:.5f}   e {e:.4f}", fontsize=10)
-    if vertical:
-        fig.text(0.01, 0.005, f"vertical surfaces, no extent in y (not drawn): {', '.join(vertical)}", fontsize=7)
+    _note_vertical(fig, vertical)
     fig.tight_layout(rect=(0, 0.02, 1, 1))
     return fig
 
@@ -238,7 +247,7 @@ def lifting_line_stall_figure(result, line, title: str, length_unit: str = "m", 
         sel = np.flatnonzero(st.surface == k)
         if not len(sel):
             continue
-        if np.ptp(y[sel]) < 0.05 * max(np.ptp(z[sel]), 1e-12):
+        if _no_extent_in_y(y[sel], z[sel]):
             vertical.append(name)
             continue
         colour = colours[k % len(colours)]
@@ -262,8 +271,7 @@ def lifting_line_stall_figure(result, line, title: str, length_unit: str = "m", 
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, ncol=2)
     ax_cl.set_title(f"{title}\n{int(result.stalled.sum())} stations past cl_max", fontsize=10)
-    if vertical:
-        fig.text(0.01, 0.005, f"vertical surfaces (not drawn): {', '.join(vertical)}", fontsize=7)
+    _note_vertical(fig, vertical)
     fig.tight_layout(rect=(0, 0.02, 1, 1))
     return fig
 
