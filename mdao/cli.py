@@ -195,6 +195,7 @@ def analysis_text(out: dict) -> str:
 
 def cmd_stability(args) -> int:
     from .io.stab import stab_text, write_stability
+    from .report.plots import geometry_plot
     from .studies.stability import run_stability, summary
 
     ac = _load(args.config)
@@ -203,8 +204,6 @@ def cmd_stability(args) -> int:
                        altitude=altitude, fidelity=args.fidelity)
     out = Path(args.out) if args.out else Path("results") / ac.name
     paths = write_stability(st, out)
-    from .report.plots import geometry_plot
-
     paths.append(geometry_plot(ac, out / f"{ac.name}_geometry.png", ac.config.units.length, length_factor_of(ac)))
     if args.json:
         print(json.dumps(summary(st)))
@@ -289,6 +288,8 @@ def cmd_polar(args) -> int:
 
     if not args.inviscid and args.re is None:
         raise CliError("mdao polar: give --re R for a viscous polar, or --inviscid for the panel solution")
+    if args.inviscid and args.surface:
+        raise CliError("mdao polar: --surface draws the boundary layer of a viscous polar: give --re R, not --inviscid")
     try:
         alphas = alpha_range(*args.alpha)
         shape = section(args.airfoil, Path.cwd())

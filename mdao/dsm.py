@@ -631,9 +631,10 @@ def declared_couplings(ctx: PointContext, rows: list[Row]) -> dict:
     return out
 
 
-def matrix_of(ac: LoadedAircraft, override: Optional[dict] = None) -> tuple[Matrix, om.Problem]:
-    """Build and set up the configuration's model, and read its matrix from it."""
-    prob = om.Problem(build_group(ac, override), reports=False)
+def matrix_of(ac: LoadedAircraft, override: Optional[dict] = None, comm=None) -> tuple[Matrix, om.Problem]:
+    """Build and set up the configuration's model, and read its matrix from it (comm: the problem's MPI
+    communicator, e.g. COMM_SELF when one rank alone builds it)."""
+    prob = om.Problem(build_group(ac, override), reports=False, comm=comm)
     prob.setup()
     couplings, free = model_couplings(prob)
     return Matrix(ac, rows_for(context_of(ac, override)), couplings, free), prob

@@ -65,7 +65,9 @@ class ViscousPoint:
     reattachment per side (nan where there is none); vortex_strength the counter-clockwise
     circulation (per unit chord and free-stream speed) of the post-stall vortex, 0 without
     trailing-edge separation; separated_arcs the separated regions (bubbles, and separation to the
-    trailing edge) as (start, end) fractions of the contour length from the upper trailing edge."""
+    trailing edge) as (start, end) fractions of the contour length from the upper trailing edge;
+    surface the converged point's distributions along the contour (SurfaceDistribution; None where the
+    solve failed before it had any)."""
 
     alpha_deg: float
     cl: float
@@ -91,9 +93,9 @@ class SurfaceDistribution:
     """The surface distributions of a viscous point, at the panel nodes (n,) in contour order (upper
     trailing edge, leading edge, lower trailing edge): x, y (chords); cp with the boundary layer (and the
     post-stall vortex where it is on) and cp_inviscid of the same angle, both Karman-Tsien at the
-    section's Mach; delta_star and theta (chords); cf (on the local edge speed, skin friction over
-    1/2 rho u_e^2 scaled to the free stream: tau / (1/2 rho V^2)); upper and lower the node indices of
-    each side from the stagnation point to the trailing edge."""
+    section's Mach; delta_star and theta (chords); cf = tau_wall / (1/2 rho V^2), on the free stream's
+    dynamic pressure as XFOIL's dump gives it; upper and lower the node indices of each side from the
+    stagnation point to the trailing edge."""
 
     x: np.ndarray
     y: np.ndarray

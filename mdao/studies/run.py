@@ -331,7 +331,12 @@ def write_study_page(loaded: LoadedStudy, folder: Path) -> Path:
     from ..dsm import matrix_of, matrix_text
     from ..report.page import write_manifest, write_page
 
-    matrix, _ = matrix_of(_aircraft_for(loaded))
+    comm = None
+    if mpi_size() > 1:  # rank 0 alone writes the page: its model on its own communicator
+        from openmdao.utils.mpi import MPI
+
+        comm = MPI.COMM_SELF
+    matrix, _ = matrix_of(_aircraft_for(loaded), comm=comm)
     (folder / "dsm.txt").write_text(matrix_text(matrix) + "\n")
     study = loaded.study
     write_manifest(folder, f"Study {study.name}: {study.driver.type} on {matrix.aircraft.name}",
