@@ -4,7 +4,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test install clean mpi mpi-ci browser browser-ci
+.PHONY: demo test install clean mpi mpi-ci browser browser-ci fuzz
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -48,6 +48,10 @@ browser: $(STAMP)
 browser-ci: $(STAMP)
 	@if [ "$$CI" = "true" ] && [ "$$(id -u)" = "0" ] && command -v apt-get >/dev/null; then \
 		$(MAKE) --no-print-directory browser || echo "Chromium could not be installed: the report page test will skip"; fi
+
+# A longer fuzzing run than the test suite's (benchmarks/fuzz.py: 3 seeds x 1300 cases, about 10 minutes).
+fuzz: $(STAMP)
+	$(BIN)/python benchmarks/fuzz.py
 
 clean:
 	rm -rf $(VENV) results .pytest_cache

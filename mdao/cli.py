@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 
 from .config import ConfigError, load_aircraft
+from .io.jsonout import dumps, write_atomic
 
 EXIT_ERROR = 2
 
@@ -25,6 +26,54 @@ class CliError(Exception):
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, status 2 (argparse would print the usage block first)
         raise CliError(f"{self.prog}: {message}")
+
+
+def _number(low: float, high: float, kind=float, what: str = "", open_high: bool = False):
+    """An argparse type: a finite number in [low, high] (or [low, high)), else a one-line error naming
+    the argument (argparse adds its name) and the range."""
+    def parse(text: str):
+        try:
+            value = kind(text)
+        except (ValueError, OverflowError):
+            raise argparse.ArgumentTypeError(f"'{text}' is not a{'n integer' if kind is int else ' number'}") from None
+        if kind is float and not np_isfinite(value):
+            raise argparse.ArgumentTypeError(f"'{text}' is not a finite number")
+        if not (low <= value <= high) or (open_high and value == high):
+            bracket = ")" if open_high else "]"
+            raise argparse.ArgumentTypeError(f"{value:g} is outside [{low:g}, {high:g}{bracket}{' ' + what if what else ''}")
+        return value
+    return parse
+
+
+def np_isfinite(value: float) -> bool:
+    import math
+
+    return math.isfinite(value)
+
+
+ALPHA = _number(-180.0, 180.0, what="deg")
+BETA = _number(-90.0, 90.0, what="deg")
+MACH = _number(0.0, 0.95, what="(the lattice's Prandtl-Glauert and the lifting line's polars are subsonic)")
+SECTION_MACH = _number(0.0, 0.85, what="(Karman-Tsien on a section: past 0.85 the flow is transonic)")
+REYNOLDS = _number(1e4, 1e9, what="(the boundary-layer closures' range)")
+ALTITUDE = _number(-1e6, 1e6)  # in the file's length unit: the ISA range is checked once the unit is known
+
+
+def altitude_m(ac, altitude, verb: str) -> float | None:
+    """--altitude in metres, within the ISA model's range, else a one-line error naming the argument."""
+    from components.atmosphere.isa import H_MAX, H_MIN
+
+    if altitude is None:
+        return None
+    metres = altitude * length_factor_of(ac)
+    if not H_MIN <= metres <= H_MAX:
+        unit = ac.config.units.length
+        raise CliError(f"mdao {verb}: --altitude {altitude:g} {unit} is outside the ISA model's range "
+                       f"{H_MIN / length_factor_of(ac):g} .. {H_MAX / length_factor_of(ac):g} {unit}")
+    return metres
+
+
+MAX_SWEEP_POINTS = 2000
 
 
 def _load(config: str):
@@ -164,11 +213,9 @@ def cmd_analyze(args) -> int:
                      delta_cp_plot(an.result, lattice, folder / f"{tag}_dcp.png", title, unit, L)]
         plots.append(geometry_plot(ac, folder / f"{ac.name}_geometry.png", unit, L))
         out["plots"] = [str(p) for p in plots]
-        (folder / f"{tag}.json").write_text(json.dumps(out, indent=2) + "\n")
-    if args.json:
-        print(json.dumps(out))
-    else:
-        print(analysis_text(out))
+        write_atomic(folder / f"{tag}.json", dumps(out, "analysis", indent=2) + "\n")
+    text = dumps(out, "analysis")  # refuses a non-finite result before anything is printed
+    print(text if args.json else analysis_text(out))
     return 0
 
 
@@ -199,14 +246,14 @@ def cmd_stability(args) -> int:
     from .studies.stability import run_stability, summary
 
     ac = _load(args.config)
-    altitude = None if args.altitude is None else args.altitude * length_factor_of(ac)
+    altitude = altitude_m(ac, args.altitude, "stability")
     st = run_stability(ac, args.alpha, args.mach, beta=args.beta, compressibility=args.compressibility,
                        altitude=altitude, fidelity=args.fidelity)
     out = Path(args.out) if args.out else Path("results") / ac.name
     paths = write_stability(st, out)
     paths.append(geometry_plot(ac, out / f"{ac.name}_geometry.png", ac.config.units.length, length_factor_of(ac)))
     if args.json:
-        print(json.dumps(summary(st)))
+        print(dumps(summary(st), "stability derivatives"))
     else:
         print(stab_text(st))
         print("written: " + ", ".join(str(p) for p in paths))
@@ -400,12 +447,19 @@ def cmd_sweep(args) -> int:
     from .report.plots import sweep_plot
     from .studies.sweep import run_sweep, sweep_text
 
+    start, stop, step = args.alpha
+    if not (start <= stop and step > 0):
+        raise CliError(f"mdao sweep: --alpha {start:g} {stop:g} {step:g}: needs START <= STOP and STEP > 0")
+    if (stop - start) / step > MAX_SWEEP_POINTS:
+        raise CliError(f"mdao sweep: --alpha {start:g} {stop:g} {step:g}: {int((stop - start) / step) + 1} angles, "
+                       f"over the {MAX_SWEEP_POINTS} a sweep may have (a larger STEP)")
     ac = _load(args.config)
     out = run_sweep(ac, *args.alpha, fidelity=args.fidelity, mach=args.mach, compressibility=args.compressibility)
     if args.plot:
         Path(args.plot).parent.mkdir(parents=True, exist_ok=True)
         sweep_plot(out, args.plot)
-    print(json.dumps(out) if args.json else sweep_text(out))
+    text = dumps(out, "sweep")
+    print(text if args.json else sweep_text(out))
     return 0
 
 
@@ -415,11 +469,8 @@ def cmd_performance(args) -> int:
     import numpy as np
 
     ac = _load(args.config)
-    L = length_factor_of(ac)
     if args.mass is not None and not (np.isfinite(args.mass) and args.mass > 0):
         raise CliError(f"mdao performance: --mass {args.mass:g}: a mass must be a positive number of kg")
-    if args.altitude is not None and not np.isfinite(args.altitude):
-        raise CliError(f"mdao performance: --altitude {args.altitude:g} is not a number")
     speeds = None
     if args.speeds:
         start, stop, n = args.speeds
@@ -427,7 +478,7 @@ def cmd_performance(args) -> int:
             raise CliError("mdao performance: --speeds START STOP N needs 0 < START < STOP (km/h) and 3 <= N <= 400")
         speeds = np.linspace(start, stop, int(n)) / 3.6
     try:
-        study = run_performance(ac, mass=args.mass, altitude=None if args.altitude is None else args.altitude * L,
+        study = run_performance(ac, mass=args.mass, altitude=altitude_m(ac, args.altitude, "performance"),
                                 speeds=speeds, method=args.fidelity)
     except PerformanceError as err:
         raise CliError(f"mdao performance: {err}") from err
@@ -443,7 +494,8 @@ def cmd_performance(args) -> int:
         Path(args.plot).parent.mkdir(parents=True, exist_ok=True)
         performance_plot(out, args.plot)
         print(f"wrote {args.plot}", file=sys.stderr)
-    print(json.dumps(out) if args.json else performance_text(out))
+    text = dumps(out, "performance")
+    print(text if args.json else performance_text(out))
     return 0
 
 
@@ -608,7 +660,10 @@ def cmd_results(args) -> int:
     if not files:
         raise CliError(f"mdao results: no case database (*.sql) in {folder}")
     summary, table = summarise(files), study_table(files)
-    summary.update(study_plots(table, folder))
+    try:
+        summary.update(study_plots(table, folder))
+    except OSError as exc:  # a read-only results folder: the table still prints
+        summary["plots_not_written"] = f"{folder}: {exc.strerror}"
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
@@ -630,6 +685,8 @@ def _json_or_csv(parser, csv_help: str = "print a CSV table"):
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="mdao", description="Multi-fidelity aircraft aerodynamics and flight dynamics on OpenMDAO.")
     parser.add_argument("--version", action="version", version="mdao 0.1.0")
+    parser.add_argument("--memory-limit", type=_number(0.1, 1e5), metavar="GB",
+                        help="the most memory a solve may need (default 8 GB; checked before the work starts)")
     sub = parser.add_subparsers(dest="verb", required=True, parser_class=_Parser)
 
     p = sub.add_parser("check", help="validate aircraft configs and print derived planform quantities")
@@ -693,9 +750,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("analyze", help="aerodynamic analysis at one condition")
     p.add_argument("config")
-    p.add_argument("--alpha", type=float, default=None, help="deg (default: the config's flight.alpha)")
-    p.add_argument("--beta", type=float, default=None, help="deg")
-    p.add_argument("--mach", type=float, default=None)
+    p.add_argument("--alpha", type=ALPHA, default=None, help="deg (default: the config's flight.alpha)")
+    p.add_argument("--beta", type=BETA, default=None, help="deg")
+    p.add_argument("--mach", type=MACH, default=None)
     p.add_argument("--fidelity", choices=["vlm", "lifting_line"])
     p.add_argument("--compressibility", choices=["none", "pg", "kt", "vspaero"])
     p.add_argument("--json", action="store_true")
@@ -705,8 +762,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("sweep", help="alpha sweep with continuation (lift curve, stall, CL_max)")
     p.add_argument("config")
-    p.add_argument("--alpha", type=float, nargs=3, required=True, metavar=("START", "STOP", "STEP"))
-    p.add_argument("--mach", type=float)
+    p.add_argument("--alpha", type=ALPHA, nargs=3, required=True, metavar=("START", "STOP", "STEP"))
+    p.add_argument("--mach", type=MACH)
     p.add_argument("--fidelity", choices=["vlm", "lifting_line"])
     p.add_argument("--compressibility", choices=["none", "pg", "kt", "vspaero"])
     p.add_argument("--json", action="store_true")
@@ -715,9 +772,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("performance", help="trimmed polars, speed polar, best glide, minimum sink, stall speed")
     p.add_argument("config")
-    p.add_argument("--mass", type=float, help="kg (default: mass.mass)")
-    p.add_argument("--altitude", type=float, help="ISA altitude in the config's length unit (default: config)")
-    p.add_argument("--speeds", type=float, nargs=3, metavar=("START", "STOP", "N"), help="km/h, true airspeed")
+    p.add_argument("--mass", type=_number(1e-3, 1e7, what="kg"), help="kg (default: mass.mass)")
+    p.add_argument("--altitude", type=ALTITUDE, help="ISA altitude in the config's length unit (default: config)")
+    p.add_argument("--speeds", type=_number(0.0, 5000.0), nargs=3, metavar=("START", "STOP", "N"), help="km/h, true airspeed")
     p.add_argument("--fidelity", choices=["vlm", "lifting_line"], help="override fidelity.aero.method")
     p.add_argument("--json", action="store_true")
     p.add_argument("--csv", metavar="DIR", help="write trimmed_polar.csv and speed_polar.csv there")
@@ -740,10 +797,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("stability", help="stability derivatives at one condition")
     p.add_argument("config")
-    p.add_argument("--alpha", type=float, required=True, help="deg")
-    p.add_argument("--mach", type=float, required=True)
-    p.add_argument("--beta", type=float, default=0.0, help="deg")
-    p.add_argument("--altitude", type=float, help="ISA altitude in the config's length unit (default: config)")
+    p.add_argument("--alpha", type=ALPHA, required=True, help="deg")
+    p.add_argument("--mach", type=MACH, required=True)
+    p.add_argument("--beta", type=BETA, default=0.0, help="deg")
+    p.add_argument("--altitude", type=ALTITUDE, help="ISA altitude in the config's length unit (default: config)")
     p.add_argument("--compressibility", choices=["none", "pg", "kt", "vspaero"])
     p.add_argument("--fidelity", choices=["vlm", "lifting_line"], help="override fidelity.aero.method")
     p.add_argument("--out", help="folder for the .stab (VSPAERO), .st (AVL), .csv and .json files (default results/<name>)")
@@ -752,8 +809,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("compare", help="compare configurations over alphas and Mach numbers")
     p.add_argument("configs", nargs="+", metavar="CONFIG")
-    p.add_argument("--alpha", type=float, nargs="+", default=[2.0, 2.5, 3.0], help="deg")
-    p.add_argument("--mach", type=float, nargs="+",
+    p.add_argument("--alpha", type=ALPHA, nargs="+", default=[2.0, 2.5, 3.0], help="deg")
+    p.add_argument("--mach", type=MACH, nargs="+",
                    help="default: 0.7 0.8 (the thesis's) for its transports, else each configuration's own Mach")
     p.add_argument("--out", default="results/compare", help="report folder")
     p.set_defaults(func=cmd_compare)
@@ -761,12 +818,12 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("polar", help="airfoil polar")
     p.add_argument("airfoil", help="NACA designation (naca2412) or coordinate file")
     p.add_argument("--inviscid", action="store_true", help="panel solution only (no boundary layer)")
-    p.add_argument("--re", type=float, help="chord Reynolds number (viscous polars)")
-    p.add_argument("--mach", type=float, default=0.0, help="Karman-Tsien compressibility, 0 <= M < 1")
-    p.add_argument("--panels", type=int, default=160)
-    p.add_argument("--alpha", type=float, nargs=3, required=True, metavar=("START", "STOP", "STEP"))
-    p.add_argument("--ncrit", type=float, default=11.0, help="e^n transition exponent (default 11)")
-    p.add_argument("--xtr", type=float, nargs=2, metavar=("UPPER", "LOWER"),
+    p.add_argument("--re", type=REYNOLDS, help="chord Reynolds number (viscous polars), 1e4 to 1e9")
+    p.add_argument("--mach", type=SECTION_MACH, default=0.0, help="Karman-Tsien compressibility, 0 <= M <= 0.85")
+    p.add_argument("--panels", type=_number(20, 2000, int), default=160)
+    p.add_argument("--alpha", type=ALPHA, nargs=3, required=True, metavar=("START", "STOP", "STEP"))
+    p.add_argument("--ncrit", type=_number(0.1, 20.0), default=11.0, help="e^n transition exponent (default 11)")
+    p.add_argument("--xtr", type=_number(0.0, 1.0), nargs=2, metavar=("UPPER", "LOWER"),
                    help="forced transition x/c per side (1 = free)")
     p.add_argument("--no-cache", action="store_true", help="neither read nor write the polar cache")
     p.add_argument("--post-stall", action="store_true",
@@ -784,7 +841,17 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     try:
         args = build_parser().parse_args(argv)
-        return args.func(args)
+        if args.memory_limit is None:
+            return args.func(args)
+        before = os.environ.get("MDAO_MEMORY_LIMIT_GB")
+        os.environ["MDAO_MEMORY_LIMIT_GB"] = f"{args.memory_limit:g}"
+        try:
+            return args.func(args)
+        finally:  # the limit is this command's, not the caller's process's
+            if before is None:
+                os.environ.pop("MDAO_MEMORY_LIMIT_GB")
+            else:
+                os.environ["MDAO_MEMORY_LIMIT_GB"] = before
     except SystemExit as exc:  # --help / --version
         return int(exc.code or 0)
     except ConfigError as exc:
@@ -796,10 +863,10 @@ def main(argv=None) -> int:
         return EXIT_ERROR
     except BrokenPipeError:  # `mdao schema | head`: the reader has all it wanted; not an error
         return closed_pipe_exit()
-    except (ValueError, OSError) as exc:
+    except (ValueError, OSError) as exc:  # a stage refused its input, or a file could not be written
         if os.environ.get("MDAO_DEBUG"):
             raise
-        print(f"mdao: {type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}", file=sys.stderr)
+        print(f"{_context(argv)}: {_first_line(exc)}", file=sys.stderr)
         return EXIT_ERROR
     except KeyboardInterrupt:
         print("mdao: interrupted", file=sys.stderr)
@@ -810,6 +877,20 @@ def main(argv=None) -> int:
         text = str(exc).strip().splitlines()
         print(f"mdao: {type(exc).__name__}: {text[0] if text else ''}", file=sys.stderr)
         return EXIT_ERROR
+
+
+def _first_line(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    return text[0] if text else type(exc).__name__
+
+
+def _context(argv) -> str:
+    """`mdao <verb>: <its file>`: where a stage's refusal came from, for its one-line message."""
+    words = list(sys.argv[1:] if argv is None else argv)
+    verb = next((w for w in words if not w.startswith("-")), "")
+    rest = words[words.index(verb) + 1:] if verb else []
+    target = next((w for w in rest if not w.startswith("-")), None)
+    return f"mdao {verb}: {target}" if target else f"mdao {verb}"
 
 
 EXIT_CLOSED_PIPE = 141  # 128 + SIGPIPE, as `yes | head` ends under `set -o pipefail`

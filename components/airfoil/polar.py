@@ -76,7 +76,12 @@ def alpha_range(start: float, stop: float, step: float) -> np.ndarray:
     if step == 0 or (stop - start) * step < 0:
         raise ValueError(f"--alpha {start} {stop} {step}: the step must be non-zero and point from start to stop")
     count = int(np.floor((stop - start) / step + 1e-9)) + 1
+    if count > MAX_ANGLES:
+        raise ValueError(f"--alpha {start} {stop} {step}: {count} angles, over the {MAX_ANGLES} a polar may have")
     return start + step * np.arange(count)
+
+
+MAX_ANGLES = 1000
 
 
 def inviscid_polar(panel: PanelAirfoil, alphas_deg, mach: float = 0.0) -> list[dict]:

@@ -118,6 +118,15 @@ class _TrailingVortex:
     dead_air: np.ndarray  # the nodes from separation to the trailing edge
 
 
+# The validity of the method. Reynolds: the closures (Drela & Giles 1987, as XFOIL's) are laminar and
+# turbulent correlations of Re_theta, fitted to boundary layers of chord Reynolds numbers about 1e4 to
+# 1e9; below about 1e4 the momentum-thickness Reynolds number falls under the closures' floor (where
+# it was clamped, --re 1 and --re 1000 gave one polar). Mach: a compressibility rule on the surface
+# pressures, for subcritical flow.
+RE_RANGE = (1e4, 1e9)
+MACH_MAX = 0.85
+
+
 class ViscousAirfoil:
     """Viscous analysis of one airfoil at one Reynolds number and n_crit; reuse for a sweep."""
 
@@ -129,10 +138,12 @@ class ViscousAirfoil:
         transition only). mach corrects the surface pressures by Karman-Tsien; the boundary layer
         itself is incompressible. post_stall adds the trailing-edge vortex of a dead-air region to
         the loads of points separated at the edge (see `_trailing_vortex`)."""
-        if not reynolds > 0:
-            raise ValueError(f"Reynolds number must be positive, got {reynolds}")
-        if not 0.0 <= mach < 1.0:
-            raise ValueError(f"Mach number must be in [0, 1), got {mach}")
+        if not RE_RANGE[0] <= reynolds <= RE_RANGE[1]:  # also refuses nan
+            raise ValueError(f"Reynolds number {reynolds:g} is outside the boundary-layer closures' range "
+                             f"{RE_RANGE[0]:g} .. {RE_RANGE[1]:g}")
+        if not 0.0 <= mach <= MACH_MAX:
+            raise ValueError(f"Mach number {mach:g} is outside 0 .. {MACH_MAX:g}: past it the section flow is "
+                             "transonic and the Karman-Tsien rule does not hold")
         if not ncrit > 0:
             raise ValueError(f"n_crit must be positive, got {ncrit}")
         for name, x in (("upper", xtr_upper), ("lower", xtr_lower)):

@@ -100,8 +100,12 @@ def flight_state(mach: float, alpha: float = 0.0, beta: float = 0.0, altitude: f
     """Flight condition from Mach and altitude (ISA), or from speed and density (Mach as given).
 
     With speed and density, viscosity comes from the ISA at the density altitude (as VSPAERO's
-    Re input would need it); Mach is kept as given, since it sets compressibility.
+    Re input would need it); Mach is kept as given, since it sets compressibility. Every aerodynamic
+    model here is subsonic, so a Mach number outside 0 <= M < 1 (or not finite) is refused here, once,
+    for the lattice and the lifting line alike.
     """
+    if not (math.isfinite(mach) and 0.0 <= mach < 1.0):
+        raise AtmosphereError(f"Mach {mach:g} is outside 0 <= M < 1: the aerodynamic models are subsonic")
     if altitude is not None:
         atm = isa(altitude)
         speed = mach * atm.speed_of_sound

@@ -17,6 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
+from components.files import TextFileError, excerpt, read_text
+
 NACA_PATTERN = re.compile(r"^naca\s*-?\s*(\d{4}|\d{5})$", re.IGNORECASE)
 
 # 5-digit mean lines, design cl = 0.3 (first digit 2): p -> (m, k1) standard; (m, k1, k2/k1) reflexed.
@@ -138,9 +140,9 @@ def _five_digit_camber(xc, digits, designation):
 def read_coordinates(path: Path) -> Airfoil:
     """Read a Selig (TE-upper-LE-lower-TE) or Lednicer (counts line, upper LE->TE, lower LE->TE) file."""
     try:
-        lines = Path(path).read_text(errors="replace").splitlines()
-    except OSError as exc:
-        raise AirfoilError(f"cannot read airfoil file '{path}': {exc.strerror}") from None
+        lines = read_text(path, "airfoil file").splitlines()
+    except TextFileError as exc:
+        raise AirfoilError(str(exc)) from None
     name = lines[0].strip() if lines else ""
     rows = []
     for line in lines[1:]:
@@ -150,9 +152,9 @@ def read_coordinates(path: Path) -> Airfoil:
         try:
             values = [float(p) for p in parts[:2]]
         except ValueError:
-            raise AirfoilError(f"airfoil file '{path}': line '{line.strip()}' is not two numbers") from None
+            raise AirfoilError(f"airfoil file '{path}': line '{excerpt(line)}' is not two numbers") from None
         if len(values) != 2:
-            raise AirfoilError(f"airfoil file '{path}': line '{line.strip()}' is not two numbers")
+            raise AirfoilError(f"airfoil file '{path}': line '{excerpt(line)}' is not two numbers")
         rows.append(values)
     if len(rows) < 5:
         raise AirfoilError(f"airfoil file '{path}': fewer than 5 coordinate points")
@@ -193,24 +195,48 @@ class PolarTable:
 
 
 def read_polar_table(path: Path) -> PolarTable:
+    """A polar table CSV, checked as a section's polar must be: at least 3 rows of finite numbers,
+    alpha strictly increasing (no repeated angle), cd >= 0 where there is a cd column, and alpha in
+    degrees (lift rising faster than 0.5 per unit of the alpha column is no airfoil's in degrees:
+    thin-airfoil theory gives 0.11 per degree, 6.3 per radian; a fall, past stall, may be abrupt)."""
     try:
-        with open(path, newline="") as handle:
-            rows = [r for r in csv.reader(line for line in handle if not line.lstrip().startswith("#")) if r]
-    except OSError as exc:
-        raise AirfoilError(f"cannot read polar table '{path}': {exc.strerror}") from None
-    if len(rows) < 3:
-        raise AirfoilError(f"polar table '{path}': needs a header and at least 2 rows")
+        text = read_text(path, "polar table")
+    except TextFileError as exc:
+        raise AirfoilError(str(exc)) from None
+    rows = [r for r in csv.reader(line for line in text.splitlines() if not line.lstrip().startswith("#")) if r]
+    if len(rows) < 4:
+        raise AirfoilError(f"polar table '{path}': needs a header and at least 3 rows (it has {max(len(rows) - 1, 0)})")
     header = [h.strip().lower() for h in rows[0]]
     for required in ("alpha", "cl"):
         if required not in header:
-            raise AirfoilError(f"polar table '{path}': no '{required}' column (header: {', '.join(header)})")
-    try:
-        values = np.array([[float(v) for v in r] for r in rows[1:]])
-    except ValueError:
-        raise AirfoilError(f"polar table '{path}': non-numeric entry") from None
-    if values.shape[1] != len(header):
-        raise AirfoilError(f"polar table '{path}': rows do not match the header's {len(header)} columns")
-    return PolarTable(name=Path(path).stem, columns={h: values[:, i] for i, h in enumerate(header)})
+            raise AirfoilError(f"polar table '{path}': no '{required}' column (header: {excerpt(', '.join(header))})")
+    values = []
+    for number, row in enumerate(rows[1:], start=2):
+        try:
+            values.append([float(v) for v in row])
+        except ValueError:
+            raise AirfoilError(f"polar table '{path}': row {number}: '{excerpt(','.join(row))}' is not all numbers") from None
+        if len(row) != len(header):
+            raise AirfoilError(f"polar table '{path}': row {number} has {len(row)} columns, the header {len(header)}")
+    values = np.array(values)
+    columns = {h: values[:, i] for i, h in enumerate(header)}
+    bad = np.flatnonzero(~np.all(np.isfinite(values), axis=1))
+    if len(bad):
+        raise AirfoilError(f"polar table '{path}': row {bad[0] + 2}: a value is not finite (nan or inf)")
+    alpha, cl = columns["alpha"], columns["cl"]
+    steps = np.diff(alpha)
+    if np.any(steps <= 0):
+        k = int(np.flatnonzero(steps <= 0)[0])
+        raise AirfoilError(f"polar table '{path}': alpha must increase row by row (row {k + 3}: {alpha[k + 1]:g} after "
+                           f"{alpha[k]:g})")
+    if "cd" in columns and np.any(columns["cd"] < 0):
+        k = int(np.flatnonzero(columns["cd"] < 0)[0])
+        raise AirfoilError(f"polar table '{path}': row {k + 2}: cd {columns['cd'][k]:g} is negative")
+    slope = np.max(np.diff(cl) / steps)
+    if slope > 0.5:
+        raise AirfoilError(f"polar table '{path}': the lift slope reaches {slope:.2f} per unit of alpha; alpha must be "
+                           "in degrees (is the column in radians?)")
+    return PolarTable(name=Path(path).stem, columns=columns)
 
 
 def is_polar_table(path: Path) -> bool:

@@ -48,11 +48,64 @@ def check_aircraft(ac: Aircraft, surfaces: dict[str, SurfaceGeometry], line: Cal
             if part not in names:
                 add(("fidelity", "drag", key, part), f"'{part}' is not a surface or body of this aircraft "
                     f"({', '.join(names)})")
+    _check_size(ac, add)
+    _check_altitude(ac, add)
     if not surfaces or problems:
         return problems  # attachments and overlaps are only meaningful on well-formed surfaces
     _check_coincident(ac, surfaces, b_ref, add)
     _check_attachments(ac, surfaces, add)
     return problems
+
+
+# Memory of the solvers, measured: the lattice peaks at about 22 bytes per panel pair (6400 panels take
+# 0.9 GB: influence matrix, its factors, the unit solutions' induced velocities); the lifting line keeps
+# two (n, n, 3) velocity tensors and its Jacobian, about 60 bytes per station pair. With headroom:
+LATTICE_BYTES_PER_PAIR = 40
+LINE_BYTES_PER_PAIR = 80
+MEMORY_LIMIT_GB = 8.0  # default; MDAO_MEMORY_LIMIT_GB (or mdao --memory-limit) raises it
+
+
+def memory_limit_gb() -> float:
+    import os
+
+    try:
+        return float(os.environ.get("MDAO_MEMORY_LIMIT_GB", MEMORY_LIMIT_GB))
+    except ValueError:
+        return MEMORY_LIMIT_GB
+
+
+def _check_size(ac: Aircraft, add):
+    """Refuse, before any allocation, a mesh whose solve would need more memory than the limit: the
+    estimate and the limit are in the message, on the surface with the most panels."""
+    from components.geometry.bodies import PLATE_CHORDWISE, PLATE_SPANWISE
+
+    panels, stations = [], []
+    for surf in ac.surfaces:
+        halves = 2 if surf.symmetric else 1
+        panels.append(surf.panels.chordwise * surf.panels.spanwise * halves)
+        stations.append(surf.panels.spanwise * halves)
+    plates = sum(2 * PLATE_CHORDWISE * PLATE_SPANWISE * (2 if b.symmetric else 1) for b in ac.bodies)
+    n_panels, n_stations = sum(panels) + plates, sum(stations)
+    need = max(LATTICE_BYTES_PER_PAIR * float(n_panels) ** 2, LINE_BYTES_PER_PAIR * float(n_stations) ** 2) / 1e9
+    limit = memory_limit_gb()
+    if need > limit and panels:
+        i = int(max(range(len(panels)), key=panels.__getitem__))
+        add(("surfaces", i, "panels"), f"{n_panels} lattice panels ({n_stations} lifting-line stations) in all need "
+            f"about {need:,.1f} GB, over the {limit:g} GB limit (mdao --memory-limit GB, or MDAO_MEMORY_LIMIT_GB, "
+            "raises it)")
+
+
+def _check_altitude(ac: Aircraft, add):
+    """The flight altitude within the ISA 1976 model's range (which `analyze` would otherwise refuse)."""
+    from components.atmosphere.isa import H_MAX, H_MIN
+
+    if ac.flight.altitude is None:
+        return
+    per_metre = 1 / 0.3048 if ac.units.length == "ft" else 1.0
+    metres = ac.flight.altitude / per_metre
+    if not H_MIN <= metres <= H_MAX:
+        add(("flight", "altitude"), f"{ac.flight.altitude:g} {ac.units.length} is outside the ISA model's range "
+            f"{H_MIN * per_metre:g} .. {H_MAX * per_metre:g} {ac.units.length}")
 
 
 def _check_sections(surf, i: int, b_ref: float, add):

@@ -13,6 +13,7 @@ from typing import Any
 import yaml
 from pydantic import BaseModel, ValidationError
 
+from components.files import TextFileError, read_text
 from components.geometry.airfoils import AirfoilError, load_airfoil, read_polar_table
 from components.geometry.surface import AttachSpec, ControlSpec, SurfaceGeometry, follow_hosts, resolve_order
 
@@ -45,18 +46,57 @@ class ConfigError(Exception):
 # ----------------------------------------------------------------------------- YAML with line numbers
 
 
+MAX_YAML_BYTES = 1024 * 1024  # the largest configuration here is 12 kB
+MAX_EXPANDED_NODES = 200_000  # YAML nodes once every alias is expanded: far above any real file (about 2000)
+
+
+class YamlLimitError(ValueError):
+    """A document whose aliases expand it past MAX_EXPANDED_NODES (an alias bomb)."""
+
+
+def _expanded_size(root) -> int:
+    """The node count of a composed YAML graph with every alias expanded, in time linear in the graph:
+    each node's expanded size is computed once (an alias is the same node object, met again)."""
+    sizes: dict[int, int] = {}
+    order, stack = [], [root]
+    while stack:  # post-order without recursion: a deep document cannot exhaust the stack
+        node = stack.pop()
+        if id(node) in sizes:
+            continue
+        sizes[id(node)] = -1
+        order.append(node)
+        if isinstance(node, yaml.MappingNode):
+            stack.extend(v for pair in node.value for v in pair)
+        elif isinstance(node, yaml.SequenceNode):
+            stack.extend(node.value)
+    for node in reversed(order):
+        children = ([v for pair in node.value for v in pair] if isinstance(node, yaml.MappingNode)
+                    else node.value if isinstance(node, yaml.SequenceNode) else [])
+        sizes[id(node)] = min(1 + sum(max(sizes[id(c)], 1) for c in children), 10 * MAX_EXPANDED_NODES)
+    return sizes[id(root)]
+
+
 class _Locator:
-    """Maps field paths (tuples of keys and indices) to 1-based YAML line numbers."""
+    """Maps field paths (tuples of keys and indices) to 1-based YAML line numbers. A node met again
+    through an alias is not walked again, so an aliased document costs no more than its text."""
 
     def __init__(self, text: str):
         self.lines: dict[tuple, int] = {}
         self.duplicates: list[tuple[tuple, int]] = []
+        self._seen: set[int] = set()
         node = yaml.compose(text, Loader=yaml.SafeLoader)
         if node is not None:
+            size = _expanded_size(node)
+            if size > MAX_EXPANDED_NODES:
+                raise YamlLimitError(f"its aliases expand it to over {MAX_EXPANDED_NODES:,} values (an alias bomb?); "
+                                     "a configuration needs a few thousand")
             self._walk(node, ())
 
     def _walk(self, node, path):
         self.lines.setdefault(path, node.start_mark.line + 1)
+        if id(node) in self._seen:
+            return
+        self._seen.add(id(node))
         if isinstance(node, yaml.MappingNode):
             seen = set()
             for key_node, value_node in node.value:
@@ -93,15 +133,17 @@ def format_path(loc: tuple, data: Any = None) -> str:
 
 def _read_yaml(path: Path) -> tuple[Any, _Locator | None, list[Problem]]:
     name = str(path)
-    try:
-        text = path.read_text()
-    except FileNotFoundError:
+    if not path.exists():
         return None, None, [Problem(name, "", None, "file not found")]
-    except OSError as exc:
-        return None, None, [Problem(name, "", None, f"cannot read: {exc.strerror}")]
     try:
+        text = read_text(path, "YAML file", MAX_YAML_BYTES)
+    except TextFileError as exc:
+        return None, None, [Problem(name, "", None, str(exc).split(": ", 1)[1])]
+    try:
+        locator = _Locator(text)  # first: it refuses an alias bomb before anything expands it
         data = yaml.safe_load(text)
-        locator = _Locator(text)
+    except YamlLimitError as exc:
+        return None, None, [Problem(name, "", None, str(exc))]
     except yaml.MarkedYAMLError as exc:
         line = exc.problem_mark.line + 1 if exc.problem_mark else None
         return None, None, [Problem(name, "", line, f"YAML syntax error: {exc.problem}")]

@@ -10,14 +10,54 @@ field (folding sections, strut ends meeting another surface, airfoil files) live
 """
 from __future__ import annotations
 
+import re
+from pathlib import Path
 from typing import Annotated, Literal, Optional
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, model_validator
 
 PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
 Vector3 = Annotated[list[FiniteFloat], Field(min_length=3, max_length=3)]
+# Physical ranges, in the file's units (m or ft, kg or slug): wide enough for any aircraft, narrow enough
+# that a product or a square of them stays finite (a leading edge at 1e300 gave a span of inf and AR nan).
+LENGTH_MAX = 1e5
+Length = Annotated[float, Field(gt=0, le=LENGTH_MAX, allow_inf_nan=False)]
+NonNegativeLength = Annotated[float, Field(ge=0, le=LENGTH_MAX, allow_inf_nan=False)]
+Area = Annotated[float, Field(gt=0, le=LENGTH_MAX**2, allow_inf_nan=False)]
+Point = Annotated[list[Annotated[float, Field(ge=-LENGTH_MAX, le=LENGTH_MAX, allow_inf_nan=False)]],
+                  Field(min_length=3, max_length=3)]
+MassValue = Annotated[float, Field(gt=0, le=1e9, allow_inf_nan=False)]
+MomentOfInertia = Annotated[float, Field(gt=0, le=1e15, allow_inf_nan=False)]
+SAFE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.+-]{0,63}")
+
+
+def _safe_name(value: str) -> str:
+    """A name that becomes part of file names (results/<name>, <name>.stab) and variable names
+    (<surface>:twist): no path separators, no '..', nothing a shell or a path would read otherwise."""
+    if not SAFE_NAME.fullmatch(value) or ".." in value:
+        raise ValueError(f"'{value[:40]}' is not a usable name: 1 to 64 letters, digits, '_', '.', '+' or '-', "
+                         "starting with a letter or digit (it becomes part of file and variable names)")
+    return value
+
+
+def _relative_folder(value: str) -> str:
+    """A folder given relative to the study file, and staying below it: no absolute path, no '..'."""
+    parts = Path(value).parts
+    if Path(value).is_absolute() or ".." in parts or not parts:
+        raise ValueError(f"'{value[:60]}' must be a folder relative to the study file, without '..'")
+    return value
+
+
+def _plain_file(value: str) -> str:
+    """A file name with no folder part (it is placed in the results folder)."""
+    if Path(value).name != value or value in ("", ".", "..") or not SAFE_NAME.fullmatch(value):
+        raise ValueError(f"'{value[:60]}' must be a plain file name (letters, digits, '_', '.', '-'), no folder")
+    return value
+
+
+SafeName = Annotated[str, AfterValidator(_safe_name)]
 
 
 class StrictModel(BaseModel):
@@ -33,15 +73,15 @@ class Units(StrictModel):
 
 
 class Reference(StrictModel):
-    area: PositiveFloat = Field(description="Reference area S_ref, length^2.")
-    chord: PositiveFloat = Field(description="Reference chord c_ref (pitching moment, q), length.")
-    span: PositiveFloat = Field(description="Reference span b_ref (rolling/yawing moment, p, r), length.")
-    cg: Vector3 = Field(description="Moment reference point [x, y, z], geometry axes, length.")
+    area: Area = Field(description="Reference area S_ref, length^2.")
+    chord: Length = Field(description="Reference chord c_ref (pitching moment, q), length.")
+    span: Length = Field(description="Reference span b_ref (rolling/yawing moment, p, r), length.")
+    cg: Point = Field(description="Moment reference point [x, y, z], geometry axes, length.")
 
 
 class Section(StrictModel):
-    le: Vector3 = Field(description="Leading-edge point [x, y, z], geometry axes, length.")
-    chord: PositiveFloat = Field(description="Section chord, length.")
+    le: Point = Field(description="Leading-edge point [x, y, z], geometry axes, length.")
+    chord: Length = Field(description="Section chord, length.")
     twist: FiniteFloat = Field(0.0, description="Incidence about the spanwise axis, deg, positive nose up.")
     airfoil: str = Field(
         "naca0012",
@@ -56,7 +96,7 @@ class Section(StrictModel):
 
 class PolarRef(StrictModel):
     file: str = Field(min_length=1, description="Polar table CSV (columns alpha deg, cl, cd[, cm]), relative to the YAML file.")
-    re: PositiveFloat = Field(description="Reynolds number of the table.")
+    re: Annotated[float, Field(ge=1e3, le=1e10, allow_inf_nan=False)] = Field(description="Reynolds number of the table.")
 
 
 class Panels(StrictModel):
@@ -66,7 +106,7 @@ class Panels(StrictModel):
 
 
 class Control(StrictModel):
-    name: str = Field(min_length=1)
+    name: SafeName
     eta: Annotated[list[Annotated[float, Field(ge=0, le=1)]], Field(min_length=2, max_length=2)] = Field(
         description="[start, end] spanwise extent as fractions of the surface's (semi)span."
     )
@@ -97,7 +137,7 @@ class Attachment(StrictModel):
 
 
 class Surface(StrictModel):
-    name: str = Field(min_length=1)
+    name: SafeName
     role: Literal["wing", "htail", "vtail", "canard", "strut", "jury", "fin"]
     symmetric: bool = Field(description="true: sections describe the right half (y >= 0), mirrored about y = 0.")
     sections: list[Section] = Field(min_length=2, description="Root to tip.")
@@ -110,13 +150,13 @@ class Surface(StrictModel):
 
 
 class Body(StrictModel):
-    name: str = Field(min_length=1)
+    name: SafeName
     role: Literal["fuselage", "pod", "nacelle"]
-    length: PositiveFloat
-    max_diameter: PositiveFloat
-    nose_length: NonNegativeFloat
-    tail_length: NonNegativeFloat
-    position: Vector3 = Field(description="Nose point [x, y, z], geometry axes, length.")
+    length: Length
+    max_diameter: Length
+    nose_length: NonNegativeLength
+    tail_length: NonNegativeLength
+    position: Point = Field(description="Nose point [x, y, z], geometry axes, length.")
     symmetric: bool = Field(False, description="true: a mirrored twin at -y.")
 
     @model_validator(mode="after")
@@ -129,9 +169,9 @@ class Body(StrictModel):
 
 
 class Inertia(StrictModel):
-    Ixx: PositiveFloat
-    Iyy: PositiveFloat
-    Izz: PositiveFloat
+    Ixx: MomentOfInertia
+    Iyy: MomentOfInertia
+    Izz: MomentOfInertia
     Ixz: FiniteFloat = 0.0
 
     @model_validator(mode="after")
@@ -145,16 +185,16 @@ class Inertia(StrictModel):
 
 
 class Mass(StrictModel):
-    mass: PositiveFloat
-    cg: Vector3
+    mass: MassValue
+    cg: Point
     inertia: Inertia = Field(description="Body-axis inertia about the cg, mass*length^2.")
 
 
 class Flight(StrictModel):
     mach: Annotated[float, Field(ge=0, allow_inf_nan=False)] = 0.0
     altitude: Optional[FiniteFloat] = Field(None, description="Geopotential altitude (ISA 1976), length.")
-    speed: Optional[PositiveFloat] = Field(None, description="True airspeed, length/s.")
-    density: Optional[PositiveFloat] = Field(None, description="Air density, mass/length^3.")
+    speed: Optional[Annotated[float, Field(gt=0, le=1e4, allow_inf_nan=False)]] = Field(None, description="True airspeed, length/s.")
+    density: Optional[Annotated[float, Field(gt=0, le=100, allow_inf_nan=False)]] = Field(None, description="Air density, mass/length^3.")
     alpha: FiniteFloat = Field(0.0, description="Angle of attack, deg.")
     beta: FiniteFloat = Field(0.0, description="Sideslip angle, deg, positive wind from the right.")
 
@@ -303,7 +343,7 @@ class Fidelity(StrictModel):
 
 
 class Aircraft(StrictModel):
-    name: str = Field(min_length=1)
+    name: SafeName
     units: Units
     reference: Reference
     surfaces: list[Surface] = Field(min_length=1)
@@ -317,7 +357,7 @@ class Aircraft(StrictModel):
 
 
 class AnalysisPoint(StrictModel):
-    name: str = Field(min_length=1)
+    name: SafeName
     mach: Optional[Annotated[float, Field(ge=0)]] = None
     alpha: Optional[FiniteFloat] = Field(None, description="Angle of attack, deg (with CL: the starting guess).")
     CL: Optional[FiniteFloat] = Field(
@@ -400,14 +440,14 @@ class Driver(StrictModel):
 
 
 class Recorder(StrictModel):
-    file: str = "cases.sql"
+    file: Annotated[str, AfterValidator(_plain_file)] = "cases.sql"
     record_derivatives: bool = False
     record: list[str] = Field(default_factory=list, description="Further outputs to record in every driver "
                               "case, at every point that has them, e.g. [aero:L_over_D, aero:CD].")
 
 
 class Study(StrictModel):
-    name: str = Field(min_length=1)
+    name: SafeName
     aircraft: str = Field(description="Aircraft YAML, relative to the study file.")
     fidelity: Optional[Fidelity] = None
     points: list[AnalysisPoint] = Field(min_length=1)
@@ -416,7 +456,8 @@ class Study(StrictModel):
     objective: Optional[Objective] = None
     driver: Driver = Field(default_factory=Driver)
     recorder: Recorder = Field(default_factory=Recorder)
-    results: str = Field("results", description="Results folder, relative to the study file.")
+    results: Annotated[str, AfterValidator(_relative_folder)] = Field(
+        "results", description="Results folder, relative to the study file, below it.")
 
 
 # ----------------------------------------------------------------------------- simulations
@@ -509,7 +550,7 @@ class SimGust(StrictModel):
 
 
 class Simulation(StrictModel):
-    name: str = Field(min_length=1)
+    name: SafeName
     units: Literal["m", "ft"] = Field("m", description="Length unit of the file.")
     vehicle: SimVehicle
     earth: Literal["wgs84", "flat"] = "wgs84"

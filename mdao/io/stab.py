@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 import math
 import re
 from dataclasses import dataclass, field
@@ -36,6 +35,7 @@ from pathlib import Path
 from components.stability import COEFFICIENTS
 
 from ..config.loader import length_factor
+from .jsonout import dumps, write_atomic
 
 CASE_HEADER = "*" * 185  # OpenVSP's reader recognises a case header by this exact line
 SLUG = 14.593902937206364  # kg
@@ -246,8 +246,7 @@ def write_stability(st, folder: Path) -> list[Path]:
     r = st.result
     stem = f"{st.aircraft.name}_a{r.condition.alpha:g}_m{r.mach:g}_{st.fidelity}_{r.compressibility}"
     paths = [folder / f"{stem}.stab", folder / f"{stem}.st", folder / f"{stem}.csv", folder / f"{stem}.json"]
-    paths[0].write_text(stab_text(st))
-    paths[1].write_text(st_text(st))
-    paths[2].write_text(stab_csv(st))
-    paths[3].write_text(json.dumps(summary(st), indent=2) + "\n")
+    text = dumps(summary(st), "stability derivatives", indent=2)  # first: a non-finite result writes nothing
+    for path, content in zip(paths, (stab_text(st), st_text(st), stab_csv(st), text + "\n")):
+        write_atomic(path, content)
     return paths

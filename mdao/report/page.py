@@ -87,8 +87,11 @@ def _markdown(path: Path) -> tuple[str, str]:
 def _study_section(folder: Path, databases: list[Path]) -> str:
     from ..studies.run import results_text, study_table, summarise
 
-    summary = summarise(databases)
-    return f"<pre>{_e(results_text(summary, study_table(databases)))}</pre>"
+    try:
+        summary = summarise(databases)
+        return f"<pre>{_e(results_text(summary, study_table(databases)))}</pre>"
+    except Exception as exc:  # a file named like a case database that is not one: say so, show the rest
+        return f"<p>The case databases could not be read ({_e(', '.join(p.name for p in databases))}): {_e(exc)}</p>"
 
 
 def _n2_from(database: Path, target: Path) -> Path | None:
@@ -112,7 +115,7 @@ def write_page(folder: Path, title: str | None = None) -> Path:
     manifest = {}
     if (folder / "report.json").is_file():
         manifest = json.loads((folder / "report.json").read_text())
-    databases = case_files(folder)
+    databases = case_files(folder, manifest.get("case_stem"))
     if databases and not any(folder.glob("n2*.html")):
         _n2_from(databases[0], folder / "n2.html")
     title = title or manifest.get("title") or f"Results: {folder.name}"
@@ -161,8 +164,12 @@ def write_page(folder: Path, title: str | None = None) -> Path:
     return page
 
 
-def write_manifest(folder: Path, title: str, description: str, command: str) -> Path:
-    """`report.json`: what produced a results folder, for its page."""
+def write_manifest(folder: Path, title: str, description: str, command: str, case_stem: str | None = None) -> Path:
+    """`report.json`: what produced a results folder, for its page (case_stem: its recorder's case
+    databases, <case_stem>.sql and the like, when other files beside them could be taken for some)."""
     path = Path(folder) / "report.json"
-    path.write_text(json.dumps({"title": title, "description": description, "command": command}, indent=2) + "\n")
+    manifest = {"title": title, "description": description, "command": command}
+    if case_stem:
+        manifest["case_stem"] = case_stem
+    path.write_text(json.dumps(manifest, indent=2) + "\n")
     return path

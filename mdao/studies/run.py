@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import contextlib
 import io
-import json
+import re
 import time
 import warnings
 from pathlib import Path
@@ -21,6 +21,7 @@ import openmdao.api as om
 from ..config.loader import LoadedStudy
 from ..config.schema import StabilityFidelity
 from ..dsm import context_of, point_group, rows_for, with_fidelity, with_splines
+from ..io.jsonout import dumps, nulls_for_non_finite, write_atomic
 
 PER_POINT_PREFIXES = ("flight:", "aero:", "control:", "stab:")
 
@@ -245,9 +246,20 @@ def mpi_rank() -> int:
     return MPI.COMM_WORLD.rank if MPI is not None else 0
 
 
-def case_files(folder: Path) -> list[Path]:
-    """The folder's case databases, including the per-rank files of a parallel DOE (cases.sql_0, ...)."""
-    return sorted(p for p in folder.glob("*.sql*") if p.is_file() and not p.name.endswith("_meta"))
+_CASE_FILE = re.compile(r"(?P<stem>[A-Za-z0-9][\w.+-]*?)(_rank\d+)?(\.\d+)?\.sql(_\d+)?")
+
+
+def case_files(folder: Path, stem: str | None = None) -> list[Path]:
+    """The folder's case databases as this project names them: <stem>.sql, the per-rank files of a
+    parallel DOE (<stem>_rank<k>.sql, or OpenMDAO's <stem>.sql_<k>) and those a resume set aside
+    (<stem>.<n>.sql); with `stem`, only that recorder's. Nothing else: a user's `backup.sql.gz`,
+    `notes.sql.txt` or `important.sqlite` is never taken for one (and never deleted by --overwrite)."""
+    out = []
+    for p in folder.glob("*.sql*"):
+        m = _CASE_FILE.fullmatch(p.name)
+        if m and p.is_file() and (stem is None or m.group("stem") == stem):
+            out.append(p)
+    return sorted(out)
 
 
 def results_folder(loaded: LoadedStudy) -> Path:
@@ -265,7 +277,8 @@ def run_study(loaded: LoadedStudy, out: Path | None = None, resume: bool = False
         if loaded.study.driver.type != "doe":
             raise StudyError("under MPI only DOE studies run (their cases are spread over the ranks)")
         case_file = folder / f"{case_file.stem}_rank{mpi_rank()}{case_file.suffix}"
-    previous = case_files(folder)
+    stem = Path(loaded.study.recorder.file).stem
+    previous = case_files(folder, stem)
     if mpi_size() > 1:
         from openmdao.utils.mpi import MPI
 
@@ -289,7 +302,7 @@ def run_study(loaded: LoadedStudy, out: Path | None = None, resume: bool = False
     prob = build_problem(loaded, case_file)
     skipped = 0
     if resume and previous:
-        done = _finished_design_points(case_files(folder))
+        done = _finished_design_points(case_files(folder, stem))
         todo = [case for case in doe_cases(prob, loaded.study)
                 if not any(_same_point(case, d) for d in done)]
         skipped = len(doe_cases(prob, loaded.study)) - len(todo)
@@ -308,15 +321,15 @@ def run_study(loaded: LoadedStudy, out: Path | None = None, resume: bool = False
         MPI.COMM_WORLD.barrier()  # every rank's cases are on disk before rank 0 summarises
         if mpi_rank() != 0:
             return {"rank": mpi_rank()}
-    summary = summarise(case_files(folder), loaded.study)
+    summary = summarise(case_files(folder, stem), loaded.study)
     summary.update(study=loaded.study.name, driver=loaded.study.driver.type, seconds=seconds,
                    success=bool(result.success) if hasattr(result, "success") else not result,
                    resumed_skipping=skipped,
                    driver_message=" ".join(line.strip() for line in chatter.getvalue().splitlines()
                                            if line.strip() and not line.startswith("---")))
-    (folder / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    write_atomic(folder / "summary.json", dumps(nulls_for_non_finite(summary), "study summary", indent=2) + "\n")
     summary["ranks"] = mpi_size()
-    summary.update(study_plots(study_table(case_files(folder)), folder))
+    summary.update(study_plots(study_table(case_files(folder, stem)), folder))
     summary["folder"] = str(folder)
     summary["report"] = str(write_study_page(loaded, folder))
     return summary
@@ -342,7 +355,7 @@ def write_study_page(loaded: LoadedStudy, folder: Path) -> Path:
     write_manifest(folder, f"Study {study.name}: {study.driver.type} on {matrix.aircraft.name}",
                    f"{loaded.path}: {study.driver.type} driver, {_count(len(study.design_variables), 'design variable')}, "
                    f"{_count(len(study.constraints), 'constraint')}; the case database is {study.recorder.file}.",
-                   f"mdao run {loaded.path} --out {folder}")
+                   f"mdao run {loaded.path} --out {folder}", case_stem=Path(study.recorder.file).stem)
     return write_page(folder)
 
 

@@ -64,7 +64,7 @@ def test_dsm_writes_n2(tmp_path, capsys):
 def test_bad_flag_is_a_one_line_error(capsys):
     assert main(["analyze", str(CONFIGS / "tbw"), "--alpha", "two"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "invalid float value" in err[0]
+    assert len(err) == 1 and "argument --alpha" in err[0] and "'two' is not a number" in err[0]
 
 
 def test_missing_file(capsys):

@@ -221,7 +221,7 @@ def test_cli_viscous_polar_json_and_lifting_line_table(capsys, tmp_path, monkeyp
     assert table.columns["cl"] == pytest.approx([p["cl"] for p in out["points"]], abs=1e-5)
     assert main(["polar", "naca2412", "--re", "-3", "--alpha", "0", "4", "2"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "Reynolds" in err[0]
+    assert len(err) == 1 and "argument --re" in err[0] and "outside [10000, 1e+09]" in err[0]
 
 
 def test_cli_polar_plot_draws_lift_moment_and_drag_polar(capsys, tmp_path, monkeypatch):
