@@ -399,7 +399,8 @@ def _viscous_polar(args, shape, panel, alphas) -> int:
         else:
             rows, from_cache = cached_polar(panel, args.re, alphas, args.ncrit, xtr, args.mach,
                                             cache_dir=False if args.no_cache else None,
-                                            progress=polar_progress(), post_stall=args.post_stall)
+                                            progress=polar_progress(), post_stall=args.post_stall,
+                                            warn=lambda message: print(f"mdao polar: {message}", file=sys.stderr))
     except ValueError as exc:
         raise CliError(f"mdao polar: {args.airfoil}: {exc}") from None
     if args.surface:

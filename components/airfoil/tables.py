@@ -45,29 +45,75 @@ def table_key(panel: PanelAirfoil, reynolds: float, mach: float, ncrit: float, x
 
 def cached_polar(panel: PanelAirfoil, reynolds: float, alphas, ncrit: float = 11.0,
                  xtr=(1.0, 1.0), mach: float = 0.0, cache_dir: Path | None = None,
-                 progress=None, post_stall: bool = False) -> tuple[list[dict], bool]:
+                 progress=None, post_stall: bool = False, warn=None) -> tuple[list[dict], bool]:
     """Polar rows (see `viscous_rows`) and whether they came from the cache. cache_dir=None uses
-    `default_cache_dir()`; pass False to neither read nor write the cache."""
+    `default_cache_dir()`; pass False to neither read nor write the cache.
+
+    An entry is used only if it is whole and unchanged: its checksum matches its points, it holds one
+    row per requested angle with the keys the rows have, and every converged row is finite. Anything
+    else (a truncated or edited file, a NaN served as converged) is recomputed and replaced, and
+    `warn(message)` (default: warnings.warn) says so. A cache that cannot be written is a warning,
+    never a lost result. Each process writes its own temporary file and renames it over the entry, so
+    two processes computing the same polar cannot interleave their writes."""
+    import warnings
+
+    warn = warn or (lambda message: warnings.warn(message, stacklevel=3))
     alphas = [float(a) for a in np.atleast_1d(alphas)]
     path = None
     if cache_dir is not False:
         folder = Path(cache_dir) if cache_dir else default_cache_dir()
         path = folder / f"{table_key(panel, reynolds, mach, ncrit, xtr, alphas, post_stall)}.json"
         if path.is_file():
+            problem = None
             try:
-                return json.loads(path.read_text())["points"], True
-            except (OSError, ValueError, KeyError):
-                pass  # an unreadable entry is recomputed and replaced
+                entry = json.loads(path.read_text())
+                problem = _entry_problem(entry, alphas)
+            except (OSError, ValueError, TypeError, AttributeError) as exc:
+                problem = f"unreadable ({type(exc).__name__})"
+            if problem is None:
+                return entry["points"], True
+            warn(f"polar cache entry {path.name}: {problem}; recomputed")
     rows = [{**row, "re": float(reynolds), "mach": float(mach)}
             for row in viscous_rows(viscous_polar(panel, reynolds, alphas, ncrit, tuple(xtr), mach, progress,
                                                   post_stall))]
     if path is not None:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(".tmp")
-        tmp.write_text(json.dumps({"re": reynolds, "mach": mach, "ncrit": ncrit, "xtr": list(xtr),
-                                   "version": SOLVER_VERSION, "post_stall": bool(post_stall), "points": rows}, allow_nan=True))
-        tmp.replace(path)
+        points = json.dumps(rows, allow_nan=True, sort_keys=True)
+        entry = {"re": reynolds, "mach": mach, "ncrit": ncrit, "xtr": list(xtr), "version": SOLVER_VERSION,
+                 "post_stall": bool(post_stall), "points": rows, "sha256": hashlib.sha256(points.encode()).hexdigest()}
+        tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp")
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            tmp.write_text(json.dumps(entry, allow_nan=True))
+            tmp.replace(path)
+        except OSError as exc:
+            warn(f"polar cache {path.parent}: not written ({exc.strerror}); the polar is used as computed")
+            if tmp.parent.is_dir():
+                tmp.unlink(missing_ok=True)
     return rows, False
+
+
+ROW_KEYS = ("alpha_deg", "cl", "cd", "cdp", "cdf", "cm", "xtr_upper", "xtr_lower", "converged")
+
+
+def _entry_problem(entry, alphas) -> str | None:
+    """Why a cache entry must not be used, or None."""
+    import math
+
+    if not isinstance(entry, dict) or not isinstance(entry.get("points"), list):
+        return "not a polar entry"
+    if "sha256" not in entry:
+        return "written without a checksum (by an earlier version)"
+    points = entry["points"]
+    digest = hashlib.sha256(json.dumps(points, allow_nan=True, sort_keys=True).encode()).hexdigest()
+    if entry.get("sha256") != digest:
+        return "checksum does not match its points (edited or truncated)"
+    if len(points) != len(alphas) or any(not isinstance(p, dict) or any(k not in p for k in ROW_KEYS) for p in points):
+        return "rows do not match the requested angles"
+    for p in points:
+        if p["converged"] and not all(isinstance(p[k], (int, float)) and math.isfinite(p[k])
+                                      for k in ("alpha_deg", "cl", "cd", "cm")):
+            return f"alpha {p['alpha_deg']}: a converged point that is not finite"
+    return None
 
 
 # section polars for the lifting line (fidelity.airfoil.method viscous_panel): the angles span stall, the Reynolds

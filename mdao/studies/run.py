@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import contextlib
 import io
+import json
 import re
 import time
 import warnings
@@ -269,9 +270,54 @@ def results_folder(loaded: LoadedStudy) -> Path:
 def run_study(loaded: LoadedStudy, out: Path | None = None, resume: bool = False, overwrite: bool = False) -> dict:
     """Run a study into its results folder. An existing case database is never overwritten silently:
     `resume` continues a DOE with the cases it has not run yet (the finished ones stay in their file),
-    `overwrite` starts again."""
+    `overwrite` starts again. One run at a time writes a folder: a second one is refused while the
+    first holds the folder's lock. `resume` refuses a study whose definition (or aircraft file) has
+    changed since its cases were run, and says what changed (study.json records it)."""
     folder = out or results_folder(loaded)
     folder.mkdir(parents=True, exist_ok=True)
+    with _folder_lock(folder):
+        return _run_study(loaded, folder, resume, overwrite)
+
+
+@contextlib.contextmanager
+def _folder_lock(folder: Path):
+    """An exclusive, non-blocking lock on the results folder (rank 0 takes it for all ranks)."""
+    import fcntl
+
+    if mpi_rank() != 0:
+        yield
+        return
+    handle = open(folder / ".mdao-run.lock", "w")
+    try:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise StudyError(f"{folder}: another `mdao run` is writing this folder; wait for it to end, or give "
+                             "another --out") from None
+        yield
+    finally:
+        handle.close()
+
+
+def study_definition(loaded: LoadedStudy) -> dict:
+    """What a study's cases depend on: its definition, and its aircraft file's content."""
+    import hashlib
+
+    return {"study": loaded.study.model_dump(mode="json"),
+            "aircraft_sha256": hashlib.sha256(Path(loaded.aircraft.path).read_bytes()).hexdigest()}
+
+
+def _changes(old, new, prefix: str = "") -> list[str]:
+    """The dotted keys at which two definitions differ."""
+    if isinstance(old, dict) and isinstance(new, dict):
+        out = []
+        for key in sorted(set(old) | set(new), key=str):
+            out += _changes(old.get(key), new.get(key), f"{prefix}.{key}" if prefix else str(key))
+        return out
+    return [] if old == new else [prefix or "<study>"]
+
+
+def _run_study(loaded: LoadedStudy, folder: Path, resume: bool, overwrite: bool) -> dict:
     case_file = folder / loaded.study.recorder.file
     if mpi_size() > 1:
         if loaded.study.driver.type != "doe":
@@ -297,6 +343,17 @@ def run_study(loaded: LoadedStudy, out: Path | None = None, resume: bool = False
             from openmdao.utils.mpi import MPI
 
             MPI.COMM_WORLD.barrier()
+    record, definition = folder / "study.json", study_definition(loaded)
+    if resume and previous:
+        if not record.is_file():
+            raise StudyError(f"--resume: {folder} has no study.json recording what its cases were run with, so an "
+                             "edited study cannot be told apart; run with --overwrite")
+        changed = _changes(json.loads(record.read_text()), definition)
+        if changed:
+            raise StudyError(f"--resume: the study changed since its cases were run ({', '.join(changed[:5])}); "
+                             "run it with --overwrite, or into another --out")
+    elif mpi_rank() == 0:
+        write_atomic(record, json.dumps(definition, indent=2) + "\n")
     if resume and case_file.exists():
         case_file.rename(folder / f"{case_file.stem}.{len(previous)}{case_file.suffix}")
     prob = build_problem(loaded, case_file)

@@ -145,3 +145,54 @@ def test_a_non_finite_result_is_refused_naming_its_field():
     with pytest.raises(NonFiniteResult, match=r"stability derivatives: derivatives\.CLa is not finite"):
         dumps({"aircraft": "x", "derivatives": {"CLa": float("nan")}}, "stability derivatives")
     assert dumps({"a": [1.0, 2.0]}, "x") == '{"a": [1.0, 2.0]}'
+
+
+def test_a_second_run_into_a_locked_folder_is_refused_and_writes_nothing(tmp_path, capsys):
+    """Two runs into one folder used to interleave and leave an empty cases.sql that broke every later
+    --resume: while one run holds the folder's lock, a second is refused before it creates anything."""
+    import fcntl
+
+    study = minimal_study(tmp_path / "study.yaml", "driver: {type: doe, doe: full_factorial, samples: 2}")
+    out = tmp_path / "out"
+    out.mkdir()
+    with open(out / ".mdao-run.lock", "w") as held:
+        fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        assert "another `mdao run` is writing this folder" in one_line_error(capsys, ["run", str(study), "--out", str(out)])
+    assert sorted(p.name for p in out.iterdir()) == [".mdao-run.lock"]
+    assert main(["run", str(study), "--out", str(out)]) == 0  # once released, the folder is free
+
+
+def test_a_damaged_polar_cache_entry_is_recomputed_never_served(tmp_path):
+    """An entry that is empty, lacks keys, holds a NaN marked converged, or was edited, is detected (its
+    schema and checksum), reported and recomputed; a cache that cannot be written is a warning and the
+    computed polar is still returned."""
+    from components.airfoil.polar import panel_airfoil, section
+    from components.airfoil.tables import cached_polar
+
+    panel = panel_airfoil(section("naca0012"), 120)
+    args = (panel, 1e6, [0.0, 2.0], 9.0, (1.0, 1.0), 0.0)
+    warnings = []
+    rows, cached = cached_polar(*args, cache_dir=tmp_path, warn=warnings.append)
+    assert not cached and not warnings
+    entry = next(tmp_path.glob("*.json"))
+    good = json.loads(entry.read_text())
+    assert cached_polar(*args, cache_dir=tmp_path, warn=warnings.append) == (rows, True)
+    edited = json.loads(entry.read_text())
+    edited["points"][1]["cl"] = 9.0
+    nan = json.loads(entry.read_text())
+    nan["points"][0]["cl"] = float("nan")
+    missing = {k: v for k, v in good.items() if k != "points"}
+    for damaged, why in (("[]", "not a polar entry"), (json.dumps(missing), "not a polar entry"),
+                         (json.dumps(edited), "checksum"), (json.dumps(nan, allow_nan=True), "checksum"),
+                         ('{"points": [', "unreadable")):
+        entry.write_text(damaged)
+        warnings.clear()
+        again, cached = cached_polar(*args, cache_dir=tmp_path, warn=warnings.append)
+        assert not cached and again[1]["cl"] == pytest.approx(rows[1]["cl"], abs=1e-12)
+        assert len(warnings) == 1 and why in warnings[0], (damaged, warnings)
+    blocked = tmp_path / "not_a_folder"
+    blocked.write_text("a file where the cache folder should be")
+    warnings.clear()
+    again, cached = cached_polar(*args, cache_dir=blocked, warn=warnings.append)
+    assert not cached and again[0]["cl"] == pytest.approx(rows[0]["cl"], abs=1e-12)
+    assert len(warnings) == 1 and "not written" in warnings[0]

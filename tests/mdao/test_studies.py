@@ -180,7 +180,9 @@ def test_plugin_api_and_entry_points():
 
 def test_doe_resume_and_no_silent_overwrite(tmp_path, capsys):
     """A second run refuses to overwrite; --resume runs only the missing DOE cases and keeps the
-    finished ones readable; results cover both files."""
+    finished ones readable; results cover both files. A study edited since its cases were run
+    (samples 2 -> 3) is refused by --resume, naming what changed (issue 21: it silently mixed two
+    designs of experiments)."""
     study = minimal_study(tmp_path / "doe.yaml", "driver: {type: doe, doe: lhs, samples: 4}")
     out = tmp_path / "results"
     assert main(["run", str(study), "--out", str(out)]) == 0
@@ -188,15 +190,15 @@ def test_doe_resume_and_no_silent_overwrite(tmp_path, capsys):
     assert first["cases"] == 4
     assert main(["run", str(study), "--out", str(out)]) == 2
     assert "already holds a case database" in capsys.readouterr().err
-    # Resume a full-factorial grid that contains an earlier grid's points: those are not run again.
     study.write_text(study.read_text().replace("doe: lhs, samples: 4", "doe: full_factorial, samples: 2"))
     assert main(["run", str(study), "--out", str(out), "--overwrite"]) == 0
     capsys.readouterr()
-    study.write_text(study.read_text().replace("samples: 2", "samples: 3"))
-    assert main(["run", str(study), "--out", str(out), "--resume"]) == 0
+    assert main(["run", str(study), "--out", str(out), "--resume"]) == 0  # nothing left to run
     resumed = json.loads(capsys.readouterr().out)
-    assert resumed["resumed_skipping"] == 8  # the 2^3 corners of the first grid are in the 3^3 grid
-    assert resumed["cases"] == 27
+    assert resumed["resumed_skipping"] == 8 and resumed["cases"] == 8
+    study.write_text(study.read_text().replace("samples: 2", "samples: 3"))
+    assert main(["run", str(study), "--out", str(out), "--resume"]) == 2
+    assert "the study changed since its cases were run (study.driver.samples)" in capsys.readouterr().err
 
 
 def test_shipped_example_studies_small_versions(tmp_path, capsys):
