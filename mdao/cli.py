@@ -7,6 +7,7 @@ stderr (a configuration file prints one line per problem found) and exits with s
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import re
@@ -688,6 +689,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version="mdao 0.1.0")
     parser.add_argument("--memory-limit", type=_number(0.1, 1e5), metavar="GB",
                         help="the most memory a solve may need (default 8 GB; checked before the work starts)")
+    parser.add_argument("--allow-outside-files", action="store_true",
+                        help="read airfoil and polar files outside the configuration's folder tree")
     sub = parser.add_subparsers(dest="verb", required=True, parser_class=_Parser)
 
     p = sub.add_parser("check", help="validate aircraft configs and print derived planform quantities")
@@ -842,17 +845,10 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     try:
         args = build_parser().parse_args(argv)
-        if args.memory_limit is None:
+        settings = {"MDAO_MEMORY_LIMIT_GB": None if args.memory_limit is None else f"{args.memory_limit:g}",
+                    "MDAO_ALLOW_OUTSIDE_FILES": "1" if args.allow_outside_files else None}
+        with _environment({k: v for k, v in settings.items() if v is not None}):
             return args.func(args)
-        before = os.environ.get("MDAO_MEMORY_LIMIT_GB")
-        os.environ["MDAO_MEMORY_LIMIT_GB"] = f"{args.memory_limit:g}"
-        try:
-            return args.func(args)
-        finally:  # the limit is this command's, not the caller's process's
-            if before is None:
-                os.environ.pop("MDAO_MEMORY_LIMIT_GB")
-            else:
-                os.environ["MDAO_MEMORY_LIMIT_GB"] = before
     except SystemExit as exc:  # --help / --version
         return int(exc.code or 0)
     except ConfigError as exc:
@@ -878,6 +874,21 @@ def main(argv=None) -> int:
         text = str(exc).strip().splitlines()
         print(f"mdao: {type(exc).__name__}: {text[0] if text else ''}", file=sys.stderr)
         return EXIT_ERROR
+
+
+@contextlib.contextmanager
+def _environment(values: dict):
+    """The command's own settings, set for its run and restored after (not the caller's process's)."""
+    before = {k: os.environ.get(k) for k in values}
+    os.environ.update(values)
+    try:
+        yield
+    finally:
+        for k, v in before.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
 
 
 def _first_line(exc: BaseException) -> str:

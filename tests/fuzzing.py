@@ -249,7 +249,9 @@ def run_corpus(cases: list[dict], progress=None) -> list[dict]:
     """Run the cases in one worker process (restarted after a case that kills it); every command's
     result, with the case it came from."""
     results = []
-    env = dict(os.environ, PYTHONWARNINGS="ignore::DeprecationWarning", MDAO_AERO_CACHE=tempfile.mkdtemp())
+    # the mutated copies live in a temporary folder and name the project's airfoils by absolute path
+    env = dict(os.environ, PYTHONWARNINGS="ignore::DeprecationWarning", MDAO_AERO_CACHE=tempfile.mkdtemp(),
+               MDAO_ALLOW_OUTSIDE_FILES="1")
     proc = None
     for k, case in enumerate(cases):
         if proc is None or proc.poll() is not None:

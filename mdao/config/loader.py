@@ -288,8 +288,27 @@ def _file_stamp(path: Path) -> tuple:
     return (info.st_mtime_ns, info.st_size)
 
 
+def _inside_tree(spec: str, path: Path, base_dir: Path, what: str) -> None:
+    """A configuration's airfoil and polar files stay inside its folder tree (its folder's parent and
+    below, where this project keeps shared airfoils: configs/airfoils; its own folder alone when that
+    parent is the file system's root, as for /tmp/x.yaml), symlinks resolved, unless
+    MDAO_ALLOW_OUTSIDE_FILES=1 (mdao --allow-outside-files) says the user means it: a configuration
+    someone else wrote must not make the tool read /etc/shadow and quote it back."""
+    import os
+
+    if os.environ.get("MDAO_ALLOW_OUTSIDE_FILES") == "1" or not path.exists():
+        return
+    folder = base_dir.resolve()
+    root = folder.parent if folder.parent != folder.parent.parent else folder
+    resolved = path.resolve()
+    if not resolved.is_relative_to(root):
+        raise AirfoilError(f"{what} '{spec}' is {resolved}, outside the configuration's folder tree ({root}); "
+                           "mdao --allow-outside-files reads it anyway")
+
+
 def _cached_airfoil(spec: str, base_dir: Path):
     path = Path(spec) if Path(spec).is_absolute() else base_dir / spec
+    _inside_tree(spec, path, base_dir, "airfoil file")
     key = (spec, str(base_dir.resolve())) + _file_stamp(path)
     if key not in _AIRFOIL_CACHE:
         _AIRFOIL_CACHE[key] = load_airfoil(spec, base_dir)
@@ -298,6 +317,7 @@ def _cached_airfoil(spec: str, base_dir: Path):
 
 def _cached_polar(name: str, base_dir: Path):
     path = Path(name) if Path(name).is_absolute() else base_dir / name
+    _inside_tree(name, path, base_dir, "polar table")
     key = ("polar:" + name, str(base_dir.resolve())) + _file_stamp(path)
     if key not in _AIRFOIL_CACHE:
         if not path.is_file():

@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 import openmdao.api as om
+from openmdao.drivers.doe_generators import DOEGenerator
 
 from ..config.loader import LoadedStudy
 from ..config.schema import StabilityFidelity
@@ -299,6 +300,55 @@ def _folder_lock(folder: Path):
         handle.close()
 
 
+class _StopRequest:
+    """SIGINT and SIGTERM during a study: a DOE finishes the case it is running and stops before the
+    next (finish_the_case); an optimisation stops at once (a KeyboardInterrupt, as Python's own SIGINT).
+    Either way the case database is closed with every finished case, and the run ends with a message.
+    The previous handlers come back afterwards."""
+
+    def __init__(self, finish_the_case: bool):
+        self.finish_the_case = finish_the_case
+        self.requested: str | None = None
+        self._previous = {}
+
+    def _handle(self, signum, frame):
+        import signal
+
+        self.requested = signal.Signals(signum).name
+        if not self.finish_the_case:
+            raise KeyboardInterrupt
+
+    def __enter__(self):
+        import signal
+        import threading
+
+        if threading.current_thread() is threading.main_thread():  # signals reach the main thread only
+            for sig in (signal.SIGINT, signal.SIGTERM):
+                self._previous[sig] = signal.signal(sig, self._handle)
+        return self
+
+    def __exit__(self, *exc):
+        import signal
+
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)
+        return False
+
+
+class _Stoppable(DOEGenerator):
+    """A DOE generator that yields no further case once a stop is requested."""
+
+    def __init__(self, inner, stop: _StopRequest):
+        super().__init__()
+        self.inner, self.stop = inner, stop
+
+    def __call__(self, design_vars, model=None):
+        for case in self.inner(design_vars, model):
+            if self.stop.requested:
+                return
+            yield case
+
+
 def study_definition(loaded: LoadedStudy) -> dict:
     """What a study's cases depend on: its definition, and its aircraft file's content."""
     import hashlib
@@ -324,6 +374,8 @@ def _run_study(loaded: LoadedStudy, folder: Path, resume: bool, overwrite: bool)
             raise StudyError("under MPI only DOE studies run (their cases are spread over the ranks)")
         case_file = folder / f"{case_file.stem}_rank{mpi_rank()}{case_file.suffix}"
     stem = Path(loaded.study.recorder.file).stem
+    if resume and mpi_rank() == 0:
+        _set_aside_unreadable(case_files(folder, stem))
     previous = case_files(folder, stem)
     if mpi_size() > 1:
         from openmdao.utils.mpi import MPI
@@ -366,9 +418,21 @@ def _run_study(loaded: LoadedStudy, folder: Path, resume: bool, overwrite: bool)
         prob.driver.options["generator"] = om.ListGenerator(my_share(todo))
     start = time.perf_counter()
     chatter = io.StringIO()
-    with contextlib.redirect_stdout(chatter), _quiet_relevance():  # the optimiser's printout goes into the summary
-        result = prob.run_driver()
+    stop = _StopRequest(loaded.study.driver.type == "doe")
+    if stop.finish_the_case:
+        prob.driver.options["generator"] = _Stoppable(prob.driver.options["generator"], stop)
+    with stop, contextlib.redirect_stdout(chatter), _quiet_relevance():  # the optimiser's printout goes into the summary
+        try:
+            result = prob.run_driver()
+        except KeyboardInterrupt:  # an optimisation stops where it is; its recorded cases are kept
+            stop.requested = stop.requested or "SIGINT"
+            result = None
     seconds = time.perf_counter() - start
+    if stop.requested:
+        prob.cleanup()  # closes the case database with every finished case in it
+        done = sum(1 for _ in _driver_cases(case_files(folder, stem)))
+        raise StudyError(f"stopped by {stop.requested} after {done} recorded cases (the case database keeps them); "
+                         + ("`--resume` runs the rest" if stop.finish_the_case else "an optimisation starts again"))
     if mpi_size() == 1:  # the study's own model, as run (under MPI the page draws it from the case database)
         om.n2(prob, outfile=str(folder / "n2.html"), show_browser=False, title=f"{loaded.study.name}: N2")
     prob.cleanup()
@@ -424,6 +488,20 @@ def study_plots(table: dict, folder: Path) -> dict:
     if table["driver"] == "doe" and any(e["kind"] == "objective" for e in table["variables"].values()):
         out["scatter_plot"] = str(doe_scatter_plot(table, folder / "doe_scatter.png"))
     return out
+
+
+def _set_aside_unreadable(files) -> list[Path]:
+    """Case databases a killed run left with no case tables (it died before OpenMDAO created them) are
+    renamed <name>.unreadable, out of every later resume's and summary's way; none is deleted."""
+    moved = []
+    for f in files:
+        try:
+            om.CaseReader(str(f)).list_cases("driver", recurse=False, out_stream=None)
+        except Exception:  # sqlite3 errors and OpenMDAO's own, whichever the state of the file
+            target = f.with_name(f.name + ".unreadable")
+            f.rename(target)
+            moved.append(target)
+    return moved
 
 
 def _finished_design_points(files) -> list[dict]:

@@ -196,3 +196,20 @@ def test_a_damaged_polar_cache_entry_is_recomputed_never_served(tmp_path):
     again, cached = cached_polar(*args, cache_dir=blocked, warn=warnings.append)
     assert not cached and again[0]["cl"] == pytest.approx(rows[0]["cl"], abs=1e-12)
     assert len(warnings) == 1 and "not written" in warnings[0]
+
+
+def test_airfoil_files_stay_inside_the_configurations_tree(tmp_path, capsys):
+    """An airfoil path that climbs out of the configuration's folder tree (by '..', an absolute path or a
+    symlink) is refused before it is read, unless --allow-outside-files; and an error quotes at most a
+    short, escaped excerpt of a line (it used to echo /etc/shadow's lines whole)."""
+    tree = tmp_path / "project" / "aircraft"
+    tree.mkdir(parents=True)
+    outside = tmp_path / "secret.dat"
+    outside.write_text("secret\n" + "root:$6$saltsaltsalt$" + "x" * 80 + ":19000:0:99999:7:::\n")
+    (tree / "link.dat").symlink_to(outside)
+    for spec in ("../../secret.dat", str(outside), "link.dat"):
+        config = tree / "aircraft.yaml"
+        config.write_text(MINIMAL.read_text().replace("airfoil: naca0012}", f"airfoil: '{spec}'}}", 1))
+        assert "outside the configuration's folder tree" in one_line_error(capsys, ["check", str(config)])
+    message = one_line_error(capsys, ["--allow-outside-files", "check", str(config)])
+    assert "is not two numbers" in message and "x" * 41 not in message and "..." in message

@@ -308,3 +308,73 @@ def test_trimmed_glide_study_on_the_lifting_line(tmp_path, capsys):
     rows = [r for r in summary(study)["trimmed_polar"] if r["trimmed"]]
     baseline = np.interp(0.54, [r["CL"] for r in rows], [r["CD"] for r in rows])
     assert best["objective"] <= baseline + 1e-6
+
+
+def _grid_points(folder):
+    """Every recorded driver case's design point over a folder's case databases (rounded for comparison)."""
+    import openmdao.api as om
+
+    from mdao.studies.run import case_files
+
+    points = []
+    for f in case_files(folder, "cases"):
+        reader = om.CaseReader(str(f))
+        for name in reader.list_cases("driver", recurse=False, out_stream=None):
+            dv = reader.get_case(name).get_design_vars(scaled=False)
+            points.append(tuple(round(float(x), 9) for k in sorted(dv) for x in np.ravel(dv[k])))
+    return points
+
+
+def test_sigterm_finishes_the_case_and_sigkill_twenty_times_loses_nothing(tmp_path):
+    """Issue 21's fault checks on a 4^3 full-factorial DOE of the minimal aircraft.
+    - SIGTERM during the run: the case in progress finishes, the database is closed, the run exits 2
+      with a message, and what it recorded is whole.
+    - SIGKILL at a random point (after 0 to 3 newly recorded cases, seeded), 20 times in a row, each
+      time resumed with --resume; then one last --resume to the end. Every case recorded before a kill
+      is in the databases exactly once, and together they equal the uninterrupted run's 64 points.
+    Each wait is on a condition (the committed case count, read from the database), never on a fixed
+    sleep; the runs are subprocesses, killed for real."""
+    import random
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    study = minimal_study(tmp_path / "grid.yaml", "driver: {type: doe, doe: full_factorial, samples: 4}")
+    out = tmp_path / "results"
+    command = [sys.executable, "-m", "mdao.cli", "run", str(study), "--out", str(out), "--resume"]
+
+    def recorded():
+        return sum(_finished_cases(f) for f in out.glob("cases*.sql")) if out.exists() else 0
+
+    def start_and_wait(new_cases):
+        before = recorded()
+        proc = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        deadline = time.time() + 300
+        while time.time() < deadline and proc.poll() is None and recorded() < before + new_cases:
+            time.sleep(0.02)  # the poll interval of a wait on the condition above
+        return proc
+
+    proc = start_and_wait(2)
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGTERM)
+        _, err = proc.communicate(timeout=300)
+        assert proc.returncode == 2 and "stopped by SIGTERM" in err and "--resume" in err, err
+    rng = random.Random(21)
+    kills = 0
+    while kills < 20:
+        proc = start_and_wait(rng.randrange(4))
+        assert proc.poll() is None, f"the DOE ended before kill {kills + 1}"
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+        kills += 1
+        points = _grid_points(out)
+        assert len(points) == len(set(points)), f"a case recorded twice after kill {kills}"
+    done = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-800:]
+    points = _grid_points(out)
+    assert len(points) == 64 and len(set(points)) == 64
+    reference = tmp_path / "uninterrupted"
+    subprocess.run([sys.executable, "-m", "mdao.cli", "run", str(study), "--out", str(reference)], cwd=ROOT,
+                   check=True, capture_output=True, timeout=600)
+    assert sorted(points) == sorted(_grid_points(reference))
