@@ -4,6 +4,7 @@ command that did not end as a clean rejection or a finite result. `make fuzz` ru
 
     python benchmarks/fuzz.py [CONFIGS [ARGUMENT_SETS [SEEDS]]]   (default 1000 300 3)
 """
+import os
 import sys
 import time
 from pathlib import Path
@@ -25,8 +26,14 @@ def main(n_config: int = 1000, n_cli: int = 300, seeds: int = 3) -> int:
         print(f"| {seed} | {len(results)} | " + " | ".join(str(found.get(c, 0)) for c in classes)
               + f" | {time.perf_counter() - start:.0f} |", flush=True)
         failures += [r for r in results if r["class"] not in ("clean", "finite")]
-    for r in failures:
+    keep = Path(os.environ.get("MDAO_FUZZ_FAILURES", "results/fuzz_failures"))
+    for k, r in enumerate(failures):
         print(r["class"], r["argv"][:7], (r.get("escaped") or r["stderr"]).strip()[-300:])
+        if "text" in r["case"]:  # the mutated configuration, to run again by hand
+            keep.mkdir(parents=True, exist_ok=True)
+            (keep / f"{k:03d}_{r['class']}.yaml").write_bytes(r["case"]["text"].encode("utf-8", "surrogateescape"))
+    if failures:
+        print(f"failing configurations written to {keep}/")
     return 1 if failures else 0
 
 

@@ -52,6 +52,7 @@ def check_aircraft(ac: Aircraft, surfaces: dict[str, SurfaceGeometry], line: Cal
     _check_altitude(ac, add)
     if not surfaces or problems:
         return problems  # attachments and overlaps are only meaningful on well-formed surfaces
+    _check_reference(ac, surfaces, add)
     _check_coincident(ac, surfaces, b_ref, add)
     _check_attachments(ac, surfaces, add)
     return problems
@@ -93,6 +94,24 @@ def _check_size(ac: Aircraft, add):
         add(("surfaces", i, "panels"), f"{n_panels} lattice panels ({n_stations} lifting-line stations) in all need "
             f"about {need:,.1f} GB, over the {limit:g} GB limit (mdao --memory-limit GB, or MDAO_MEMORY_LIMIT_GB, "
             "raises it)")
+
+
+def _check_reference(ac: Aircraft, surfaces: dict[str, SurfaceGeometry], add):
+    """The reference area, span and chord within a factor of 100 of the main wing's own: a reference of
+    another aircraft (or a mistyped unit) gives coefficients that are finite and absurd (a CL of 3335
+    was accepted silently)."""
+    from components.geometry.surface import planform_properties
+
+    wings = [s for s in surfaces.values() if s.role == "wing"] or [s for s in surfaces.values() if s.role != "body"]
+    if not wings:
+        return
+    props = planform_properties(wings[0].le, wings[0].chord, wings[0].symmetric)
+    for key, own, power in (("area", props.area, 2), ("span", props.projected_span, 1), ("chord", props.mac, 1)):
+        given = getattr(ac.reference, key)
+        if own > 0 and not 0.01 <= given / own <= 100:
+            add(("reference", key), f"{given:g} is {given / own:.3g} times the own value of wing '{wings[0].name}' "
+                f"({own:.4g} {'length^2' if power == 2 else 'length'}): the reference belongs to the wing, within "
+                "a factor of 100")
 
 
 def _check_altitude(ac: Aircraft, add):

@@ -291,17 +291,18 @@ def _file_stamp(path: Path) -> tuple:
 def _inside_tree(spec: str, path: Path, base_dir: Path, what: str) -> None:
     """A configuration's airfoil and polar files stay inside its folder tree (its folder's parent and
     below, where this project keeps shared airfoils: configs/airfoils; its own folder alone when that
-    parent is the file system's root, as for /tmp/x.yaml), symlinks resolved, unless
+    parent is the file system's root, as for /tmp/x.yaml) or the tree of the folder the command runs
+    in (a project's own layout), symlinks resolved, unless
     MDAO_ALLOW_OUTSIDE_FILES=1 (mdao --allow-outside-files) says the user means it: a configuration
     someone else wrote must not make the tool read /etc/shadow and quote it back."""
     import os
 
     if os.environ.get("MDAO_ALLOW_OUTSIDE_FILES") == "1" or not path.exists():
         return
-    folder = base_dir.resolve()
+    folder, here = base_dir.resolve(), Path.cwd().resolve()
     root = folder.parent if folder.parent != folder.parent.parent else folder
     resolved = path.resolve()
-    if not resolved.is_relative_to(root):
+    if not resolved.is_relative_to(root) and not (here != here.parent and resolved.is_relative_to(here)):
         raise AirfoilError(f"{what} '{spec}' is {resolved}, outside the configuration's folder tree ({root}); "
                            "mdao --allow-outside-files reads it anyway")
 

@@ -82,7 +82,8 @@ class Reference(StrictModel):
 class Section(StrictModel):
     le: Point = Field(description="Leading-edge point [x, y, z], geometry axes, length.")
     chord: Length = Field(description="Section chord, length.")
-    twist: FiniteFloat = Field(0.0, description="Incidence about the spanwise axis, deg, positive nose up.")
+    twist: Annotated[float, Field(ge=-90, le=90, allow_inf_nan=False)] = Field(
+        0.0, description="Incidence about the spanwise axis, deg, positive nose up.")
     airfoil: str = Field(
         "naca0012",
         description="NACA 4/5-digit designation (naca2412, naca23015), or a Selig/Lednicer coordinate "
@@ -92,6 +93,15 @@ class Section(StrictModel):
         default_factory=list,
         description="Section polar tables at one or more Reynolds numbers, for the lifting line.",
     )
+
+    @model_validator(mode="after")
+    def _distinct_reynolds(self):
+        # the lifting line interpolates between tables in log Re: two tables at one Re divide by zero
+        values = [p.re for p in self.polars]
+        if len(set(values)) != len(values):
+            raise ValueError(f"polars: two tables at one Reynolds number ({', '.join(f'{v:g}' for v in values)}); "
+                             "each table needs its own Re")
+        return self
 
 
 class PolarRef(StrictModel):
@@ -111,7 +121,8 @@ class Control(StrictModel):
         description="[start, end] spanwise extent as fractions of the surface's (semi)span."
     )
     hinge: Annotated[float, Field(gt=0, lt=1)] = Field(description="Hinge line position x/c.")
-    gain: FiniteFloat = Field(1.0, description="Deflection per unit control variable, deg/deg (AVL gain).")
+    gain: Annotated[float, Field(ge=-10, le=10, allow_inf_nan=False)] = Field(
+        1.0, description="Deflection per unit control variable, deg/deg (AVL gain).")
     sign_dup: Literal[-1, 1] = Field(
         1, description="Sign of the mirrored half's deflection (AVL SgnDup): -1 for ailerons, +1 for elevators."
     )
@@ -161,6 +172,9 @@ class Body(StrictModel):
 
     @model_validator(mode="after")
     def _nose_tail_fit(self):
+        if self.length > 1000 * self.max_diameter:  # the slender-body terms divide by the diameter
+            raise ValueError(f"length {self.length:g} is over 1000 times max_diameter {self.max_diameter:g}: "
+                             "no fuselage, pod or nacelle is that slender")
         if self.nose_length + self.tail_length > self.length:
             raise ValueError(
                 f"nose_length + tail_length = {self.nose_length + self.tail_length:g} exceeds length {self.length:g}"
@@ -191,12 +205,13 @@ class Mass(StrictModel):
 
 
 class Flight(StrictModel):
-    mach: Annotated[float, Field(ge=0, allow_inf_nan=False)] = 0.0
+    mach: Annotated[float, Field(ge=0, lt=1, allow_inf_nan=False)] = 0.0
     altitude: Optional[FiniteFloat] = Field(None, description="Geopotential altitude (ISA 1976), length.")
     speed: Optional[Annotated[float, Field(gt=0, le=1e4, allow_inf_nan=False)]] = Field(None, description="True airspeed, length/s.")
     density: Optional[Annotated[float, Field(gt=0, le=100, allow_inf_nan=False)]] = Field(None, description="Air density, mass/length^3.")
-    alpha: FiniteFloat = Field(0.0, description="Angle of attack, deg.")
-    beta: FiniteFloat = Field(0.0, description="Sideslip angle, deg, positive wind from the right.")
+    alpha: Annotated[float, Field(ge=-180, le=180, allow_inf_nan=False)] = Field(0.0, description="Angle of attack, deg.")
+    beta: Annotated[float, Field(ge=-90, le=90, allow_inf_nan=False)] = Field(
+        0.0, description="Sideslip angle, deg, positive wind from the right.")
 
     @model_validator(mode="after")
     def _one_way_to_the_air(self):
