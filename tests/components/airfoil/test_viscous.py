@@ -231,6 +231,7 @@ def test_cli_polar_plot_draws_lift_moment_and_drag_polar(capsys, tmp_path, monke
     from PIL import Image
 
     monkeypatch.setenv("MDAO_AERO_CACHE", str(tmp_path / "cache"))
+    monkeypatch.setenv("MDAO_ALLOW_OUTSIDE_FILES", "1")  # the wing in tmp_path names the reference coordinates
     viscous, inviscid = tmp_path / "viscous.png", tmp_path / "inviscid.png"
     assert main(["polar", "naca2412", "--re", "3e6", "--alpha", "0", "4", "2", "--plot", str(viscous)]) == 0
     assert main(["polar", "naca2412", "--inviscid", "--alpha", "0", "4", "2", "--plot", str(inviscid)]) == 0
@@ -283,6 +284,7 @@ def test_lifting_line_on_computed_polars_matches_it_on_xfoil_polars(tmp_path, mo
     from mdao.studies.analyze import analyze
 
     monkeypatch.setenv("MDAO_AERO_CACHE", str(tmp_path / "cache"))
+    monkeypatch.setenv("MDAO_ALLOW_OUTSIDE_FILES", "1")  # the wing in tmp_path names the reference coordinates
     coords = reference("airfoils") / "coords" / "naca2412.dat"
     table = tmp_path / "naca2412_xfoil.csv"
     xfoil = _xfoil("naca2412")
@@ -309,6 +311,7 @@ def test_lifting_line_post_stall_switch_lowers_the_stalled_wing_lift(tmp_path, m
     from mdao.studies.analyze import analyze
 
     monkeypatch.setenv("MDAO_AERO_CACHE", str(tmp_path / "cache"))
+    monkeypatch.setenv("MDAO_ALLOW_OUTSIDE_FILES", "1")  # the wing in tmp_path names the reference coordinates
     coords = reference("airfoils") / "coords" / "naca2412.dat"
     plain = WING_YAML.format(name="plain", airfoil=coords, polars="", fidelity="viscous_panel")
     (tmp_path / "plain.yaml").write_text(plain)
