@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
+import math
 import os
 import re
 import sys
@@ -29,27 +30,20 @@ class _Parser(argparse.ArgumentParser):
         raise CliError(f"{self.prog}: {message}")
 
 
-def _number(low: float, high: float, kind=float, what: str = "", open_high: bool = False):
-    """An argparse type: a finite number in [low, high] (or [low, high)), else a one-line error naming
-    the argument (argparse adds its name) and the range."""
+def _number(low: float, high: float, kind=float, what: str = ""):
+    """An argparse type: a finite number in [low, high], else a one-line error naming the argument
+    (argparse adds its name) and the range."""
     def parse(text: str):
         try:
             value = kind(text)
         except (ValueError, OverflowError):
             raise argparse.ArgumentTypeError(f"'{text}' is not a{'n integer' if kind is int else ' number'}") from None
-        if kind is float and not np_isfinite(value):
+        if kind is float and not math.isfinite(value):
             raise argparse.ArgumentTypeError(f"'{text}' is not a finite number")
-        if not (low <= value <= high) or (open_high and value == high):
-            bracket = ")" if open_high else "]"
-            raise argparse.ArgumentTypeError(f"{value:g} is outside [{low:g}, {high:g}{bracket}{' ' + what if what else ''}")
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"{value:g} is outside [{low:g}, {high:g}]{' ' + what if what else ''}")
         return value
     return parse
-
-
-def np_isfinite(value: float) -> bool:
-    import math
-
-    return math.isfinite(value)
 
 
 ALPHA = _number(-180.0, 180.0, what="deg")
@@ -144,7 +138,7 @@ def cmd_schema(args) -> int:
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     text = json.dumps(schema, indent=2)
     if args.out:
-        Path(args.out).write_text(text + "\n")
+        write_atomic(args.out, text + "\n")
     else:
         print(text)
     return 0
@@ -304,7 +298,7 @@ def write_compare_page(configs, folder: Path, args) -> list[Path]:
     for ac in configs:
         matrix, prob = matrix_of(ac)
         written.append(folder / f"dsm_{ac.name}.txt")
-        written[-1].write_text(matrix_text(matrix) + "\n")
+        write_atomic(written[-1], matrix_text(matrix) + "\n")
         prob.final_setup()
         written.append(folder / f"n2_{ac.name}.html")
         om.n2(prob, outfile=str(written[-1]), show_browser=False, title=f"{ac.name}: design structure matrix")

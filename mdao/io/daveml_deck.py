@@ -9,6 +9,8 @@ from xml.sax.saxutils import escape
 
 import numpy as np
 
+from .jsonout import write_atomic
+
 HEADER = """<?xml version="1.0" encoding="UTF-8"?>
 <!DOCTYPE DAVEfunc PUBLIC "-//AIAA//DTD for Flight Dynamic Models - Functions 2.0//EN"
   "http://www.daveml.org/DTDs/2p0/DAVEfunc.dtd">
@@ -123,7 +125,7 @@ def write_deck(deck, path: Path) -> Path:
                    f'<griddedTableDef><breakpointRefs>{bp}</breakpointRefs><dataTable>{_numbers(table)}</dataTable>'
                    "</griddedTableDef></functionDefn></function>")
     out.append("</DAVEfunc>\n")
-    Path(path).write_text("\n".join(out))
+    write_atomic(path, "\n".join(out))
     return Path(path)
 
 
@@ -137,5 +139,5 @@ def write_inertia(name: str, mass, path: Path) -> Path:
            _variable("bodyMomentOfInertia_Yaw", "izz", "kgm2", "Izz", i.Izz, output=True, standard=True),
            _variable("bodyProductOfInertia_ZX", "ixz", "kgm2", "Ixz", i.Ixz, output=True, standard=True),
            "</DAVEfunc>\n"]
-    Path(path).write_text("\n".join(out))
+    write_atomic(path, "\n".join(out))
     return Path(path)

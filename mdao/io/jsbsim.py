@@ -16,6 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .jsonout import write_atomic
+
 AXIS = {"CL": "LIFT", "Cl_b": "ROLL", "Cm_b": "PITCH", "Cn_b": "YAW"}
 LENGTH = {"Cl_b": "metrics/bw-ft", "Cm_b": "metrics/cbarw-ft", "Cn_b": "metrics/bw-ft"}
 RATE = {"p_hat": ("aero/bi2vel", "velocities/p-aero-rad_sec"), "q_hat": ("aero/ci2vel", "velocities/q-aero-rad_sec"),
@@ -109,5 +111,5 @@ def write_jsbsim(deck, ac, folder: Path) -> Path:
     target = Path(folder) / ac.name
     target.mkdir(parents=True, exist_ok=True)
     path = target / f"{ac.name}.xml"
-    path.write_text(text)
+    write_atomic(path, text)
     return path

@@ -3,7 +3,10 @@ untrimmed points kept with their reason."""
 from __future__ import annotations
 
 import csv
+import io
 from pathlib import Path
+
+from .jsonout import write_atomic
 
 TRIMMED_COLUMNS = ("alpha", "trimmed", "deflection", "CL", "CD", "Cm", "L_over_D", "CDi", "CDp", "CD_friction",
                    "CD_form", "CD_interference", "CD_wave", "reason")
@@ -11,11 +14,13 @@ SPEED_COLUMNS = ("speed_kmh", "trimmed", "sink", "glide_ratio", "alpha", "deflec
 
 
 def _write(path: Path, columns, rows) -> Path:
-    with path.open("w", newline="") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(columns)
-        for row in rows:
-            writer.writerow(["" if row.get(c) is None else row.get(c, "") for c in columns])
+    """The table written whole (write_atomic): a killed run never leaves half a CSV."""
+    handle = io.StringIO(newline="")
+    writer = csv.writer(handle)
+    writer.writerow(columns)
+    for row in rows:
+        writer.writerow(["" if row.get(c) is None else row.get(c, "") for c in columns])
+    write_atomic(path, handle.getvalue())
     return path
 
 

@@ -2,18 +2,23 @@
 from __future__ import annotations
 
 import csv
+import io
 from pathlib import Path
 
 import numpy as np
 
+from .jsonout import write_atomic
+
 
 def write_csv(columns: dict, path: Path) -> Path:
+    """The columns as CSV, written whole (write_atomic)."""
     names = list(columns)
-    with path.open("w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(names)
-        for row in zip(*(columns[n] for n in names)):
-            w.writerow([repr(float(v)) for v in row])
+    fh = io.StringIO(newline="")
+    w = csv.writer(fh)
+    w.writerow(names)
+    for row in zip(*(columns[n] for n in names)):
+        w.writerow([repr(float(v)) for v in row])
+    write_atomic(path, fh.getvalue())
     return path
 
 

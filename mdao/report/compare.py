@@ -9,6 +9,7 @@ from pathlib import Path
 from components.stability.derivatives import SUFFIX, UNITS
 
 from ..studies.compare import FUN3D, PUBLISHED_LIFT_SLOPE, TABLE_COEFFICIENTS, Comparison
+from ..io.jsonout import write_atomic
 
 
 
@@ -196,7 +197,7 @@ def write_report(cmp: Comparison, folder: Path) -> list[Path]:
         files["lift_slope.csv"] = lift_slope_csv(cmp)
     paths = []
     for name, text in files.items():
-        (folder / name).write_text(text)
+        write_atomic(folder / name, text)
         paths.append(folder / name)
     return paths + cmp.plots
 

@@ -21,6 +21,8 @@ import json
 import re
 from pathlib import Path
 
+from ..io.jsonout import write_atomic
+
 MAX_ROWS = 60
 PAGE = "index.html"
 STYLE = """
@@ -160,7 +162,7 @@ def write_page(folder: Path, title: str | None = None) -> Path:
     parts += [f'<section id="{_e(a)}"><h2>{_e(h)}</h2>\n{b}\n</section>' for a, h, b in sections]
     parts.append("</body>\n</html>\n")
     page = folder / PAGE
-    page.write_text("\n".join(parts))
+    write_atomic(page, "\n".join(parts))
     return page
 
 
@@ -171,5 +173,5 @@ def write_manifest(folder: Path, title: str, description: str, command: str, cas
     manifest = {"title": title, "description": description, "command": command}
     if case_stem:
         manifest["case_stem"] = case_stem
-    path.write_text(json.dumps(manifest, indent=2) + "\n")
+    write_atomic(path, json.dumps(manifest, indent=2) + "\n")
     return path

@@ -471,7 +471,7 @@ def write_study_page(loaded: LoadedStudy, folder: Path) -> Path:
 
         comm = MPI.COMM_SELF
     matrix, _ = matrix_of(_aircraft_for(loaded), comm=comm)
-    (folder / "dsm.txt").write_text(matrix_text(matrix) + "\n")
+    write_atomic(folder / "dsm.txt", matrix_text(matrix) + "\n")
     study = loaded.study
     write_manifest(folder, f"Study {study.name}: {study.driver.type} on {matrix.aircraft.name}",
                    f"{loaded.path}: {study.driver.type} driver, {_count(len(study.design_variables), 'design variable')}, "

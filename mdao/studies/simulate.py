@@ -21,6 +21,7 @@ from components.dynamics.trim import Control, trim, trim_level_rotating
 from components.dynamics.units import DEG, FT, to_si
 
 from ..config.loader import LoadedSimulation, load_simulation
+from ..io.jsonout import write_atomic
 
 RECORD_VERSION = 1
 
@@ -142,7 +143,7 @@ def write_run(run: dict, folder: Path) -> list[Path]:
     folder.mkdir(parents=True, exist_ok=True)
     paths = [write_csv(run["result"].outputs, folder / "results.csv")]
     record = folder / "record.json"
-    record.write_text(json.dumps({**run["record"], "results": "results.csv"}, indent=2) + "\n")
+    write_atomic(record, json.dumps({**run["record"], "results": "results.csv"}, indent=2) + "\n")
     return paths + [record]
 
 
