@@ -652,7 +652,9 @@ def cmd_results(args) -> int:
     from .studies.run import case_files, results_text, study_plots, study_table, summarise
 
     folder = Path(args.folder)
-    files = case_files(folder)
+    manifest = folder / "report.json"  # names the study's own databases where `mdao run` wrote the folder
+    stem = json.loads(manifest.read_text()).get("case_stem") if manifest.is_file() else None
+    files = case_files(folder, stem)
     if not files:
         raise CliError(f"mdao results: no case database (*.sql) in {folder}")
     summary, table = summarise(files), study_table(files)
