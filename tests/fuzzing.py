@@ -82,7 +82,10 @@ def mutate(text: str, rng: random.Random) -> str:
 
 
 def _text_mutation(text: str, rng: random.Random) -> str:
-    kind = rng.randrange(4)
+    kind = rng.randrange(5)
+    if kind == 4:  # nesting deeper than a recursive reader follows
+        depth = rng.choice((500, 5000, 50000))
+        return text + f"deep: {'[' * depth}{']' * depth}\n"
     if kind == 0:
         return text[:rng.randrange(len(text))]
     if kind == 1:

@@ -144,6 +144,8 @@ def _read_yaml(path: Path) -> tuple[Any, _Locator | None, list[Problem]]:
         data = yaml.safe_load(text)
     except YamlLimitError as exc:
         return None, None, [Problem(name, "", None, str(exc))]
+    except RecursionError:  # PyYAML composes nested collections recursively
+        return None, None, [Problem(name, "", None, "nested too deeply to read (a configuration needs a few levels)")]
     except yaml.MarkedYAMLError as exc:
         line = exc.problem_mark.line + 1 if exc.problem_mark else None
         return None, None, [Problem(name, "", line, f"YAML syntax error: {exc.problem}")]

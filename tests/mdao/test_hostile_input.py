@@ -37,6 +37,14 @@ def test_alias_bomb_is_refused_before_it_expands(tmp_path):
     assert time.perf_counter() - start < 0.5
 
 
+def test_deep_nesting_is_a_named_error(tmp_path, capsys):
+    """50,000 nested brackets exhaust PyYAML's recursive composer: a one-line error on the file, not
+    `mdao: RecursionError`."""
+    path = tmp_path / "deep.yaml"
+    path.write_text("name: x\nsurfaces: " + "[" * 50000 + "]" * 50000 + "\n")
+    assert "nested too deeply" in one_line_error(capsys, ["check", str(path)])
+
+
 def test_devices_fifos_folders_and_undecodable_files_are_named(tmp_path, capsys):
     """/dev/zero (endless), a FIFO (blocks forever) and a folder are refused without reading them; a
     file with a byte that is not UTF-8 names its line."""
