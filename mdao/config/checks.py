@@ -58,9 +58,10 @@ def check_aircraft(ac: Aircraft, surfaces: dict[str, SurfaceGeometry], line: Cal
     return problems
 
 
-# Memory of the solvers, measured: the lattice peaks at about 22 bytes per panel pair (6400 panels take
-# 0.9 GB: influence matrix, its factors, the unit solutions' induced velocities); the lifting line keeps
-# two (n, n, 3) velocity tensors and its Jacobian, about 60 bytes per station pair. With headroom:
+# Memory of the solvers: the lattice peaks at about 22 bytes per panel pair (measured in issue 24: 6400
+# panels take 0.9 GB, the influence matrix, its factors and the unit solutions' induced velocities); the
+# lifting line keeps two (n, n, 3) float velocity tensors and its Jacobian, 56 bytes per station pair by
+# count. With headroom:
 LATTICE_BYTES_PER_PAIR = 40
 LINE_BYTES_PER_PAIR = 80
 MEMORY_LIMIT_GB = 8.0  # default; MDAO_MEMORY_LIMIT_GB (or mdao --memory-limit) raises it
