@@ -843,7 +843,7 @@ def main(argv=None) -> int:
         args = build_parser().parse_args(argv)
         settings = {"MDAO_MEMORY_LIMIT_GB": None if args.memory_limit is None else f"{args.memory_limit:g}",
                     "MDAO_ALLOW_OUTSIDE_FILES": "1" if args.allow_outside_files else None}
-        with _environment({k: v for k, v in settings.items() if v is not None}):
+        with _environment({k: v for k, v in settings.items() if v is not None}), _one_line_warnings(argv):
             return args.func(args)
     except SystemExit as exc:  # --help / --version
         return int(exc.code or 0)
@@ -885,6 +885,34 @@ def _environment(values: dict):
                 os.environ.pop(k, None)
             else:
                 os.environ[k] = v
+
+
+@contextlib.contextmanager
+def _one_line_warnings(argv):
+    """Warnings as the command's one-line messages: each other warning as it comes, `mdao <verb>: <file>:
+    warning: ...`; numpy's numerical RuntimeWarnings gathered into one line at the end, with where they
+    came from (the results are checked finite before they are written; the line says a stage met
+    overflow or an invalid value on the way), instead of numpy's multi-line source echo."""
+    import warnings
+
+    numerical: dict[str, int] = {}
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        where = f"{Path(filename).name}:{lineno}"
+        if issubclass(category, RuntimeWarning):
+            key = f"{message} ({where})"
+            numerical[key] = numerical.get(key, 0) + 1
+        else:
+            print(f"{_context(argv)}: warning: {message}", file=sys.stderr)
+
+    with warnings.catch_warnings():
+        warnings.showwarning = show
+        try:
+            yield
+        finally:
+            if numerical:
+                seen = "; ".join(f"{k}{f' x{n}' if n > 1 else ''}" for k, n in list(numerical.items())[:3])
+                print(f"{_context(argv)}: numerical warning: {seen}", file=sys.stderr)
 
 
 def _first_line(exc: BaseException) -> str:

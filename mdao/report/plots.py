@@ -10,6 +10,21 @@ from matplotlib.collections import PolyCollection
 from matplotlib.figure import Figure
 
 
+def _save(fig: Figure, path, dpi: int) -> Path:
+    """Write a figure as a PNG whole: into a temporary file beside it, then renamed over it (a killed
+    run leaves the previous plot or none, never half a PNG)."""
+    import os
+
+    path = Path(path)
+    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.png")
+    try:
+        fig.savefig(tmp, dpi=dpi)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+    return path
+
+
 def _figure(*grid, **options):
     """A figure and its axes on matplotlib's Agg canvas, without pyplot: plotting never changes the
     caller's backend or leaves figures open."""
@@ -26,8 +41,7 @@ def spanwise_plot(result, lattice, path: Path, title: str, length_unit: str = "m
 def spanwise_plot_cases(cases, path: Path, title: str, length_unit: str = "m", scale: float = 1.0,
                         show_cdi: bool = False) -> Path:
     """spanwise_figure written as a PNG."""
-    spanwise_figure(cases, title, length_unit, scale, show_cdi).savefig(path, dpi=100)
-    return path
+    return _save(spanwise_figure(cases, title, length_unit, scale, show_cdi), path, 100)
 
 
 MEMBER_ROLES = ("strut", "jury")
@@ -182,8 +196,7 @@ def delta_cp_figure(result, lattice, title: str, length_unit: str = "m", scale: 
 
 def delta_cp_plot(result, lattice, path: Path, title: str, length_unit: str = "m", scale: float = 1.0) -> Path:
     """delta_cp_figure written as a PNG."""
-    delta_cp_figure(result, lattice, title, length_unit, scale).savefig(path, dpi=100)
-    return Path(path)
+    return _save(delta_cp_figure(result, lattice, title, length_unit, scale), path, 100)
 
 
 def trefftz_figure(result, system, title: str, length_unit: str = "m", scale: float = 1.0) -> Figure:
@@ -230,8 +243,7 @@ def trefftz_figure(result, system, title: str, length_unit: str = "m", scale: fl
 
 def trefftz_plot(result, system, path: Path, title: str, length_unit: str = "m", scale: float = 1.0) -> Path:
     """trefftz_figure written as a PNG."""
-    trefftz_figure(result, system, title, length_unit, scale).savefig(path, dpi=100)
-    return Path(path)
+    return _save(trefftz_figure(result, system, title, length_unit, scale), path, 100)
 
 
 def lifting_line_stall_figure(result, line, title: str, length_unit: str = "m", scale: float = 1.0) -> Figure:
@@ -278,8 +290,7 @@ def lifting_line_stall_figure(result, line, title: str, length_unit: str = "m", 
 
 def lifting_line_stall_plot(result, line, path: Path, title: str, length_unit: str = "m", scale: float = 1.0) -> Path:
     """lifting_line_stall_figure written as a PNG."""
-    lifting_line_stall_figure(result, line, title, length_unit, scale).savefig(path, dpi=100)
-    return Path(path)
+    return _save(lifting_line_stall_figure(result, line, title, length_unit, scale), path, 100)
 
 
 def polar_plot(rows: list[dict], path: str, title: str) -> None:
@@ -304,7 +315,7 @@ def polar_plot(rows: list[dict], path: str, title: str) -> None:
     fig.suptitle(title)
     fig.tight_layout()
     Path(path).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
+    _save(fig, path, 120)
 
 
 def airfoil_surface_figure(point, title: str) -> Figure:
@@ -350,8 +361,7 @@ def airfoil_surface_figure(point, title: str) -> Figure:
 
 def airfoil_surface_plot(point, path, title: str) -> Path:
     """airfoil_surface_figure written as a PNG."""
-    airfoil_surface_figure(point, title).savefig(path, dpi=100)
-    return Path(path)
+    return _save(airfoil_surface_figure(point, title), path, 100)
 
 
 def sweep_figure(out: dict) -> Figure:
@@ -397,8 +407,7 @@ def sweep_figure(out: dict) -> Figure:
 
 def sweep_plot(out: dict, path) -> Path:
     """sweep_figure written as a PNG."""
-    sweep_figure(out).savefig(path, dpi=110)
-    return Path(path)
+    return _save(sweep_figure(out), path, 110)
 
 
 def _label(name: str, entry: dict, index: int | None = None) -> str:
@@ -467,8 +476,7 @@ def history_plot(table: dict, path: Path) -> Path:
     for ax in axes:
         ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    return path
+    return _save(fig, path, 110)
 
 
 def doe_scatter_plot(table: dict, path: Path) -> Path:
@@ -499,8 +507,7 @@ def doe_scatter_plot(table: dict, path: Path) -> Path:
     axes.ravel()[0].legend(fontsize=8)
     fig.suptitle(f"{len(y)} cases: {_label(obj_name, obj)} against each design variable", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    return path
+    return _save(fig, path, 110)
 
 
 def time_history_plot(columns: dict, path, title: str) -> Path:
@@ -530,8 +537,7 @@ def time_history_plot(columns: dict, path, title: str) -> Path:
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    return path
+    return _save(fig, path, 110)
 
 
 def modes_plot(modes: list[dict], path: Path, title: str) -> Path:
@@ -555,8 +561,7 @@ def modes_plot(modes: list[dict], path: Path, title: str) -> Path:
     ax.set_title(title)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    return path
+    return _save(fig, path, 110)
 
 
 def performance_plot(out: dict, path, reference_polar: list | None = None) -> Path:
@@ -601,8 +606,7 @@ def performance_plot(out: dict, path, reference_polar: list | None = None) -> Pa
         ax.grid(True, alpha=0.3)
     fig.suptitle(f"{out['aircraft']}: {out['model']}", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    return Path(path)
+    return _save(fig, path, 110)
 
 
 def geometry_figure(ac, length_unit: str = "m", scale: float = 1.0, panels: bool = False) -> Figure:
@@ -685,5 +689,4 @@ def geometry_figure(ac, length_unit: str = "m", scale: float = 1.0, panels: bool
 
 def geometry_plot(ac, path, length_unit: str = "m", scale: float = 1.0, panels: bool = False) -> Path:
     """geometry_figure written as a PNG."""
-    geometry_figure(ac, length_unit, scale, panels).savefig(path, dpi=100)
-    return Path(path)
+    return _save(geometry_figure(ac, length_unit, scale, panels), path, 100)

@@ -221,3 +221,27 @@ def test_airfoil_files_stay_inside_the_configurations_tree(tmp_path, capsys):
         assert "outside the configuration's folder tree" in one_line_error(capsys, ["check", str(config)])
     message = one_line_error(capsys, ["--allow-outside-files", "check", str(config)])
     assert "is not two numbers" in message and "x" * 41 not in message and "..." in message
+
+
+def test_warnings_reach_stderr_as_one_line_messages(monkeypatch, capsys):
+    """numpy's numerical RuntimeWarnings are gathered into one named line at the end of the command,
+    other warnings each as one line naming the command; never numpy's multi-line source echo."""
+    import warnings
+
+    import numpy as np
+
+    import mdao.cli
+
+    def noisy(args):
+        np.array([1e300]) * np.array([1e300])  # overflow
+        warnings.warn("polar cache entry x.json: recomputed", UserWarning)
+        print("{}")
+        return 0
+
+    monkeypatch.setattr(mdao.cli, "cmd_schema", noisy)
+    assert main(["schema"]) == 0
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["mdao schema: warning: polar cache entry x.json: recomputed",
+                   "mdao schema: numerical warning: overflow encountered in multiply (test_hostile_input.py:"
+                   + err[1].split("test_hostile_input.py:")[1]]
+    assert len(err) == 2
