@@ -234,7 +234,7 @@ def test_warnings_reach_stderr_as_one_line_messages(monkeypatch, capsys):
 
     def noisy(args):
         np.array([1e300]) * np.array([1e300])  # overflow
-        warnings.warn("polar cache entry x.json: recomputed", UserWarning)
+        warnings.warn("polar cache entry x.json: recomputed", UserWarning, stacklevel=2)
         print("{}")
         return 0
 
