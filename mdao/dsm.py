@@ -23,10 +23,10 @@ from collections import defaultdict
 from dataclasses import dataclass, field
 from typing import Callable, Optional
 
-import numpy as np
 import openmdao.api as om
 
 from .config.loader import LoadedAircraft
+from .inputs import flight_state_of, reference_of, with_section_lift_slopes, x_cg_of  # noqa: F401 (re-exported)
 from .config.schema import Fidelity
 
 
@@ -79,10 +79,6 @@ class PointContext:
 
 
 # ----------------------------------------------------------------------------- builders
-
-
-def x_cg_of(ac: LoadedAircraft) -> float:
-    return float((ac.si.mass.cg if ac.si.mass is not None else ac.si.reference.cg)[0])
 
 
 def _build_flight(ctx: PointContext) -> om.System:
@@ -138,31 +134,6 @@ def line_source(ctx: PointContext):
         splines = {name: specs["twist"] for name, specs in ac.splines.items() if "twist" in specs}
         ctx.shared["line"] = LineSource(line, twists, airfoil_stage=True, twist_splines=splines)
     return ctx.shared["line"]
-
-
-def with_section_lift_slopes(ac: LoadedAircraft, meshes: list, mach: float, variant: str, refinement: int = 1) -> list:
-    """The lifting surfaces' meshes with their section lift-slope factors (fidelity.aero.section_lift_slope,
-    components.airfoil.lift_slope); plates and the thin variant unchanged."""
-    if variant == "thin":
-        return meshes
-    from components.airfoil.lift_slope import surface_lift_slope_factors
-    from components.geometry.aircraft import aircraft_distributions, refined
-    from components.geometry.surface import with_lift_slope
-
-    surfaces = refined({m.name: ac.surfaces[m.name] for m in meshes if m.name in ac.surfaces}, refinement)
-    dist = aircraft_distributions(surfaces)
-    state = flight_state_of(ac, mach)
-    memo, out = {}, []
-    for m in meshes:
-        if m.name in surfaces:
-            try:
-                factors = surface_lift_slope_factors(surfaces[m.name], mach, variant, state.speed,
-                                                     state.kinematic_viscosity, memo)
-            except ValueError as exc:
-                raise ValueError(f"surface '{m.name}': {exc}") from None
-            m = with_lift_slope(m, surfaces[m.name], dist[m.name], factors)
-        out.append(m)
-    return out
 
 
 def _build_vlm(ctx: PointContext) -> om.System:
@@ -550,30 +521,6 @@ def set_flight_defaults(group: om.Group, ac: LoadedAircraft, mach: float, trimme
     else:
         group.set_input_defaults("flight:speed", f.speed, units="m/s")
         group.set_input_defaults("flight:density", f.density, units="kg/m**3")
-
-
-def reference_of(ac: LoadedAircraft):
-    """Reference area, chord, span and moment point of a configuration (SI, geometry axes)."""
-    from components.vlm import Reference
-
-    r = ac.si.reference
-    return Reference(r.area, r.chord, r.span, np.array(r.cg, dtype=float))
-
-
-def flight_state_of(ac: LoadedAircraft, mach: float, alpha: float | None = None, beta: float | None = None,
-                    altitude: float | None = None):
-    """Flight state at Mach `mach`: ISA at the given or configured altitude, else the configured density
-    with the configured speed of sound (speed scaled by mach / configured mach)."""
-    from components.atmosphere import flight_state
-
-    f = ac.si.flight
-    alpha = f.alpha if alpha is None else alpha
-    beta = f.beta if beta is None else beta
-    if altitude is not None or f.altitude is not None:
-        return flight_state(mach, alpha, beta, altitude=altitude if altitude is not None else f.altitude)
-    sound = f.speed / f.mach if f.mach > 0 else None
-    speed = f.speed if sound is None else mach * sound
-    return flight_state(mach, alpha, beta, speed=speed, density=f.density)
 
 
 # ----------------------------------------------------------------------------- the matrix, from the model

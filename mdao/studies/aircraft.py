@@ -16,7 +16,7 @@ from components.semi_empirical.drag import body_shape
 from components.semi_empirical.model import AircraftModel, BodyTerms
 
 from ..config.loader import LoadedAircraft
-from ..dsm import reference_of
+from ..inputs import reference_of
 
 LIFTING_LINE_ROLES = ("wing", "htail", "vtail", "canard", "fin")
 DEFAULT_THICKNESS = 0.12  # t/c of a section given as a polar table without coordinates

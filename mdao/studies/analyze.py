@@ -10,7 +10,7 @@ from components.vlm import Condition, VLMResult, VLMSystem, build_lattice
 from components.vlm.solver import MACH_WARN
 
 from ..config.loader import LoadedAircraft
-from ..dsm import reference_of, with_section_lift_slopes
+from ..inputs import reference_of, with_section_lift_slopes
 
 
 @dataclass

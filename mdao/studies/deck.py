@@ -38,7 +38,7 @@ from components.aero.interface import AeroModelError, Condition
 from components.stability.derivatives import COEFFICIENTS, derivative_column
 
 from ..config.loader import LoadedAircraft
-from ..dsm import flight_state_of
+from ..inputs import flight_state_of
 
 # Lift and drag (wind axes) rather than body-axis X and Z: they are smooth in alpha (CL sin alpha in CX
 # is not), so the tables interpolate them linearly to a small error; the simulator turns them to body axes.

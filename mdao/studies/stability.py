@@ -8,7 +8,7 @@ from components.stability import StabilityResult, stability_derivatives
 from components.vlm import Condition
 
 from ..config.loader import LoadedAircraft, length_factor
-from ..dsm import flight_state_of, x_cg_of
+from ..inputs import flight_state_of, x_cg_of
 from .analyze import vlm_system
 
 

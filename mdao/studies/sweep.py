@@ -8,7 +8,7 @@ from components.vlm import Condition
 
 from ..config.loader import LoadedAircraft
 from .analyze import buildup_adder, lifting_line_of, vlm_system
-from ..dsm import flight_state_of
+from ..inputs import flight_state_of
 
 
 def run_sweep(ac: LoadedAircraft, start: float, stop: float, step: float, fidelity: str | None = None,

@@ -125,3 +125,18 @@ def test_check_plot_writes_a_three_view(tmp_path, capsys):
     assert main(["check", str(CONFIGS / "tbw"), "--plot", str(tmp_path)]) == 0
     assert "plot: " in capsys.readouterr().out
     assert (tmp_path / "tbw_geometry.png").stat().st_size > 40000
+
+
+def test_an_analysis_does_not_import_openmdao():
+    """`mdao analyze` reads the configuration's inputs through mdao.inputs, not the group builder, so it
+    never imports OpenMDAO (about 1.1 s of imports, and with it matplotlib.pyplot). Measured on the
+    minimal aircraft, loaded machine: 2.3-3.1 s per command before, 1.1-1.7 s after (issue 24)."""
+    import subprocess
+    import sys
+
+    code = ("import sys; from mdao.cli import main; "
+            "rc = main(['analyze', 'tests/data/minimal_valid.yaml', '--alpha', '2', '--json']); "
+            "print(rc, 'openmdao' in sys.modules, 'matplotlib.pyplot' in sys.modules)")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300,
+                          cwd=Path(__file__).resolve().parents[2])
+    assert done.stdout.strip().splitlines()[-1] == "0 False False", done.stderr[-500:]
