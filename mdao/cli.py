@@ -923,12 +923,17 @@ def _first_line(exc: BaseException) -> str:
 def _context(argv) -> str:
     """`mdao <verb>: <its file>`: where a stage's refusal came from, for its one-line message."""
     words = list(sys.argv[1:] if argv is None else argv)
-    verb = next((w for w in words if not w.startswith("-")), "")
-    rest = words[words.index(verb) + 1:] if verb else []
-    target = next((w for w in rest if not w.startswith("-")), None)
+    k = 0
+    while k < len(words) and words[k].startswith("-"):  # the options before the verb, and their values
+        k += 2 if words[k] in OPTIONS_WITH_VALUES else 1
+    verb = words[k] if k < len(words) else ""
+    rest = words[k + 1:]
+    positional = [w for w in rest if not w.startswith("-")]
+    target = next((w for w in positional if Path(w).exists()), positional[0] if positional else None)  # its file
     return f"mdao {verb}: {target}" if target else f"mdao {verb}"
 
 
+OPTIONS_WITH_VALUES = ("--memory-limit",)
 EXIT_CLOSED_PIPE = 141  # 128 + SIGPIPE, as `yes | head` ends under `set -o pipefail`
 
 

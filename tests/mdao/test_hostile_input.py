@@ -245,3 +245,13 @@ def test_warnings_reach_stderr_as_one_line_messages(monkeypatch, capsys):
                    "mdao schema: numerical warning: overflow encountered in multiply (test_hostile_input.py:"
                    + err[1].split("test_hostile_input.py:")[1]]
     assert len(err) == 2
+
+
+def test_a_stages_refusal_names_the_verb_and_file_after_global_options(tmp_path, capsys):
+    """A refusal raised inside a stage is `mdao <verb>: <file>: <reason>`, also when global options
+    (and their values) come before the verb."""
+    from mdao.cli import _context
+
+    assert _context(["--memory-limit", "5", "check", "x.yaml"]) == "mdao check: x.yaml"
+    assert _context(["--allow-outside-files", "analyze", "c", "--alpha", "2"]) == "mdao analyze: c"
+    assert _context(["sweep", "--alpha", "0", "1", "1", "configs/p92j"]) == "mdao sweep: configs/p92j"
