@@ -839,11 +839,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    args = None
     try:
         args = build_parser().parse_args(argv)
         settings = {"MDAO_MEMORY_LIMIT_GB": None if args.memory_limit is None else f"{args.memory_limit:g}",
                     "MDAO_ALLOW_OUTSIDE_FILES": "1" if args.allow_outside_files else None}
-        with _environment({k: v for k, v in settings.items() if v is not None}), _one_line_warnings(argv):
+        with _environment({k: v for k, v in settings.items() if v is not None}), _one_line_warnings(args):
             return args.func(args)
     except SystemExit as exc:  # --help / --version
         return int(exc.code or 0)
@@ -859,7 +860,7 @@ def main(argv=None) -> int:
     except (ValueError, OSError) as exc:  # a stage refused its input, or a file could not be written
         if os.environ.get("MDAO_DEBUG"):
             raise
-        print(f"{_context(argv)}: {_first_line(exc)}", file=sys.stderr)
+        print(f"{_context(args)}: {_first_line(exc)}", file=sys.stderr)
         return EXIT_ERROR
     except KeyboardInterrupt:
         print("mdao: interrupted", file=sys.stderr)
@@ -888,7 +889,7 @@ def _environment(values: dict):
 
 
 @contextlib.contextmanager
-def _one_line_warnings(argv):
+def _one_line_warnings(args):
     """Warnings as the command's one-line messages: each other warning as it comes, `mdao <verb>: <file>:
     warning: ...`; numpy's numerical RuntimeWarnings gathered into one line at the end, with where they
     came from (the results are checked finite before they are written; the line says a stage met
@@ -903,7 +904,7 @@ def _one_line_warnings(argv):
             key = f"{message} ({where})"
             numerical[key] = numerical.get(key, 0) + 1
         else:
-            print(f"{_context(argv)}: warning: {message}", file=sys.stderr)
+            print(f"{_context(args)}: warning: {message}", file=sys.stderr)
 
     with warnings.catch_warnings():
         warnings.showwarning = show
@@ -912,7 +913,7 @@ def _one_line_warnings(argv):
         finally:
             if numerical:
                 seen = "; ".join(f"{k}{f' x{n}' if n > 1 else ''}" for k, n in list(numerical.items())[:3])
-                print(f"{_context(argv)}: numerical warning: {seen}", file=sys.stderr)
+                print(f"{_context(args)}: numerical warning: {seen}", file=sys.stderr)
 
 
 def _first_line(exc: BaseException) -> str:
@@ -920,20 +921,16 @@ def _first_line(exc: BaseException) -> str:
     return text[0] if text else type(exc).__name__
 
 
-def _context(argv) -> str:
-    """`mdao <verb>: <its file>`: where a stage's refusal came from, for its one-line message."""
-    words = list(sys.argv[1:] if argv is None else argv)
-    k = 0
-    while k < len(words) and words[k].startswith("-"):  # the options before the verb, and their values
-        k += 2 if words[k] in OPTIONS_WITH_VALUES else 1
-    verb = words[k] if k < len(words) else ""
-    rest = words[k + 1:]
-    positional = [w for w in rest if not w.startswith("-")]
-    target = next((w for w in positional if Path(w).exists()), positional[0] if positional else None)  # its file
-    return f"mdao {verb}: {target}" if target else f"mdao {verb}"
+def _context(args) -> str:
+    """`mdao <verb>: <its file>`: where a stage's refusal came from, for its one-line message; read from
+    the parsed arguments (argparse has already told the verb and its file from the options)."""
+    if args is None:
+        return "mdao"
+    files = [getattr(args, k, None) for k in ("config", "configs", "study", "simulation", "record", "folder", "airfoil")]
+    target = next((f[0] if isinstance(f, list) else f for f in files if f), None)
+    return f"mdao {args.verb}: {target}" if target else f"mdao {args.verb}"
 
 
-OPTIONS_WITH_VALUES = ("--memory-limit",)
 EXIT_CLOSED_PIPE = 141  # 128 + SIGPIPE, as `yes | head` ends under `set -o pipefail`
 
 

@@ -13,7 +13,6 @@ from __future__ import annotations
 import contextlib
 import io
 import json
-import math
 import os
 import random
 import resource
@@ -291,8 +290,7 @@ if __name__ == "__main__":
         n_config, n_cli = (int(a) for a in sys.argv[1:3]) if len(sys.argv) > 2 else (60, 20)
         res = run_corpus(config_cases(n_config, 0) + cli_cases(n_cli, 0))
         print(counts(res))
-        for r in res:
-            if r["class"] not in ("clean", "finite"):
-                print(r["class"], r["argv"][:6], (r.get("escaped") or r["stderr"]).strip().splitlines()[-1:] if
-                      (r.get("escaped") or r["stderr"]) else "")
-        sys.exit(0 if math.isfinite(1.0) else 1)
+        bad = [r for r in res if r["class"] not in ("clean", "finite")]
+        for r in bad:
+            print(r["class"], r["argv"][:6], (r.get("escaped") or r["stderr"]).strip().splitlines()[-1:])
+        sys.exit(1 if bad else 0)

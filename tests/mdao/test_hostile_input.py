@@ -250,8 +250,12 @@ def test_warnings_reach_stderr_as_one_line_messages(monkeypatch, capsys):
 def test_a_stages_refusal_names_the_verb_and_file_after_global_options(tmp_path, capsys):
     """A refusal raised inside a stage is `mdao <verb>: <file>: <reason>`, also when global options
     (and their values) come before the verb."""
-    from mdao.cli import _context
+    from mdao.cli import _context, build_parser
 
-    assert _context(["--memory-limit", "5", "check", "x.yaml"]) == "mdao check: x.yaml"
-    assert _context(["--allow-outside-files", "analyze", "c", "--alpha", "2"]) == "mdao analyze: c"
-    assert _context(["sweep", "--alpha", "0", "1", "1", "configs/p92j"]) == "mdao sweep: configs/p92j"
+    def context(argv):
+        return _context(build_parser().parse_args(argv))
+
+    assert context(["--memory-limit", "5", "check", "x.yaml"]) == "mdao check: x.yaml"
+    assert context(["--allow-outside-files", "analyze", "c", "--alpha", "2"]) == "mdao analyze: c"
+    assert context(["sweep", "--alpha", "0", "1", "1", "configs/p92j"]) == "mdao sweep: configs/p92j"
+    assert context(["polar", "naca0012", "--inviscid", "--alpha", "0", "1", "1"]) == "mdao polar: naca0012"
