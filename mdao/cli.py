@@ -532,6 +532,34 @@ def cmd_export(args) -> int:
     return 0
 
 
+def cmd_import(args) -> int:
+    from .io.avl_geometry import AvlFormatError, avl_to_config, read_avl, write_import
+
+    source = Path(args.file)
+    kind = source.suffix.lower()
+    if kind not in (".avl", ".vsp3"):
+        raise CliError(f"mdao import: {source}: not an .avl or .vsp3 file (the two formats read)")
+    try:
+        if kind == ".avl":
+            converted = avl_to_config(read_avl(source), args.units)
+        else:
+            from .io.vsp3 import read_vsp3, vsp3_to_config
+
+            converted = vsp3_to_config(read_vsp3(source))
+    except AvlFormatError as exc:
+        raise CliError(f"mdao import: {exc}") from None
+    folder = Path(args.out or source.stem)
+    try:
+        target = write_import(converted, folder, overwrite=args.overwrite)
+    except FileExistsError as exc:
+        raise CliError(f"mdao import: {exc}") from None
+    for line in converted.notes:
+        print(f"note: {line}", file=sys.stderr)
+    load_aircraft(target)  # the written file must be one this project reads: a ConfigError names what is not
+    print(f"wrote {target} ({len(converted.files)} airfoil files; {len(converted.notes)} notes above, on stderr)")
+    return 0
+
+
 def cmd_trim(args) -> int:
     from .config import load_simulation
     from .studies.simulate import run_trim, trim_summary
@@ -795,6 +823,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--overwrite", action="store_true")
     p.set_defaults(func=cmd_export)
 
+    p = sub.add_parser("import", help="an AVL (.avl) or OpenVSP (.vsp3) model as an aircraft.yaml, with notes on "
+                       "everything approximated or not carried")
+    p.add_argument("file", help="FILE.avl or FILE.vsp3")
+    p.add_argument("--units", choices=("m", "ft", "in"), default="m",
+                   help=".avl: the length unit of its numbers (AVL has none); in is written as ft (default m)")
+    p.add_argument("--out", help="folder for aircraft.yaml and airfoils/ (default: the file's stem, here)")
+    p.add_argument("--overwrite", action="store_true")
+    p.set_defaults(func=cmd_import)
+
     p = sub.add_parser("stability", help="stability derivatives at one condition")
     p.add_argument("config")
     p.add_argument("--alpha", type=ALPHA, required=True, help="deg")
@@ -926,7 +963,7 @@ def _context(args) -> str:
     the parsed arguments (argparse has already told the verb and its file from the options)."""
     if args is None:
         return "mdao"
-    files = [getattr(args, k, None) for k in ("config", "configs", "study", "simulation", "record", "folder", "airfoil")]
+    files = [getattr(args, k, None) for k in ("config", "configs", "study", "simulation", "record", "folder", "airfoil", "file")]
     target = next((f[0] if isinstance(f, list) else f for f in files if f), None)
     return f"mdao {args.verb}: {target}" if target else f"mdao {args.verb}"
 

@@ -53,6 +53,7 @@ class SurfaceGeometry:
     controls: tuple[ControlSpec, ...] = ()
     attach: tuple[AttachSpec, ...] = ()
     section_polars: tuple = ()  # per section: tuple of (PolarTable, reynolds)
+    component: str | None = None  # surfaces of one component meet without the junction rule's wider core
 
     @property
     def n_sections(self) -> int:
@@ -337,6 +338,23 @@ def _interp_sections(values: np.ndarray, seg: np.ndarray, u: np.ndarray) -> np.n
 # ----------------------------------------------------------------------------- mesh
 
 
+def ruled_incidence(twist: np.ndarray, chord: np.ndarray, seg: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """Incidence (deg) at fraction u of segment seg of the ruled surface between two sections: the chord
+    vector interpolated linearly, so the angle is the arctangent of the interpolated c sin(twist) and
+    c cos(twist) (a lofted wing's; AVL's MAKESURF sets its strips' AINC the same way, not by
+    interpolating the angle). Equal chords or equal twists give the linear angle back. Complex-step safe."""
+    t = twist * (np.pi / 180.0)
+    c_sin, c_cos = chord * np.sin(t), chord * np.cos(t)
+    return np.arctan(_interp_sections(c_sin, seg, u) / _interp_sections(c_cos, seg, u)) * (180.0 / np.pi)
+
+
+def ruled_camber_slope(slopes: np.ndarray, chord: np.ndarray, seg: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """Camber slopes (n_sections, k) interpolated as the ruled surface's: each section's camber height
+    weighted by its chord, over the local chord (AVL's SLOPEC)."""
+    weighted = _interp_sections(slopes * chord[:, None], seg, u)
+    return weighted / _interp_sections(chord, seg, u)[:, None]
+
+
 @dataclass(frozen=True)
 class SurfaceMesh:
     """Vortex-lattice mesh of one surface, full span for symmetric surfaces (left tip -> right tip).
@@ -363,6 +381,7 @@ class SurfaceMesh:
     hinge: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (n_controls,) x/c
     strip_left: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))  # (ns,) left node of each strip
     lift_slope_factor: np.ndarray | None = None  # (ns,), None = 1 everywhere
+    component: str | None = None  # the junction rule's group (AVL's COMPONENT); None: the surface alone
 
     @property
     def strip_right(self) -> np.ndarray:
@@ -433,10 +452,10 @@ def surface_mesh(surf: SurfaceGeometry, dist: SpanDistribution | None = None) ->
     points = le_nodes[None, :, :] + (xi[:, None] * c_nodes[None, :])[:, :, None] * np.array([1.0, 0.0, 0.0])
     n_half = points.shape[1] - 1
     strip_left = np.arange(n_half)
-    incidence = _interp_sections(surf.twist, dist.cp_segment, dist.cp_u)
+    incidence = ruled_incidence(surf.twist, surf.chord, dist.cp_segment, dist.cp_u)
     xi_cp = (np.arange(nc) + 0.75) / nc
     slopes = np.array([af.camber_slope(xi_cp) for af in surf.airfoils]) if surf.airfoils else np.zeros((surf.n_sections, nc))
-    camber = _interp_sections(slopes, dist.cp_segment, dist.cp_u).T  # (nc, ns)
+    camber = ruled_camber_slope(slopes, surf.chord, dist.cp_segment, dist.cp_u).T  # (nc, ns)
     ns = len(dist.cp_t)
     xi_mid = (np.arange(nc) + 0.5) / nc
     gains = np.zeros((len(surf.controls), nc, ns))
@@ -473,6 +492,7 @@ def surface_mesh(surf: SurfaceGeometry, dist: SpanDistribution | None = None) ->
         mirrored=mirrored,
         hinge=np.array([c.hinge for c in surf.controls]),
         strip_left=strip_left,
+        component=surf.component,
     )
 
 

@@ -169,7 +169,7 @@ def _receiving_pair_gradients(system: VLMSystem, fields, a, b, field_weights, so
         g_field[sel], induced[sel] = gf, ind
         g_a += ga
         g_b += gb
-        own = (lat.surface == k)[:, None]
+        own = (lat.core_group == k)[:, None]
         g_own += np.where(own, gc, 0.0)
         g_other += np.where(own, 0.0, gc)
     return g_field, g_a, g_b, induced, (g_own, g_other), g_strength

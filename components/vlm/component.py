@@ -152,6 +152,9 @@ def declare_check_steps(comp: om.ExplicitComponent, cache: LatticeCache):
                                    directional=True)
     others = [f"flight:{k}" for k in FLIGHT] + [f"control:{c}" for c in cache.controls]
     comp.set_check_partial_options(wrt=others, method="fd", form="central", step=1e-5)
+    # Mach's partial is itself a central difference (step 1e-5); the check takes a central one of twice the
+    # step, not OpenMDAO's default forward step, whose curvature error sat at the 1e-6 tolerance
+    comp.set_check_partial_options(wrt="flight:mach", method="fd", form="central", step=2e-5)
 
 
 class VLMComp(om.ExplicitComponent):

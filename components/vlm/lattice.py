@@ -66,10 +66,30 @@ class Lattice:
     strip_span_dir: np.ndarray
     strip_rep: np.ndarray  # (n_strips,) the strip's last chordwise panel: where the Trefftz plane samples it
     nodes: np.ndarray | None = None  # (nodes, 3) every mesh node, in the corners' numbering: panel outlines
+    # (n,) the junction rule's group of each panel: surfaces of one component (AVL's COMPONENT) see each
+    # other's horseshoes with their own core, as one surface; None: each surface is its own component
+    component: np.ndarray | None = None
+
+    @property
+    def core_group(self) -> np.ndarray:
+        """(n,) the group the junction rule compares (the component, else the surface)."""
+        return self.surface if self.component is None else self.component
 
     @property
     def n_panels(self) -> int:
         return len(self.area)
+
+
+def _components(meshes, panel_surface: np.ndarray) -> np.ndarray | None:
+    """Each panel's component for the junction rule: surfaces naming one component share an index, every
+    other surface has its own; None when no surface names one (the rule then compares surfaces)."""
+    if all(getattr(m, "component", None) is None for m in meshes):
+        return None
+    ids, names = [], {}
+    for k, m in enumerate(meshes):
+        label = getattr(m, "component", None)
+        ids.append(names.setdefault(label, len(names)) if label is not None else len(meshes) + k)
+    return np.asarray(ids)[panel_surface]
 
 
 def _norm(v):
@@ -102,9 +122,20 @@ def panel_geometry(p00, p01, p10, p11, fraction, incidence_deg, camber_slope, li
     with np.errstate(invalid="ignore", divide="ignore"):  # zero-area panels are refused by the caller
         n_geo = diag / (2.0 * area[..., None])
         span = (b - a) / _norm(b - a)[..., None]
+    # Incidence and camber are angles of the streamwise section (AVL's ENCALC): the camber-line vector
+    # lies in the plane of x and the strip's normal in the y-z plane, tilted by the angle there, and the
+    # normal is square to it and to the bound leg. (Rotating the geometric normal about the swept bound
+    # leg instead would give the section only theta cos(sweep).)
     theta = incidence_deg * (np.pi / 180.0) - np.arctan(camber_slope)
     cos_t, sin_t = np.cos(theta)[..., None], np.sin(theta)[..., None]
-    normal = n_geo * cos_t + np.cross(span, n_geo) * sin_t + span * np.sum(span * n_geo, axis=-1)[..., None] * (1 - cos_t)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        leg_yz = _norm((b - a)[..., 1:])[..., None]
+        section_normal = np.stack([np.zeros_like(leg_yz[..., 0]), -(b - a)[..., 2], (b - a)[..., 1]], axis=-1) / leg_yz
+        camber_line = np.concatenate([cos_t, 0.0 * cos_t, 0.0 * cos_t], axis=-1) - sin_t * section_normal
+        normal = np.cross(camber_line, span)
+        normal = normal / _norm(normal)[..., None]
+    # a leg along x (no y-z extent) has no section plane: keep the geometric normal there
+    normal = np.where(np.real(leg_yz) > 1e-12 * np.real(_norm(b - a))[..., None], normal, n_geo)
     tilt = np.cross(span, normal)
     chordwise = _norm(0.5 * ((p10 - p00) + (p11 - p01)))
     width = _norm(b - a)
@@ -189,6 +220,7 @@ def build_lattice(meshes: list[SurfaceMesh]) -> Lattice:
         surface=cat["surface"], span_fraction=cat["fraction"],
         camber=cat["camber"], corners=cat["corners"], incidence_index=cat["incidence_index"],
         control_names=tuple(control_names), control_gain=cat["gain"],
+        component=_components(meshes, cat["surface"]),
         strip_surface=np.concatenate(strips["surface"]), strip_chord=np.concatenate(strips["chord"]),
         strip_width=np.concatenate(strips["width"]), strip_centre=np.concatenate(strips["centre"]),
         strip_span_dir=np.concatenate(strips["span"]), strip_rep=np.concatenate(strips["rep"]),

@@ -180,7 +180,7 @@ class VLMSystem:
         for beta, a, b, bound, sign in self._parts:
             stretch = np.array([1.0 / beta, 1.0, 1.0])
             own = lat.core / beta
-            for _, sel, core in receiving_cores(lat.surface, own, np.maximum(lat.junction_core, own), lat.surface[rows]):
+            for _, sel, core in receiving_cores(lat.core_group, own, np.maximum(lat.junction_core, own), lat.core_group[rows]):
                 yield sign, bound, beta, stretch, a * stretch, b * stretch, sel, core
 
     def _normal_wash(self, rows) -> np.ndarray:
@@ -196,7 +196,7 @@ class VLMSystem:
     def receiving(self, rows: np.ndarray):
         """(surface, positions in rows, cores seen from that surface, stretched) per receiving surface:
         the junction rule (biot_savart), for the single-family modes that the adjoint covers."""
-        return receiving_cores(self.lattice.surface, *self.cores, self.lattice.surface[rows])
+        return receiving_cores(self.lattice.core_group, *self.cores, self.lattice.core_group[rows])
 
     def _induced(self, rows, weights):
         """Physical induced velocity (N, 3, R) at the bound midpoints rows, for R circulation solutions."""

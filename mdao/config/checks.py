@@ -16,7 +16,7 @@ import numpy as np
 from components.geometry.surface import SurfaceGeometry, point_on_surface, resolve_order
 
 from .loader import Problem, format_path
-from .schema import Aircraft
+from .schema import FREE, Aircraft
 
 END_TOLERANCE_CHORDS = 0.10
 SYMMETRY_TOLERANCE = 1e-6
@@ -174,17 +174,21 @@ def _check_attachments(ac: Aircraft, surfaces: dict[str, SurfaceGeometry], add):
     for i, surf in enumerate(ac.surfaces):
         geom = surfaces[surf.name]
         attached_ends = set()
-        for k, spec in enumerate(surf.attach):
+        if surf.name == FREE:
+            add(("surfaces", i, "name"), f"'{FREE}' names a free end in attach lists; give the surface another name")
+        for k, spec in enumerate([] if surf.attach == FREE else surf.attach):
             loc = ("surfaces", i, "attach", k)
+            if spec.end in attached_ends:
+                add(loc + ("end",), f"the {spec.end} end is attached twice")
+            attached_ends.add(spec.end)
+            if spec.surface == FREE:
+                continue
             if spec.surface not in surfaces:
                 add(loc + ("surface",), f"host surface '{spec.surface}' does not exist (surfaces: {', '.join(names)})")
                 continue
             if spec.surface == surf.name:
                 add(loc + ("surface",), "a surface cannot attach to itself")
                 continue
-            if spec.end in attached_ends:
-                add(loc + ("end",), f"the {spec.end} end is attached twice")
-            attached_ends.add(spec.end)
             end_index = 0 if spec.end == "root" else -1
             host = surfaces[spec.surface]
             target = point_on_surface(host.le, host.chord, spec.eta, spec.xc)
@@ -196,14 +200,15 @@ def _check_attachments(ac: Aircraft, surfaces: dict[str, SurfaceGeometry], add):
                          f"({END_TOLERANCE_CHORDS:g} x the member chord)")
         if surf.role in ("strut", "jury"):
             for end, end_index, j in (("root", 0, 0), ("tip", -1, len(surf.sections) - 1)):
-                if end in attached_ends:
+                if end in attached_ends or end in surf.free_ends:
                     continue
                 tol = END_TOLERANCE_CHORDS * geom.chord[end_index]
                 gap, nearest = _nearest_other(geom.le[end_index], surf.name, surfaces, ac)
                 if gap > tol:
                     add(("surfaces", i, "sections", j, "le"),
                         f"{surf.role} {end} end {_fmt(geom.le[end_index])} meets no other surface or body: nearest is "
-                        f"'{nearest}' at {gap:.3g} m; tolerance {tol:.3g} m ({END_TOLERANCE_CHORDS:g} x the member chord)")
+                        f"'{nearest}' at {gap:.3g} m; tolerance {tol:.3g} m ({END_TOLERANCE_CHORDS:g} x the member chord); "
+                        f"attach: none (or {{end: {end}, surface: none}}) declares it free")
 
 
 def _fmt(p) -> str:

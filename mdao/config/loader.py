@@ -344,7 +344,8 @@ def _surface_geometry(surf, base_dir: Path) -> SurfaceGeometry:
         spanwise=surf.panels.spanwise,
         spacing=surf.panels.spacing,
         controls=tuple(ControlSpec(c.name, c.eta[0], c.eta[1], c.hinge, c.gain, c.sign_dup) for c in surf.controls),
-        attach=tuple(AttachSpec(a.end, a.surface, a.eta, a.xc) for a in surf.attach),
+        attach=tuple(AttachSpec(a.end, a.surface, a.eta, a.xc) for a in surf.hosted),
+        component=surf.component,
         section_polars=tuple(tuple((_cached_polar(p.file, base_dir), p.re) for p in s.polars) for s in surf.sections),
     )
 

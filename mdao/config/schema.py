@@ -134,11 +134,15 @@ class Control(StrictModel):
         return self
 
 
+FREE = "none"  # an attachment's surface, or a surface's whole attach list: the end(s) meet nothing
+
+
 class Attachment(StrictModel):
-    """An end of a strut or jury that lies on another surface and follows it when it changes."""
+    """An end of a strut or jury that lies on another surface and follows it when it changes; or, with
+    `surface: none`, an end declared free (it need not meet anything, as AVL layouts leave gaps)."""
 
     end: Literal["root", "tip"] = Field(description="Which end of this member.")
-    surface: str = Field(min_length=1, description="Name of the host surface.")
+    surface: str = Field(min_length=1, description="Name of the host surface, or none: this end is free.")
     eta: Annotated[float, Field(ge=0, le=1)] = Field(
         description="Host station: fraction of the host's semispan length (y-z arclength of its leading edge)."
     )
@@ -149,15 +153,32 @@ class Attachment(StrictModel):
 
 class Surface(StrictModel):
     name: SafeName
-    role: Literal["wing", "htail", "vtail", "canard", "strut", "jury", "fin"]
+    role: Literal["wing", "htail", "vtail", "canard", "strut", "jury", "fin", "plate"] = Field(
+        description="plate: a flat lifting sheet standing in for a body or fairing (AVL's fuselage sheets); it lifts "
+        "in the lattice, but has no section drag, no lifting-line stations and no wave drag.")
     symmetric: bool = Field(description="true: sections describe the right half (y >= 0), mirrored about y = 0.")
     sections: list[Section] = Field(min_length=2, description="Root to tip.")
     panels: Panels
     controls: list[Control] = Field(default_factory=list)
-    attach: list[Attachment] = Field(
+    component: Optional[SafeName] = Field(
+        None, description="Surfaces naming one component are one lifting system to the lattice: each sees the "
+        "others' vortices with its own core, without the junction rule's wider core across surfaces (AVL's "
+        "COMPONENT; for a wing meeting a fuselage sheet end to end). Unset: the surface is its own component.")
+    attach: list[Attachment] | Literal["none"] = Field(
         default_factory=list,
-        description="Strut/jury ends that lie on another surface; the member follows its host.",
+        description="Strut/jury ends that lie on another surface; the member follows its host. `none`: both ends "
+        "are free (a member need then meet nothing); an item with `surface: none` frees one end.",
     )
+
+    @property
+    def hosted(self) -> list[Attachment]:
+        """The attachments that have a host (free ends left out)."""
+        return [] if self.attach == FREE else [a for a in self.attach if a.surface != FREE]
+
+    @property
+    def free_ends(self) -> set[str]:
+        """The ends declared free."""
+        return {"root", "tip"} if self.attach == FREE else {a.end for a in self.attach if a.surface == FREE}
 
 
 class Body(StrictModel):

@@ -55,6 +55,8 @@ def buildup_of(ac: LoadedAircraft, covered: set[str]) -> Buildup | None:
     bodies = tuple((b, drag.laminar_fraction.get(b.name, 0.0), drag.interference.get(b.name)) for b in ac.si.bodies)
     specs = []
     for name, surf in ac.surfaces.items():
+        if surf.role == "plate":  # a sheet standing in for a body: its drag is the body's, not a wing section's
+            continue
         st = lifting_line_stations(surf)
         outside = ~_inside_bodies(st.quarter_chord, ac.si.bodies)
         if not np.any(outside):

@@ -1,0 +1,856 @@
+"""AVL geometry files (`.avl`): a reader that keeps AVL's own reading rules, the conversion to this
+project's aircraft configuration, and a writer of a configuration as an `.avl` file AVL reads.
+
+Reading rules, as AVL 3.40's `INPUT` and `RDLINE` (ainput.f) apply them:
+- a line whose first character is `!` or `#` is a comment, as is a blank line; on other lines anything
+  from a `!` on is dropped (a `#` inside a line is kept);
+- the header is the title, Mach, `iYsym iZsym Zsym`, `Sref Cref Bref`, `Xref Yref Zref`, then an optional
+  `CDp` line (a line that reads as a number);
+- a keyword is known by its first four characters, in any case (`SURF`, `SECT`, `YDUP`, `COMP` or `INDE`,
+  `SCAL`, `TRAN`, `ANGL`, `NOWA`, `NOAL`, `NOLO`, `NACA`, `AIRF`, `AFIL`, `CONT`, `CLAF`, `CDCL`, `DESI`,
+  `BODY`, `BFIL`); each takes its values from the next significant line; an unknown line is ignored,
+  as AVL ignores it, and listed;
+- numbers are separated by blanks or commas; a `SECTION` line needs at least Xle Yle Zle Chord Ainc,
+  Nspan and Sspace come as a pair;
+- `SCALE` multiplies the section coordinates (the chord by the x factor), `TRANSLATE` is added after,
+  `ANGLE` is added to every section's Ainc (MAKESURF, amake.f).
+
+What AVL does not carry and this project needs (a member's attachments, a surface's role, which
+sections only bound a control, the flight state, mass and fidelity) is written by `avl_text` in full-line
+comments beginning `#mdao:` with a JSON value, which AVL skips and `read_avl` reads back; so an exported
+file imports to the same configuration (`tests/mdao/io/test_avl_geometry.py`).
+"""
+from __future__ import annotations
+
+import json
+import math
+import re
+import shutil
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from components.files import excerpt, read_text
+
+MARK = "#mdao:"  # a full-line comment AVL skips, carrying what AVL lacks as JSON
+KEYWORDS = ("SURF", "SECT", "YDUP", "COMP", "INDE", "SCAL", "TRAN", "ANGL", "NOWA", "NOAL", "NOLO", "NACA", "AIRF",
+            "AFIL", "CONT", "CLAF", "CDCL", "DESI", "BODY", "BFIL")
+
+
+class AvlFormatError(ValueError):
+    """An .avl file that cannot be read: the message names the file, the line and the reason."""
+
+
+@dataclass
+class AvlControl:
+    name: str
+    gain: float
+    xhinge: float  # x/c of the hinge; negative: a leading-edge control over 0..-xhinge (AVL's rule)
+    hinge_vector: tuple[float, float, float]  # (0, 0, 0): along the hinge line
+    sign_dup: float
+    line: int
+
+
+@dataclass
+class AvlSection:
+    xyz: tuple[float, float, float]
+    chord: float
+    ainc: float  # deg
+    line: int
+    nspan: int | None = None
+    sspace: float | None = None
+    naca: str | None = None  # 4 digits
+    afile: str | None = None
+    afile_range: tuple[float, float] | None = None
+    coordinates: list[tuple[float, float]] | None = None  # an inline AIRFOIL block
+    claf: float | None = None
+    cdcl: tuple[float, ...] | None = None
+    controls: list[AvlControl] = field(default_factory=list)
+    design: list[str] = field(default_factory=list)
+    marks: dict = field(default_factory=dict)  # from #mdao: comments
+
+
+@dataclass
+class AvlSurface:
+    name: str
+    line: int
+    nchord: int
+    cspace: float
+    nspan: int | None = None
+    sspace: float | None = None
+    component: int | None = None
+    component_line: int | None = None
+    ydup: float | None = None
+    scale: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    translate: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    angle: float = 0.0
+    flags: dict = field(default_factory=dict)  # NOWAKE / NOALBE / NOLOAD -> line
+    sections: list[AvlSection] = field(default_factory=list)
+    marks: dict = field(default_factory=dict)
+
+
+@dataclass
+class AvlBody:
+    name: str
+    line: int
+    nbody: int
+    bspace: float
+    ydup: float | None = None
+    scale: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    translate: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    bfile: str | None = None
+    bfile_line: int | None = None
+    marks: dict = field(default_factory=dict)
+
+
+@dataclass
+class AvlFile:
+    path: Path
+    title: str
+    mach: float
+    iysym: int
+    izsym: int
+    zsym: float
+    sref: float
+    cref: float
+    bref: float
+    xref: tuple[float, float, float]
+    cdp: float | None = None
+    surfaces: list[AvlSurface] = field(default_factory=list)
+    bodies: list[AvlBody] = field(default_factory=list)
+    ignored: list[tuple[int, str]] = field(default_factory=list)  # (line, text) AVL ignores too
+    marks: dict = field(default_factory=dict)
+
+
+class _Lines:
+    """The significant lines of the file, numbered from 1, as RDLINE returns them; `#mdao:` comments are
+    collected for whatever is being read when they appear."""
+
+    def __init__(self, path: Path, text: str):
+        self.path = path
+        self.items: list[tuple[int, str]] = []
+        self.marks: dict[int, dict] = {}  # index into items -> marks seen just before it
+        pending: dict = {}
+        for number, raw in enumerate(text.splitlines(), start=1):
+            if raw.startswith(MARK):
+                try:
+                    value = json.loads(raw[len(MARK):])
+                except json.JSONDecodeError:
+                    raise AvlFormatError(f"{path}: line {number}: '{excerpt(raw)}' is not a JSON {MARK} comment") from None
+                if not isinstance(value, dict):
+                    raise AvlFormatError(f"{path}: line {number}: a {MARK} comment holds a JSON object")
+                pending.update(value)
+                continue
+            if not raw.strip() or raw[0] in "!#":
+                continue
+            line = raw.strip()
+            cut = line.find("!")
+            if cut > 0:
+                line = line[:cut].rstrip()
+            if pending:
+                self.marks[len(self.items)] = pending
+                pending = {}
+            self.items.append((number, line))
+        self.trailing = pending
+        self.next = 0
+
+    def get(self, what: str) -> tuple[int, str]:
+        if self.next >= len(self.items):
+            last = self.items[-1][0] if self.items else 0
+            raise AvlFormatError(f"{self.path}: line {last}: the file ends where {what} should follow (truncated?)")
+        item = self.items[self.next]
+        self.next += 1
+        return item
+
+    def peek(self) -> tuple[int, str] | None:
+        return self.items[self.next] if self.next < len(self.items) else None
+
+    def marks_before(self, index: int) -> dict:
+        return self.marks.get(index, {})
+
+
+def _numbers(path, number: int, line: str, least: int, what: str) -> list[float]:
+    values = []
+    for token in re.split(r"[\s,]+", line.strip()):
+        if not token:
+            continue
+        try:
+            value = float(token.replace("d", "e").replace("D", "e"))
+        except ValueError:
+            break
+        if not math.isfinite(value):
+            raise AvlFormatError(f"{path}: line {number}: {what}: '{excerpt(token)}' is not a finite number")
+        values.append(value)
+    if len(values) < least:
+        raise AvlFormatError(f"{path}: line {number}: {what}: expected at least {least} numbers, read "
+                             f"{len(values)} from '{excerpt(line)}'")
+    return values
+
+
+def read_avl(path: str | Path) -> AvlFile:
+    """The AVL file's contents as AVL reads them (no coordinate transforms yet). AvlFormatError names the
+    file and line of anything AVL would stop on."""
+    path = Path(path)
+    lines = _Lines(path, read_text(path, "AVL file"))
+    _, title = lines.get("the title")
+    n, text = lines.get("the Mach number")
+    mach = _numbers(path, n, text, 1, "Mach")[0]
+    n, text = lines.get("iYsym iZsym Zsym")
+    sym = _numbers(path, n, text, 3, "iYsym iZsym Zsym")
+    n, text = lines.get("Sref Cref Bref")
+    sref, cref, bref = _numbers(path, n, text, 3, "Sref Cref Bref")[:3]
+    n, text = lines.get("Xref Yref Zref")
+    xref = tuple(_numbers(path, n, text, 3, "Xref Yref Zref")[:3])
+    avl = AvlFile(path, title.strip(), mach, int(np.sign(sym[0])), int(np.sign(sym[1])), sym[2],
+                  sref, cref, bref, xref, marks=dict(lines.marks_before(0)))
+    peek = lines.peek()
+    if peek is not None and peek[1][:4].upper() not in KEYWORDS:
+        try:
+            avl.cdp = float(re.split(r"[\s,]+", peek[1])[0])
+            lines.get("CDp")
+        except ValueError:
+            pass
+    surface: AvlSurface | None = None
+    body: AvlBody | None = None
+    section: AvlSection | None = None
+    while lines.peek() is not None:
+        index = lines.next
+        n, text = lines.get("a keyword")
+        marks = lines.marks_before(index)
+        key = text[:4].upper()
+        if key == "SURF":
+            _, name = lines.get("the surface's name")
+            n2, head = lines.get("Nchordwise Cspace [Nspanwise Sspace]")
+            values = _numbers(path, n2, head, 2, "Nchordwise Cspace")
+            surface = AvlSurface(name.strip(), n, int(values[0] + 0.001), values[1], marks=dict(marks))
+            if len(values) >= 4:
+                surface.nspan, surface.sspace = int(values[2] + 0.001), values[3]
+            if surface.nchord < 1:
+                raise AvlFormatError(f"{path}: line {n2}: Nchordwise {values[0]:g} must be at least 1")
+            avl.surfaces.append(surface)
+            body, section = None, None
+        elif key == "BODY":
+            _, name = lines.get("the body's name")
+            n2, head = lines.get("Nbody Bspace")
+            values = _numbers(path, n2, head, 2, "Nbody Bspace")
+            body = AvlBody(name.strip(), n, int(values[0] + 0.001), values[1], marks=dict(marks))
+            avl.bodies.append(body)
+            surface, section = None, None
+        elif key in ("YDUP", "SCAL", "TRAN", "ANGL", "COMP", "INDE"):
+            owner = surface or body
+            if owner is None or (key in ("COMP", "INDE") and surface is None):
+                avl.ignored.append((n, text))  # AVL: "Misplaced line"
+                continue
+            n2, value_line = lines.get(f"the value of {text.split()[0]}")
+            if key == "YDUP":
+                owner.ydup = _numbers(path, n2, value_line, 1, "YDUPLICATE")[0]
+            elif key == "SCAL":
+                owner.scale = tuple(_numbers(path, n2, value_line, 3, "SCALE")[:3])
+            elif key == "TRAN":
+                owner.translate = tuple(_numbers(path, n2, value_line, 3, "TRANSLATE")[:3])
+            elif key == "ANGL":
+                if surface is None:
+                    avl.ignored.append((n, text))
+                    continue
+                surface.angle = _numbers(path, n2, value_line, 1, "ANGLE")[0]
+            else:
+                surface.component = int(_numbers(path, n2, value_line, 1, "COMPONENT")[0])
+                surface.component_line = n
+        elif key in ("NOWA", "NOAL", "NOLO"):
+            if surface is None:
+                avl.ignored.append((n, text))
+                continue
+            surface.flags[{"NOWA": "NOWAKE", "NOAL": "NOALBE", "NOLO": "NOLOAD"}[key]] = n
+        elif key == "SECT":
+            if surface is None:
+                avl.ignored.append((n, text))
+                continue
+            n2, value_line = lines.get("Xle Yle Zle Chord Ainc [Nspan Sspace]")
+            values = _numbers(path, n2, value_line, 5, "Xle Yle Zle Chord Ainc")
+            section = AvlSection(tuple(values[:3]), values[3], values[4], n2, marks=dict(marks))
+            if len(values) >= 7:
+                section.nspan, section.sspace = int(values[5] + 0.001), values[6]
+            surface.sections.append(section)
+        elif key in ("NACA", "AIRF", "AFIL", "CLAF", "CDCL", "CONT", "DESI"):
+            if section is None:
+                avl.ignored.append((n, text))
+                continue
+            if key == "AIRF":
+                section.coordinates = _inline_airfoil(path, lines, n)
+                continue
+            n2, value_line = lines.get(f"the value of {text.split()[0]}")
+            if key == "NACA":
+                digits = value_line.split()[0]
+                if not re.fullmatch(r"\d{4}", digits):
+                    raise AvlFormatError(f"{path}: line {n2}: NACA: '{excerpt(digits)}' is not a 4-digit designation")
+                section.naca = digits
+                if len(value_line.split()) > 1:
+                    section.afile_range = tuple(_numbers(path, n2, " ".join(value_line.split()[1:]), 2, "NACA x range")[:2])
+            elif key == "AFIL":
+                name, rest = _file_name(value_line)
+                section.afile = name
+                if rest:
+                    section.afile_range = tuple(_numbers(path, n2, rest, 2, "AFILE x range")[:2])
+            elif key == "CLAF":
+                section.claf = _numbers(path, n2, value_line, 1, "CLAF")[0]
+            elif key == "CDCL":
+                section.cdcl = tuple(_numbers(path, n2, value_line, 6, "CDCL")[:6])
+            elif key == "DESI":
+                section.design.append(value_line.split()[0])
+            else:
+                parts = value_line.split(None, 1)
+                values = _numbers(path, n2, parts[1], 0, "CONTROL") if len(parts) > 1 else []
+                values += [None] * (6 - len(values))
+                hvec = tuple(v or 0.0 for v in values[2:5])
+                section.controls.append(AvlControl(parts[0], 1.0 if values[0] is None else values[0],
+                                                   0.0 if values[1] is None else values[1], hvec,
+                                                   1.0 if values[5] is None else values[5], n2))
+        elif key == "BFIL":
+            if body is None:
+                avl.ignored.append((n, text))
+                continue
+            n2, value_line = lines.get("the body file's name")
+            body.bfile, _ = _file_name(value_line)
+            body.bfile_line = n2
+        else:
+            avl.ignored.append((n, text))
+    for s in avl.surfaces:
+        if len(s.sections) < 2:
+            raise AvlFormatError(f"{path}: line {s.line}: surface '{excerpt(s.name)}' has {len(s.sections)} "
+                                 "SECTION(s); a surface needs at least 2")
+    return avl
+
+
+def _file_name(line: str) -> tuple[str, str]:
+    """AVL's file-name rule: a name in double quotes may hold blanks, else it ends at the first blank."""
+    line = line.strip()
+    if line.startswith('"') and '"' in line[1:]:
+        end = line.index('"', 1)
+        return line[1:end], line[end + 1:].strip()
+    parts = line.split(None, 1)
+    return parts[0], (parts[1] if len(parts) > 1 else "")
+
+
+def _inline_airfoil(path, lines: _Lines, keyword_line: int) -> list[tuple[float, float]]:
+    """An AIRFOIL block: its optional x range line, then coordinate pairs up to the first line that is
+    not two numbers, which AVL then reads as the next keyword."""
+    lines.get("the AIRFOIL line")
+    points = []
+    while lines.peek() is not None:
+        n, text = lines.peek()
+        tokens = re.split(r"[\s,]+", text.strip())
+        try:
+            x, y = float(tokens[0]), float(tokens[1])
+        except (ValueError, IndexError):
+            break
+        points.append((x, y))
+        lines.get("a coordinate")
+    if len(points) < 5:
+        raise AvlFormatError(f"{path}: line {keyword_line}: AIRFOIL has {len(points)} coordinate points; at least 5")
+    return points
+
+
+# ----------------------------------------------------------------------------- to a configuration
+
+UNIT_OF = {"m": ("m", "kg", 1.0), "ft": ("ft", "slug", 1.0), "in": ("ft", "slug", 1.0 / 12.0)}
+ROLE_WORDS = (("strut", "strut"), ("jury", "jury"), ("canard", "canard"), ("fin", "vtail"), ("vtail", "vtail"),
+              ("vert", "vtail"), ("rudder", "vtail"), ("stab", "htail"), ("htail", "htail"), ("horiz", "htail"),
+              ("elev", "htail"), ("tail", "htail"), ("wing", "wing"), ("fus", "plate"), ("body", "plate"),
+              ("pod", "plate"), ("nacelle", "plate"), ("fairing", "plate"), ("boom", "plate"))
+MIRROR_TOLERANCE = 1e-6  # x the reference span: two surfaces are one mirrored pair when their sections agree to this
+
+
+@dataclass
+class Converted:
+    """An imported configuration: the YAML text, the notes (every approximation or keyword not carried,
+    each naming its line), and the airfoil files to place beside it (destination name -> source path or
+    coordinate text)."""
+
+    text: str
+    notes: list[str]
+    files: dict[str, Path | str]
+
+
+def safe_name(text: str, taken: set[str]) -> str:
+    name = re.sub(r"[^A-Za-z0-9_.+-]+", "_", text.strip()).strip("_.+-") or "surface"
+    if not name[0].isalnum():
+        name = "s" + name
+    name = name[:60]
+    base, k = name, 2
+    while name in taken or name == "none":
+        name, k = f"{base}_{k}", k + 1
+    taken.add(name)
+    return name
+
+
+def _role(name: str, le: np.ndarray) -> tuple[str, bool]:
+    lower = name.lower()
+    for word, role in ROLE_WORDS:
+        if word in lower:
+            return role, False
+    d = le[-1] - le[0]
+    return ("vtail" if abs(d[2]) > abs(d[1]) else "wing"), True
+
+
+def _spacing(value: float | None) -> tuple[str, bool]:
+    """AVL's Sspace (3 equal, 2 sine, 1 cosine, 0 equal, negatives the mirror) as cosine or uniform; exact
+    for the pure values 1, -1, 0 and 3."""
+    if value is None:
+        return "uniform", False
+    a = abs(value)
+    if a < 0.5 or a >= 2.5:
+        return "uniform", a not in (0.0, 3.0)
+    return "cosine", a != 1.0
+
+
+def avl_to_config(avl: AvlFile, units: str, name: str | None = None) -> Converted:
+    """This project's aircraft YAML for an AVL file, with `units` the length unit the AVL file's numbers
+    are in (m, ft, or in, which is converted to ft). Surfaces that are each other's mirror image become one
+    symmetric surface; YDUPLICATE 0 makes a surface symmetric; strut and jury ends within the attachment
+    tolerance of another surface attach to it, the others are declared free."""
+    from ..config.checks import END_TOLERANCE_CHORDS
+
+    src = avl.path.name
+    length, mass_unit, factor = UNIT_OF[units]
+    notes: list[str] = []
+    files: dict[str, Path | str] = {}
+    note = notes.append
+    if units == "in":
+        note(f"{src}: lengths read in inches and written in feet (/ 12)")
+    for n, text in avl.ignored:
+        note(f"{src}: line {n}: '{excerpt(text)}' ignored (AVL ignores it too: not a keyword here)")
+    if avl.izsym != 0:
+        note(f"{src}: iZsym {avl.izsym} (ground or free-surface image at Z = {avl.zsym:g}) is not represented: "
+             "the configuration is in free air")
+    if avl.iysym < 0:
+        note(f"{src}: iYsym -1 (antisymmetric free surface at y = 0) is not represented")
+    if avl.cdp:
+        note(f"{src}: CDp {avl.cdp:g} (a fixed profile drag) is not carried; fidelity.drag builds the drag up")
+
+    taken: set[str] = set()
+    built = []  # dicts per surface, before mirror merging
+    for s in avl.surfaces:
+        scale, shift = np.array(s.scale), np.array(s.translate)
+        le = (np.array([sec.xyz for sec in s.sections]) * scale + shift) * factor
+        chord = np.array([sec.chord for sec in s.sections]) * scale[0] * factor
+        twist = np.array([sec.ainc for sec in s.sections]) + s.angle
+        built.append(dict(avl=s, le=le, chord=chord, twist=twist, sections=list(s.sections), symmetric=False,
+                          mirror_of=None, ydup=s.ydup))
+        for flag, n in s.flags.items():
+            note(f"{src}: line {n}: {flag} on '{s.name}' is not represented: the surface "
+                 + {"NOWAKE": "sheds a wake like any other", "NOALBE": "sees the free-stream angles and rates",
+                    "NOLOAD": "counts in the totals"}[flag])
+        if s.scale[0] != s.scale[1] or s.scale[1] != s.scale[2]:
+            note(f"{src}: line {s.line}: SCALE {s.scale} on '{s.name}' applied to the section coordinates, the chord "
+                 "by the x factor (as AVL does)")
+
+    b_ref = avl.bref * factor
+    # YDUPLICATE and the y-symmetry plane
+    extra = []
+    for item in built:
+        s, le = item["avl"], item["le"]
+        ydup = s.ydup if s.ydup is not None else (0.0 if avl.iysym > 0 else None)
+        if ydup is None:
+            continue
+        if abs(ydup) <= MIRROR_TOLERANCE * max(b_ref, 1.0):
+            if np.all(le[:, 1] <= MIRROR_TOLERANCE * b_ref) and np.any(le[:, 1] < -MIRROR_TOLERANCE * b_ref):
+                item["le"] = le[::-1] * np.array([1.0, -1.0, 1.0])  # the image holds the right half, left to right
+                item["chord"], item["twist"] = item["chord"][::-1], item["twist"][::-1]
+                item["sections"] = item["sections"][::-1]
+                item["flipped"] = True
+            item["symmetric"] = True
+        else:
+            note(f"{src}: line {s.line}: YDUPLICATE {ydup:g} on '{s.name}' (a plane other than y = 0): written as "
+                 "two surfaces, the second the image")
+            image = dict(item, le=(le * np.array([1.0, -1.0, 1.0]) + np.array([0.0, 2 * ydup * factor, 0.0]))[::-1],
+                         chord=item["chord"][::-1], twist=item["twist"][::-1], sections=item["sections"][::-1],
+                         image=True)
+            extra.append(image)
+    built += extra
+
+    # mirror pairs written as two surfaces (OpenVSP's export): one symmetric surface
+    for a in built:
+        if a["symmetric"] or a["mirror_of"] is not None:
+            continue
+        for b in built:
+            if b is a or b["symmetric"] or b["mirror_of"] is not None or a.get("merged"):
+                continue
+            if len(a["le"]) != len(b["le"]) or np.any(a["le"][:, 1] < -MIRROR_TOLERANCE * b_ref):
+                continue
+            mirrored = b["le"][::-1] * np.array([1.0, -1.0, 1.0])
+            tol = MIRROR_TOLERANCE * max(b_ref, 1.0)
+            if (np.allclose(mirrored, a["le"], atol=tol, rtol=0) and np.allclose(b["chord"][::-1], a["chord"], atol=tol, rtol=0)
+                    and np.allclose(b["twist"][::-1], a["twist"], atol=1e-6, rtol=0)):
+                a["symmetric"], a["merged"], b["mirror_of"] = True, b, a
+                note(f"{src}: line {b['avl'].line}: '{b['avl'].name}' is the mirror image of '{a['avl'].name}' "
+                     f"(line {a['avl'].line}): the two are one symmetric surface")
+                break
+    surfaces = [item for item in built if item["mirror_of"] is None]
+    # COMPONENT: AVL's default is one per surface; only a shared index groups surfaces
+    counts: dict = {}
+    for item in surfaces:
+        if item["avl"].component is not None:
+            counts[item["avl"].component] = counts.get(item["avl"].component, 0) + 1
+    for item in surfaces:
+        c = item["avl"].component
+        item["component"] = f"c{c}" if c is not None and counts[c] > 1 else None
+
+    out_surfaces = []
+    for item in surfaces:
+        s = item["avl"]
+        surface_name = safe_name(s.name + ("_image" if item.get("image") else ""), taken)
+        item["name"] = surface_name
+        le, chord, twist, sections = item["le"], item["chord"], item["twist"], item["sections"]
+        role, guessed = _role(s.name, le)
+        if "role" in s.marks:
+            role, guessed = s.marks["role"], False
+        if guessed:
+            note(f"{src}: line {s.line}: '{s.name}' has no role word in its name: taken as a {role} from its "
+                 "orientation; set role if it is another")
+        if role == "plate":
+            note(f"{src}: line {s.line}: '{s.name}' is a sheet standing in for a body: role plate (it lifts in the "
+                 "lattice; its drag is a body's, to be added as a body)")
+        # Spanwise strips: the surface's count, else the sections' (AVL gives one or the other)
+        if s.nspan:
+            spanwise, sspace = s.nspan, s.sspace
+            spacing, approx = _spacing(sspace)
+        else:
+            counts = [sec.nspan or 0 for sec in sections[:-1]] if not item.get("flipped") else \
+                [sec.nspan or 0 for sec in sections[1:]]
+            spanwise = max(sum(counts), 1)
+            spaces = {sec.sspace for sec in s.sections if sec.nspan}
+            sspace = next(iter(spaces)) if len(spaces) == 1 else 1.0
+            spacing, approx = _spacing(sspace)
+            if len(spaces) > 1 or counts:
+                note(f"{src}: line {s.line}: '{s.name}' sets strips per section ({'+'.join(str(c) for c in counts)}): "
+                     f"taken as {spanwise} {spacing}-spaced strips over the (half) span")
+            if not sum(counts):
+                note(f"{src}: line {s.line}: '{s.name}' gives no spanwise count: 1 strip; set panels.spanwise")
+        if approx:
+            note(f"{src}: line {s.line}: Sspace {sspace:g} on '{s.name}' taken as {spacing} spacing")
+        if s.cspace not in (0.0, 3.0, -3.0):
+            note(f"{src}: line {s.line}: Cspace {s.cspace:g} on '{s.name}': this lattice spaces its {s.nchord} chordwise "
+                 "panels uniformly")
+        out_sections = []
+        keep = [k for k, sec in enumerate(sections) if not sec.marks.get("control_break")]
+        for k, sec in enumerate(sections):
+            airfoil = _section_airfoil(sec, src, s.name, surface_name, k, avl.path.parent, files, note)
+            out_sections.append(dict(le=le[k].tolist(), chord=float(chord[k]), twist=float(twist[k]),
+                                     airfoil=airfoil, line=sec.line))
+            if sec.claf is not None:
+                note(f"{src}: line {sec.line}: CLAF {sec.claf:g} is not carried per section; "
+                     "fidelity.aero.section_lift_slope (thickness or viscous) computes each section's slope")
+            if sec.cdcl is not None:
+                note(f"{src}: line {sec.line}: CDCL (a three-point drag polar) is not carried; give the section polar "
+                     "tables, or use the drag build-up")
+            for d in sec.design:
+                note(f"{src}: line {sec.line}: DESIGN {d} is not carried; a study's design variables take its place")
+        s_coord = _arclength(le)
+        controls = _controls(item, s_coord, src, note)
+        attach = s.marks.get("attach")
+        out_surfaces.append(dict(name=surface_name, role=role, symmetric=item["symmetric"],
+                                 sections=[out_sections[k] for k in keep], keep=keep, le=le, chord=chord,
+                                 panels=dict(chordwise=s.nchord, spanwise=spanwise, spacing=spacing),
+                                 controls=controls, attach=attach, line=s.line, avl_name=s.name,
+                                 component=item["component"], component_line=s.component_line))
+
+    _attach_members(out_surfaces, END_TOLERANCE_CHORDS, src, note)
+    bodies = [_body(b, avl.path.parent, factor, taken, src, note) for b in avl.bodies]
+    bodies = [b for b in bodies if b is not None]
+
+    title = avl.title if re.search(r"[A-Za-z0-9]{2}", avl.title) else avl.path.stem
+    name = name or avl.marks.get("name") or safe_name(title, set())
+    flight = avl.marks.get("flight")
+    if flight is None:
+        sound = 340.294 if length == "m" else 340.294 / 0.3048  # ISA sea level
+        speed = avl.mach * sound if avl.mach > 0 else (50.0 if length == "m" else 50.0 / 0.3048)
+        rho = 1.225 if length == "m" else 0.0023769
+        flight = {"mach": avl.mach, "speed": round(speed, 4), "density": rho}
+        note(f"{src}: an AVL file has no flight state: Mach {avl.mach:g}, speed {speed:.5g} {length}/s "
+             f"({'the ISA sea-level sound speed times Mach' if avl.mach > 0 else 'an estimate'}) and sea-level density "
+             "(they set Reynolds numbers and dimensional loads)")
+    text = _yaml(name, avl, src, length, mass_unit, factor, out_surfaces, bodies, flight)
+    return Converted(text, notes, files)
+
+
+def _arclength(le: np.ndarray) -> np.ndarray:
+    d = np.diff(le[:, 1:], axis=0)
+    return np.concatenate([[0.0], np.cumsum(np.sqrt(np.sum(d * d, axis=1)))])
+
+
+def _section_airfoil(sec: AvlSection, src, surface_name, name, k, folder: Path, files, note) -> str:
+    if sec.afile_range is not None:
+        note(f"{src}: line {sec.line}: the airfoil's x range {sec.afile_range} is not carried: the whole section is used")
+    if sec.naca:
+        return f"naca{sec.naca}"
+    if sec.afile:
+        source = Path(sec.afile) if Path(sec.afile).is_absolute() else folder / sec.afile
+        if not source.is_file():
+            note(f"{src}: line {sec.line}: airfoil file '{sec.afile}' not found: a flat camber line (naca0012), as AVL "
+                 "uses for a missing file")
+            return "naca0012"
+        target = "airfoils/" + safe_name(Path(sec.afile).name, set())
+        files[target] = source
+        return target
+    if sec.coordinates:
+        target = f"airfoils/{name}_section_{k}.dat"
+        files[target] = f"{surface_name} section {k} (inline AIRFOIL of {src})\n" + "\n".join(
+            f"{x:.8f} {y:.8f}" for x, y in sec.coordinates) + "\n"
+        return target
+    return "naca0012"  # AVL's default section is a flat camber line; 0012's is flat too
+
+
+def _controls(item, s_coord, src, note) -> list[dict]:
+    """AVL controls run between consecutive sections that both declare them; each unbroken run becomes one
+    control over that eta range, with the mean hinge and gain of its sections."""
+    sections, total = item["sections"], s_coord[-1]
+    merged = item.get("merged")
+    names = []
+    for sec in sections:
+        for c in sec.controls:
+            if c.name not in names:
+                names.append(c.name)
+    out = []
+    for cname in names:
+        declared = [next((c for c in sec.controls if c.name == cname), None) for sec in sections]
+        k = 0
+        while k < len(sections) - 1:
+            if declared[k] is None or declared[k + 1] is None:
+                k += 1
+                continue
+            j = k
+            while j + 1 < len(sections) and declared[j + 1] is not None:
+                j += 1
+            run = declared[k:j + 1]
+            lines = ", ".join(str(c.line) for c in run)
+            hinges = [c.xhinge for c in run]
+            if min(hinges) < 0:
+                note(f"{src}: lines {lines}: control '{cname}' is a leading-edge device (Xhinge < 0): not represented")
+                k = j
+                continue
+            if max(abs(v) for c in run for v in c.hinge_vector) > 0:
+                note(f"{src}: lines {lines}: control '{cname}' has its own hinge vector: taken along the hinge line")
+            hinge, gain = float(np.mean(hinges)), float(np.mean([c.gain for c in run]))
+            if max(hinges) - min(hinges) > 1e-9:
+                note(f"{src}: lines {lines}: control '{cname}' hinge x/c varies ({', '.join(f'{h:g}' for h in hinges)}): "
+                     f"one hinge at {hinge:.4g}")
+            if max(c.gain for c in run) - min(c.gain for c in run) > 1e-9:
+                note(f"{src}: lines {lines}: control '{cname}' gain varies: one gain {gain:.4g}")
+            sign = run[0].sign_dup
+            if merged is not None:
+                twin = [next((c for c in sec.controls if c.name == cname), None) for sec in merged["sections"]]
+                twin_gains = [c.gain for c in twin if c is not None]
+                sign = 1.0 if not twin_gains or np.sign(np.mean(twin_gains)) == np.sign(gain) else -1.0
+                if not twin_gains:
+                    note(f"{src}: control '{cname}' is on one side only of the merged pair: both sides get it")
+            lo, hi = s_coord[k] / total, s_coord[j] / total
+            if item.get("flipped"):
+                lo, hi = 1 - hi, 1 - lo
+            ctl = dict(name=safe_name(cname, set()), eta=[float(lo), float(hi)], hinge=hinge, gain=gain,
+                       sign_dup=-1 if sign < 0 else 1, lines=lines)
+            if not 0 < hinge < 1:
+                note(f"{src}: lines {lines}: control '{cname}' hinge x/c {hinge:g} is outside (0, 1): not represented")
+            else:
+                out.append(ctl)
+            k = j
+    return out
+
+
+def _attach_members(surfaces: list[dict], tolerance_chords: float, src, note) -> None:
+    """Each strut or jury end within tolerance_chords x its chord of another surface's planform attaches to
+    it at the nearest point's (eta, x/c); other ends are declared free. Marks from an exported file win."""
+    from components.geometry.surface import SurfaceGeometry
+
+    from ..config.checks import planform_distance
+
+    geoms = {s["name"]: SurfaceGeometry(s["name"], s["role"], s["symmetric"], np.array([x["le"] for x in s["sections"]]),
+                                        np.array([x["chord"] for x in s["sections"]]),
+                                        np.zeros(len(s["sections"]))) for s in surfaces}
+    for s in surfaces:
+        if s["role"] not in ("strut", "jury") or s["attach"] is not None:
+            continue
+        attach = []
+        le, chord = geoms[s["name"]].le, geoms[s["name"]].chord
+        for end, i in (("root", 0), ("tip", -1)):
+            best = min(((planform_distance(le[i], g), n) for n, g in geoms.items() if n != s["name"]), default=(np.inf, None))
+            gap, host = best
+            tol = tolerance_chords * chord[i]
+            if host is not None and gap <= tol:
+                eta, xc = _station_on(le[i], geoms[host])
+                attach.append(dict(end=end, surface=host, eta=eta, xc=xc))
+                note(f"{src}: line {s['line']}: '{s['avl_name']}' {end} end is {gap:.3g} from '{host}' "
+                     f"(tolerance {tol:.3g}): attached at eta {eta:.5f}, x/c {xc:.4f}")
+            else:
+                attach.append(dict(end=end, surface="none"))
+                note(f"{src}: line {s['line']}: '{s['avl_name']}' {end} end meets no surface (nearest '{host}' at "
+                     f"{gap:.3g}, tolerance {tol:.3g}): declared free")
+        s["attach"] = attach
+
+
+def _station_on(point: np.ndarray, host) -> tuple[float, float]:
+    """(eta, x/c) of the host planform point nearest to `point`: eta by the y-z arclength of the host's
+    leading edge, x/c clipped to [0, 1]."""
+    s = _arclength(host.le)
+    best = (np.inf, 0.0, 0.0)
+    for k in range(len(s) - 1):
+        a, b = host.le[k, 1:], host.le[k + 1, 1:]
+        d = b - a
+        u = float(np.clip(np.dot(point[1:] - a, d) / np.dot(d, d), 0.0, 1.0))
+        yz = a + u * d
+        x_le = host.le[k, 0] + u * (host.le[k + 1, 0] - host.le[k, 0])
+        c = host.chord[k] + u * (host.chord[k + 1] - host.chord[k])
+        xc = float(np.clip((point[0] - x_le) / c, 0.0, 1.0))
+        dist = float(np.hypot(np.linalg.norm(point[1:] - yz), point[0] - (x_le + xc * c)))
+        if dist < best[0]:
+            best = (dist, (s[k] + u * (s[k + 1] - s[k])) / s[-1], xc)
+    return float(best[1]), float(best[2])
+
+
+def _body(b: AvlBody, folder: Path, factor: float, taken, src, note) -> dict | None:
+    """An AVL body as this project's body of revolution: length and largest diameter from its BFILE shape,
+    the nose and tail as the runs where the radius is below its largest value."""
+    if b.bfile is None:
+        note(f"{src}: line {b.line}: BODY '{b.name}' has no BFILE shape: not imported")
+        return None
+    path = Path(b.bfile) if Path(b.bfile).is_absolute() else folder / b.bfile
+    try:
+        rows = [[float(v) for v in line.replace(",", " ").split()[:2]]
+                for line in read_text(path, "AVL body file").splitlines()[1:] if line.strip()]
+    except (ValueError, OSError) as exc:
+        note(f"{src}: line {b.bfile_line}: BODY '{b.name}': its BFILE '{b.bfile}' cannot be read ({exc}): not imported")
+        return None
+    xy = np.array([r for r in rows if len(r) == 2])
+    if len(xy) < 3:
+        note(f"{src}: line {b.bfile_line}: BODY '{b.name}': BFILE '{b.bfile}' has under 3 points: not imported")
+        return None
+    from components.geometry.airfoils import split_surfaces
+
+    order = np.argsort(xy[:, 0])
+    x0, x1 = xy[order[0], 0], xy[order[-1], 0]
+    try:
+        upper, lower = split_surfaces(xy[:, 0], xy[:, 1])
+        grid = np.unique(np.concatenate([upper[0], lower[0]]))
+        radius = 0.5 * (np.interp(grid, *upper) - np.interp(grid, *lower))
+        centre = 0.5 * (np.interp(grid, *upper) + np.interp(grid, *lower))
+    except ValueError:
+        note(f"{src}: line {b.bfile_line}: BODY '{b.name}': BFILE '{b.bfile}' is not a closed profile: not imported")
+        return None
+    sx, sy, sz = b.scale
+    length = (x1 - x0) * sx * factor
+    rmax = float(np.max(radius))
+    full = np.flatnonzero(radius >= rmax * (1 - 1e-9))
+    nose = (grid[full[0]] - x0) * sx * factor
+    tail = (x1 - grid[full[-1]]) * sx * factor
+    diameter = 2 * rmax * 0.5 * (sy + sz) * factor
+    z_axis = float(centre[full[0]]) * sz
+    position = [(x0 * sx + b.translate[0]) * factor, b.translate[1] * factor, (z_axis + b.translate[2]) * factor]
+    ydup = b.ydup
+    symmetric = ydup is not None and abs(ydup) < 1e-12 and position[1] > 0
+    if ydup is not None and not symmetric:
+        note(f"{src}: line {b.line}: BODY '{b.name}' YDUPLICATE {ydup:g} is not carried: one body")
+    if sy != sz:
+        note(f"{src}: line {b.line}: BODY '{b.name}' scaled {sy:g} in y and {sz:g} in z: a round body of their mean")
+    note(f"{src}: line {b.line}: BODY '{b.name}' as a body of revolution: length {length:.5g}, diameter {diameter:.5g}, "
+         f"nose {nose:.4g}, tail {tail:.4g} (cones over nose and tail, as this project's bodies are)")
+    return dict(name=safe_name(b.name, taken), role=b.marks.get("role", "fuselage"), length=length, max_diameter=diameter,
+                nose_length=nose, tail_length=tail, position=position, symmetric=symmetric, line=b.line)
+
+
+def _g(value: float) -> str:
+    """A number as the YAML writes it: 12 significant digits, so files round-trip to 1e-9 relative."""
+    text = f"{float(value):.12g}"
+    return "0" if text == "-0" else text
+
+
+def _yaml(name, avl: AvlFile, src, length, mass_unit, factor, surfaces, bodies, flight) -> str:
+    import yaml
+
+    def flow(value) -> str:
+        if isinstance(value, str):
+            return value if re.fullmatch(r"[A-Za-z0-9_./+-]+", value) else json.dumps(value)
+        return yaml.safe_dump(value, default_flow_style=True, width=10**6, sort_keys=False).strip()
+
+    ref = avl.marks.get("reference") or dict(area=avl.sref * factor**2, chord=avl.cref * factor, span=avl.bref * factor,
+                                             cg=[v * factor for v in avl.xref])
+    w = []
+    w.append(f"# Imported by `mdao import` from {src}: '{avl.title}'")
+    w.append("# Each number's AVL line is given beside it; the import's notes list what was approximated or not carried.")
+    w.append(f"name: {name}")
+    w.append(f"units: {{length: {length}, mass: {mass_unit}}}")
+    w.append("reference:")
+    w.append(f"  area: {_g(ref['area'])}   # Sref")
+    w.append(f"  chord: {_g(ref['chord'])}   # Cref")
+    w.append(f"  span: {_g(ref['span'])}   # Bref")
+    w.append(f"  cg: [{', '.join(_g(v) for v in ref['cg'])}]   # Xref Yref Zref")
+    w.append("surfaces:")
+    for s in surfaces:
+        w.append(f"  - name: {s['name']}   # SURFACE '{s['avl_name']}', line {s['line']}")
+        w.append(f"    role: {s['role']}")
+        w.append(f"    symmetric: {'true' if s['symmetric'] else 'false'}")
+        w.append("    sections:")
+        for sec in s["sections"]:
+            airfoil = sec["airfoil"]
+            w.append(f"      - {{le: [{', '.join(_g(v) for v in sec['le'])}], chord: {_g(sec['chord'])}, "
+                     f"twist: {_g(sec['twist'])}, airfoil: {flow(airfoil)}}}   # line {sec['line']}")
+        if s["component"]:
+            w.append(f"    component: {s['component']}   # COMPONENT line {s['component_line']}")
+        p = s["panels"]
+        w.append(f"    panels: {{chordwise: {p['chordwise']}, spanwise: {p['spanwise']}, spacing: {p['spacing']}}}")
+        if s["controls"]:
+            w.append("    controls:")
+            for c in s["controls"]:
+                lines = f"   # lines {c['lines']}" if c.get("lines") else ""
+                w.append(f"      - {{name: {c['name']}, eta: [{_g(c['eta'][0])}, {_g(c['eta'][1])}], hinge: {_g(c['hinge'])}, "
+                         f"gain: {_g(c['gain'])}, sign_dup: {c['sign_dup']}}}{lines}")
+        if s["attach"] == "none":
+            w.append("    attach: none")
+        elif s["attach"]:
+            w.append("    attach:")
+            for a in s["attach"]:
+                if a["surface"] == "none":
+                    w.append(f"      - {{end: {a['end']}, surface: none}}   # free: meets no surface in {src}")
+                else:
+                    w.append(f"      - {{end: {a['end']}, surface: {a['surface']}, eta: {_g(a['eta'])}, xc: {_g(a['xc'])}}}")
+    if bodies:
+        w.append("bodies:")
+        for b in bodies:
+            w.append(f"  - {{name: {b['name']}, role: {b['role']}, length: {_g(b['length'])}, max_diameter: "
+                     f"{_g(b['max_diameter'])}, nose_length: {_g(b['nose_length'])}, tail_length: {_g(b['tail_length'])}, "
+                     f"position: [{', '.join(_g(v) for v in b['position'])}], symmetric: "
+                     f"{'true' if b['symmetric'] else 'false'}}}   # BODY line {b['line']}")
+    if avl.marks.get("mass"):
+        w.append(f"mass: {flow(avl.marks['mass'])}")
+    w.append(f"flight: {flow(flight)}")
+    w.append(f"fidelity: {flow(avl.marks.get('fidelity', {'aero': {'method': 'vlm'}}))}")
+    return "\n".join(w) + "\n"
+
+
+def write_import(converted: Converted, folder: Path, overwrite: bool = False) -> Path:
+    """Write the imported aircraft.yaml and its airfoil files into `folder`. Nothing there is replaced
+    unless `overwrite`: an existing file that differs is refused, naming it."""
+    folder = Path(folder)
+    target = folder / "aircraft.yaml"
+    clashes = []
+    if target.exists() and not overwrite:
+        clashes.append(target)
+    for name, source in converted.files.items():
+        dest = folder / name
+        if dest.exists() and not overwrite:
+            same = dest.read_bytes() == (source.read_bytes() if isinstance(source, Path) else source.encode())
+            if not same:
+                clashes.append(dest)
+    if clashes:
+        raise FileExistsError(f"{clashes[0]} exists; pass --overwrite to replace it"
+                              + (f" (and {len(clashes) - 1} more)" if len(clashes) > 1 else ""))
+    (folder / "airfoils").mkdir(parents=True, exist_ok=True)
+    for name, source in converted.files.items():
+        dest = folder / name
+        if isinstance(source, Path):
+            shutil.copyfile(source, dest)
+        else:
+            dest.write_text(source)
+    from .jsonout import write_atomic
+
+    write_atomic(target, converted.text)
+    return target
