@@ -185,6 +185,10 @@ def chain_to_mesh(lat, g: dict, node_points: np.ndarray, incidence: np.ndarray):
     inc = incidence[lat.incidence_index]
     keys = ("a", "b", "cp", "mid", "normal", "tilt")
     scalar_keys = [k for k in ("core", "junction_core") if k in g]
+    if "core" in g and lat.core_owner is not None:  # a shared core is its owner panel's: its gradient goes there
+        shared = np.zeros_like(g["core"])
+        np.add.at(shared, lat.core_owner, g["core"])
+        g = dict(g, core=shared)
 
     def contract(geo_imag):
         return (sum(np.einsum("nc,nco->no", geo_imag[k], g[k]) for k in keys)

@@ -69,6 +69,11 @@ class Lattice:
     # (n,) the junction rule's group of each panel: surfaces of one component (AVL's COMPONENT) see each
     # other's horseshoes with their own core, as one surface; None: each surface is its own component
     component: np.ndarray | None = None
+    # (n,) the panel whose core each panel's horseshoe takes: within a declared component every horseshoe
+    # has the component's smallest core, so the coincident legs of two surfaces meeting end to end cancel
+    # at a control point near them (with each leg's own core, a thin strip beside a wide one saw its
+    # neighbour's leg smeared and lost 3 % of the lift at a wing-fuselage-sheet junction); None: its own
+    core_owner: np.ndarray | None = None
 
     @property
     def core_group(self) -> np.ndarray:
@@ -90,6 +95,17 @@ def _components(meshes, panel_surface: np.ndarray) -> np.ndarray | None:
         label = getattr(m, "component", None)
         ids.append(names.setdefault(label, len(names)) if label is not None else len(meshes) + k)
     return np.asarray(ids)[panel_surface]
+
+
+def _shared_core_owner(component, n_meshes: int, core: np.ndarray) -> np.ndarray | None:
+    """Lattice.core_owner: within each declared component (ids below n_meshes), the panel of smallest core."""
+    if component is None:
+        return None
+    owner = np.arange(len(core))
+    for group in np.unique(component[component < n_meshes]):
+        members = np.flatnonzero(component == group)
+        owner[members] = members[np.argmin(np.real(core[members]))]
+    return owner
 
 
 def _norm(v):
@@ -212,6 +228,10 @@ def build_lattice(meshes: list[SurfaceMesh]) -> Lattice:
         node_offset += P.shape[0] * n_nodes
         nodes.append(P.reshape(-1, 3))
     cat = {k: np.concatenate(v, axis=-1 if k == "gain" else 0) for k, v in parts.items()}
+    component = _components(meshes, cat["surface"])
+    owner = _shared_core_owner(component, len(meshes), cat["core"])
+    if owner is not None:
+        cat["core"] = cat["core"][owner]
     lattice = Lattice(
         surfaces=tuple(m.name for m in meshes), roles=tuple(m.role for m in meshes),
         a=cat["a"], b=cat["b"], cp=cat["cp"], mid=cat["mid"], normal=cat["normal"], tilt=cat["tilt"],
@@ -220,7 +240,7 @@ def build_lattice(meshes: list[SurfaceMesh]) -> Lattice:
         surface=cat["surface"], span_fraction=cat["fraction"],
         camber=cat["camber"], corners=cat["corners"], incidence_index=cat["incidence_index"],
         control_names=tuple(control_names), control_gain=cat["gain"],
-        component=_components(meshes, cat["surface"]),
+        component=component, core_owner=owner,
         strip_surface=np.concatenate(strips["surface"]), strip_chord=np.concatenate(strips["chord"]),
         strip_width=np.concatenate(strips["width"]), strip_centre=np.concatenate(strips["centre"]),
         strip_span_dir=np.concatenate(strips["span"]), strip_rep=np.concatenate(strips["rep"]),

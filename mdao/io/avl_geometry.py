@@ -405,7 +405,7 @@ def _spacing(value: float | None) -> tuple[str, bool]:
 
 
 def avl_to_config(avl: AvlFile, units: str, name: str | None = None) -> Converted:
-    """This project's aircraft YAML for an AVL file, with `units` the length unit the AVL file's numbers
+    """The aircraft YAML of an AVL file, with `units` the length unit the AVL file's numbers
     are in (m, ft, or in, which is converted to ft). Surfaces that are each other's mirror image become one
     symmetric surface; YDUPLICATE 0 makes a surface symmetric; strut and jury ends within the attachment
     tolerance of another surface attach to it, the others are declared free."""
