@@ -517,10 +517,22 @@ def cmd_deck(args) -> int:
 
 
 def cmd_export(args) -> int:
+    ac = _load(args.config)
+    if args.avl:
+        from .io.avl_geometry import avl_text, write_avl
+
+        out = Path(args.out or Path("results") / ac.name / "avl")
+        try:
+            path = write_avl(ac, out, overwrite=args.overwrite)
+        except FileExistsError as exc:
+            raise CliError(f"mdao export: {exc}") from None
+        for line in avl_text(ac, out)[2]:
+            print(f"note: {line}", file=sys.stderr)
+        print(f"wrote {path}")
+        return 0
     from .io.jsbsim import write_jsbsim
     from .studies.deck import build_deck
 
-    ac = _load(args.config)
     if ac.si.mass is None:
         raise CliError(f"mdao export: {ac.path}: mass: the configuration has no mass block to export")
     out = Path(args.out or Path("results") / ac.name / "jsbsim")
@@ -816,18 +828,22 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_deck)
 
-    p = sub.add_parser("export", help="a configuration for another tool: --jsbsim, its deck and mass as a JSBSim aircraft")
+    p = sub.add_parser("export", help="a configuration for another tool: --jsbsim (its deck and mass as a JSBSim "
+                       "aircraft) or --avl (its geometry as an AVL file)")
     p.add_argument("config")
-    p.add_argument("--jsbsim", action="store_true", required=True, help="JSBSim aircraft XML (the only format yet)")
-    p.add_argument("--out", help="JSBSim aircraft folder (default results/<name>/jsbsim)")
+    kind = p.add_mutually_exclusive_group(required=True)
+    kind.add_argument("--jsbsim", action="store_true", help="JSBSim aircraft XML")
+    kind.add_argument("--avl", action="store_true", help="AVL geometry (.avl) with its airfoil and body files")
+    p.add_argument("--out", help="folder (default results/<name>/jsbsim or results/<name>/avl)")
     p.add_argument("--overwrite", action="store_true")
     p.set_defaults(func=cmd_export)
 
     p = sub.add_parser("import", help="an AVL (.avl) or OpenVSP (.vsp3) model as an aircraft.yaml, with notes on "
                        "everything approximated or not carried")
     p.add_argument("file", help="FILE.avl or FILE.vsp3")
-    p.add_argument("--units", choices=("m", "ft", "in"), default="m",
-                   help=".avl: the length unit of its numbers (AVL has none); in is written as ft (default m)")
+    p.add_argument("--units", choices=("m", "ft", "in"),
+                   help=".avl: the length unit of its numbers (AVL has none; in is written as ft). Default: the unit "
+                   "an exported file records, else m")
     p.add_argument("--out", help="folder for aircraft.yaml and airfoils/ (default: the file's stem, here)")
     p.add_argument("--overwrite", action="store_true")
     p.set_defaults(func=cmd_import)

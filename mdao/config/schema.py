@@ -143,12 +143,19 @@ class Attachment(StrictModel):
 
     end: Literal["root", "tip"] = Field(description="Which end of this member.")
     surface: str = Field(min_length=1, description="Name of the host surface, or none: this end is free.")
-    eta: Annotated[float, Field(ge=0, le=1)] = Field(
-        description="Host station: fraction of the host's semispan length (y-z arclength of its leading edge)."
+    eta: Optional[Annotated[float, Field(ge=0, le=1)]] = Field(
+        None, description="Host station: fraction of the host's semispan length (y-z arclength of its leading "
+        "edge); required with a host."
     )
     xc: Annotated[float, Field(ge=0, le=1)] = Field(
         0.0, description="Host chord fraction at which this member's leading edge meets the host."
     )
+
+    @model_validator(mode="after")
+    def _station_with_a_host(self):
+        if self.surface != FREE and self.eta is None:
+            raise ValueError(f"eta: the station on '{self.surface}' is required (or surface: {FREE} for a free end)")
+        return self
 
 
 class Surface(StrictModel):

@@ -404,7 +404,7 @@ def _spacing(value: float | None) -> tuple[str, bool]:
     return "cosine", a != 1.0
 
 
-def avl_to_config(avl: AvlFile, units: str, name: str | None = None) -> Converted:
+def avl_to_config(avl: AvlFile, units: str | None = None, name: str | None = None) -> Converted:
     """The aircraft YAML of an AVL file, with `units` the length unit the AVL file's numbers
     are in (m, ft, or in, which is converted to ft). Surfaces that are each other's mirror image become one
     symmetric surface; YDUPLICATE 0 makes a surface symmetric; strut and jury ends within the attachment
@@ -412,8 +412,13 @@ def avl_to_config(avl: AvlFile, units: str, name: str | None = None) -> Converte
     from ..config.checks import END_TOLERANCE_CHORDS
 
     src = avl.path.name
-    length, mass_unit, factor = UNIT_OF[units]
     notes: list[str] = []
+    if units is None:
+        units = avl.marks.get("units")
+        if units is None:
+            units = "m"
+            notes.append(f"{src}: an AVL file has no units: its lengths are taken as metres (mdao import --units)")
+    length, mass_unit, factor = UNIT_OF[units]
     files: dict[str, Path | str] = {}
     note = notes.append
     if units == "in":
@@ -494,7 +499,7 @@ def avl_to_config(avl: AvlFile, units: str, name: str | None = None) -> Converte
             counts[item["avl"].component] = counts.get(item["avl"].component, 0) + 1
     for item in surfaces:
         c = item["avl"].component
-        item["component"] = f"c{c}" if c is not None and counts[c] > 1 else None
+        item["component"] = item["avl"].marks.get("component") or (f"c{c}" if c is not None and counts[c] > 1 else None)
 
     out_surfaces = []
     for item in surfaces:
@@ -508,7 +513,7 @@ def avl_to_config(avl: AvlFile, units: str, name: str | None = None) -> Converte
         if guessed:
             note(f"{src}: line {s.line}: '{s.name}' has no role word in its name: taken as a {role} from its "
                  "orientation; set role if it is another")
-        if role == "plate":
+        if role == "plate" and "role" not in s.marks:
             note(f"{src}: line {s.line}: '{s.name}' is a sheet standing in for a body: role plate (it lifts in the "
                  "lattice; its drag is a body's, to be added as a body)")
         # Spanwise strips: the surface's count, else the sections' (AVL gives one or the other)
@@ -522,12 +527,14 @@ def avl_to_config(avl: AvlFile, units: str, name: str | None = None) -> Converte
             spaces = {sec.sspace for sec in s.sections if sec.nspan}
             sspace = next(iter(spaces)) if len(spaces) == 1 else 1.0
             spacing, approx = _spacing(sspace)
-            if len(spaces) > 1 or counts:
+            if (len(spaces) > 1 or counts) and "panels" not in s.marks:
                 note(f"{src}: line {s.line}: '{s.name}' sets strips per section ({'+'.join(str(c) for c in counts)}): "
                      f"taken as {spanwise} {spacing}-spaced strips over the (half) span")
             if not sum(counts):
                 note(f"{src}: line {s.line}: '{s.name}' gives no spanwise count: 1 strip; set panels.spanwise")
-        if approx:
+        if "panels" in s.marks:  # an exported file: this project's own mesh
+            spanwise, spacing, approx = s.marks["panels"]["spanwise"], s.marks["panels"]["spacing"], False
+        elif approx:
             note(f"{src}: line {s.line}: Sspace {sspace:g} on '{s.name}' taken as {spacing} spacing")
         if s.cspace not in (0.0, 3.0, -3.0):
             note(f"{src}: line {s.line}: Cspace {s.cspace:g} on '{s.name}': this lattice spaces its {s.nchord} chordwise "
@@ -850,6 +857,139 @@ def write_import(converted: Converted, folder: Path, overwrite: bool = False) ->
             shutil.copyfile(source, dest)
         else:
             dest.write_text(source)
+    from .jsonout import write_atomic
+
+    write_atomic(target, converted.text)
+    return target
+
+
+# ----------------------------------------------------------------------------- from a configuration
+
+
+def avl_text(ac, folder: Path) -> tuple[str, dict[str, Path | str], list[str]]:
+    """An .avl file of a loaded configuration (mdao.config.LoadedAircraft), in the file's own units, with
+    the files it names (destination name in `folder` -> source path or text) and notes on what AVL
+    cannot hold. Each control's span ends get a section of their own where they fall inside a segment
+    (AVL controls run between sections), marked `#mdao: {"control_break": true}` so that an import
+    drops them again; what AVL lacks travels in `#mdao:` comments (module docstring)."""
+    from components.geometry.airfoils import Airfoil, load_airfoil
+
+    config = ac.config
+    notes: list[str] = []
+    files: dict[str, Path | str] = {}
+    marks = {"name": config.name, "units": config.units.length,
+             "reference": config.reference.model_dump(), "flight": config.flight.model_dump(exclude_none=True),
+             "fidelity": config.fidelity.model_dump(exclude_defaults=True)}
+    if config.mass is not None:
+        marks["mass"] = config.mass.model_dump()
+    ref = config.reference
+    w = [f"{MARK} {json.dumps(marks)}", config.name, "#Mach", _g(config.flight.mach), "#IYsym IZsym Zsym", "0 0 0",
+         "#Sref Cref Bref", f"{_g(ref.area)} {_g(ref.chord)} {_g(ref.span)}", "#Xref Yref Zref",
+         " ".join(_g(v) for v in ref.cg)]
+    components = sorted({s.component for s in config.surfaces if s.component})
+    base = ac.path.parent
+    for surf in config.surfaces:
+        surface_marks = {"role": surf.role, "panels": surf.panels.model_dump()}
+        if surf.attach:
+            surface_marks["attach"] = surf.attach if surf.attach == "none" else [a.model_dump(exclude_defaults=False) for a in surf.attach]
+        if surf.component:
+            surface_marks["component"] = surf.component
+        p = surf.panels
+        w += ["#" + "-" * 60, f"{MARK} {json.dumps(surface_marks)}", "SURFACE", surf.name, "#Nchordwise Cspace Nspanwise Sspace",
+              f"{p.chordwise} 0.0"]
+        if surf.component:
+            w += ["COMPONENT", str(components.index(surf.component) + 1)]
+        if surf.symmetric:
+            w += ["YDUPLICATE", "0.0"]
+        le = np.array([s.le for s in surf.sections])
+        chord = np.array([s.chord for s in surf.sections])
+        twist = np.array([s.twist for s in surf.sections])
+        s_coord = _arclength(le)
+        eta = s_coord / s_coord[-1]
+        # a control end within 1e-9 of a section is that section (the import writes 12 digits)
+        stations = sorted({float(v) for c in surf.controls for v in c.eta if np.min(np.abs(eta - v)) > 1e-9})
+        rows = [(float(e), k, None) for k, e in enumerate(eta)]
+        for e in stations:
+            k = int(np.clip(np.searchsorted(eta, e) - 1, 0, len(eta) - 2))
+            rows.append((e, k, (e - eta[k]) / (eta[k + 1] - eta[k])))
+        rows.sort(key=lambda r: r[0])
+        # AVL's strips per segment: this lattice's strips whose control points fall in it (at least one)
+        from components.geometry.surface import span_distribution
+
+        cp_t = np.real(span_distribution(le, p.spanwise, p.spacing).cp_t)
+        edges = np.array([r[0] for r in rows])
+        per_segment = np.maximum(1, np.histogram(cp_t, bins=edges)[0])
+        sspace = "1.0" if p.spacing == "cosine" else "0.0"
+        for j, (e, k, u) in enumerate(rows):
+            if u is None:
+                point, c, t, airfoil = le[k], chord[k], twist[k], surf.sections[k].airfoil
+                w += ["SECTION"]
+            else:
+                from components.geometry.surface import ruled_incidence
+
+                point = le[k] + u * (le[k + 1] - le[k])
+                c = chord[k] + u * (chord[k + 1] - chord[k])
+                t = float(ruled_incidence(twist, chord, np.array([k]), np.array([u]))[0])
+                airfoil = surf.sections[k].airfoil if u < 0.5 else surf.sections[k + 1].airfoil
+                w += [f"{MARK} {json.dumps({'control_break': True})}", "SECTION"]
+            spacing = f" {per_segment[j]} {sspace}" if j < len(per_segment) else ""
+            w += ["#Xle Yle Zle Chord Ainc [Nspan Sspace]", f"{' '.join(_g(v) for v in point)} {_g(c)} {_g(t)}{spacing}"]
+            w += _airfoil_lines(airfoil, base, folder, files, notes, surf.name, load_airfoil, Airfoil)
+            for ctl in surf.controls:
+                if ctl.eta[0] - 1e-9 <= e <= ctl.eta[1] + 1e-9:
+                    w += ["CONTROL", "#name gain Xhinge XYZhvec SgnDup",
+                          f"{ctl.name} {_g(ctl.gain)} {_g(ctl.hinge)} 0 0 0 {ctl.sign_dup}"]
+    for body in config.bodies:
+        name = safe_name(f"{body.name}_body", set()) + ".dat"
+        r, L, nose, tail = body.max_diameter / 2, body.length, body.nose_length, body.tail_length
+        profile = [(L, 0.0), (L - tail, r), (nose, r), (0.0, 0.0), (nose, -r), (L - tail, -r), (L, 0.0)]
+        files[name] = f"{body.name} (body of revolution: cones over nose and tail)\n" + "\n".join(
+            f"{_g(x)} {_g(y)}" for x, y in profile) + "\n"
+        w += ["#" + "-" * 60, f"{MARK} {json.dumps({'role': body.role})}", "BODY", body.name, "#Nbody Bspace", "24 1.0"]
+        if body.symmetric:
+            w += ["YDUPLICATE", "0.0"]
+        w += ["TRANSLATE", " ".join(_g(v) for v in body.position), "BFILE", name]
+        notes.append(f"body '{body.name}': written as an AVL BODY (AVL models it by source and doublet lines; this "
+                     f"project by {config.fidelity.aero.bodies} plates or slender-body terms)")
+    return "\n".join(w) + "\n", files, notes
+
+
+def _airfoil_lines(spec: str, base: Path, folder: Path, files, notes, surface: str, load_airfoil, Airfoil) -> list[str]:
+    match = re.fullmatch(r"naca\s*-?\s*(\d{4})", spec.strip(), re.IGNORECASE)
+    if match:
+        return ["NACA", match.group(1)]
+    shape = load_airfoil(spec, base)
+    if not isinstance(shape, Airfoil):
+        notes.append(f"surface '{surface}': '{spec}' is a polar table, which AVL cannot read: a flat camber line there")
+        return []
+    if re.fullmatch(r"naca\s*-?\s*\d{5}", spec.strip(), re.IGNORECASE):
+        name = f"airfoils/{spec.strip().lower()}.dat"
+        files[name] = f"{spec}\n" + "\n".join(f"{x:.8f} {y:.8f}" for x, y in zip(shape.x, shape.y)) + "\n"
+    else:
+        source = Path(spec) if Path(spec).is_absolute() else base / spec
+        name = "airfoils/" + safe_name(source.name, set())
+        files[name] = source
+    return ["AFILE", name]
+
+
+def write_avl(ac, out: Path, overwrite: bool = False) -> Path:
+    """Write `<out>/<name>.avl` and its airfoil and body files; an existing file that differs is refused
+    unless `overwrite`."""
+    out = Path(out)
+    text, files, notes = avl_text(ac, out)
+    target = out / f"{ac.config.name}.avl"
+    converted = Converted(text, notes, files)
+    clashes = [target] if target.exists() and not overwrite and target.read_text() != text else []
+    clashes += [out / n for n, src in files.items() if (out / n).exists() and not overwrite
+                and (out / n).read_bytes() != (src.read_bytes() if isinstance(src, Path) else src.encode())]
+    if clashes:
+        raise FileExistsError(f"{clashes[0]} exists; pass --overwrite to replace it")
+    (out / "airfoils").mkdir(parents=True, exist_ok=True)
+    for name, src in files.items():
+        if isinstance(src, Path):
+            shutil.copyfile(src, out / name)
+        else:
+            (out / name).write_text(src)
     from .jsonout import write_atomic
 
     write_atomic(target, converted.text)
