@@ -546,6 +546,7 @@ def cmd_export(args) -> int:
 
 def cmd_import(args) -> int:
     from .io.avl_geometry import AvlFormatError, avl_to_config, read_avl, write_import
+    from .io.vsp3 import Vsp3FormatError
 
     source = Path(args.file)
     kind = source.suffix.lower()
@@ -557,8 +558,8 @@ def cmd_import(args) -> int:
         else:
             from .io.vsp3 import read_vsp3, vsp3_to_config
 
-            converted = vsp3_to_config(read_vsp3(source))
-    except AvlFormatError as exc:
+            converted = vsp3_to_config(read_vsp3(source), args.units or "ft")
+    except (AvlFormatError, Vsp3FormatError) as exc:
         raise CliError(f"mdao import: {exc}") from None
     folder = Path(args.out or source.stem)
     try:

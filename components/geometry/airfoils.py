@@ -90,6 +90,19 @@ def naca(designation: str, n_points: int = 161) -> Airfoil:
         yc, dyc = _four_digit_camber(xc, int(digits[0]) / 100.0, int(digits[1]) / 10.0, designation)
     else:
         yc, dyc = _five_digit_camber(xc, digits, designation)
+    return _with_thickness(f"NACA {digits}", xc, yc, dyc, t)
+
+
+def four_digit(camber: float, camber_position: float, thickness: float, n_points: int = 161) -> Airfoil:
+    """A NACA 4-digit section of any (not only whole-percent) camber, camber position and thickness, as
+    OpenVSP's FOUR_SERIES curve is given: fractions of the chord."""
+    beta = np.linspace(0.0, np.pi, (n_points + 1) // 2)
+    xc = 0.5 * (1.0 - np.cos(beta))
+    yc, dyc = _four_digit_camber(xc, camber, camber_position, "four-series")
+    return _with_thickness(f"NACA 4-series {camber:.4g}/{camber_position:.4g}/{thickness:.4g}", xc, yc, dyc, thickness)
+
+
+def _with_thickness(name, xc, yc, dyc, t) -> Airfoil:
     # Closed-TE thickness form (last coefficient -0.1036 instead of -0.1015).
     yt = 5.0 * t * (0.2969 * np.sqrt(xc) - 0.1260 * xc - 0.3516 * xc**2 + 0.2843 * xc**3 - 0.1036 * xc**4)
     theta = np.arctan(dyc)
@@ -97,7 +110,7 @@ def naca(designation: str, n_points: int = 161) -> Airfoil:
     xl, yl = xc + yt * np.sin(theta), yc - yt * np.cos(theta)
     x = np.concatenate([xu[::-1], xl[1:]])
     y = np.concatenate([yu[::-1], yl[1:]])
-    return Airfoil(name=f"NACA {digits}", x=x, y=y, mean_line=(xc, yc))
+    return Airfoil(name=name, x=x, y=y, mean_line=(xc, yc))
 
 
 def _four_digit_camber(xc, m, p, designation):

@@ -686,13 +686,17 @@ def _attach_members(surfaces: list[dict], tolerance_chords: float, src, note) ->
             if host is not None and gap <= tol:
                 eta, xc = _station_on(le[i], geoms[host])
                 attach.append(dict(end=end, surface=host, eta=eta, xc=xc))
-                note(f"{src}: line {s['line']}: '{s['avl_name']}' {end} end is {gap:.3g} from '{host}' "
+                note(f"{src}: {_where(s)}: '{s['avl_name']}' {end} end is {gap:.3g} from '{host}' "
                      f"(tolerance {tol:.3g}): attached at eta {eta:.5f}, x/c {xc:.4f}")
             else:
                 attach.append(dict(end=end, surface="none"))
-                note(f"{src}: line {s['line']}: '{s['avl_name']}' {end} end meets no surface (nearest '{host}' at "
+                note(f"{src}: {_where(s)}: '{s['avl_name']}' {end} end meets no surface (nearest '{host}' at "
                      f"{gap:.3g}, tolerance {tol:.3g}): declared free")
         s["attach"] = attach
+
+
+def _where(s: dict) -> str:
+    return s["line"] if isinstance(s["line"], str) else f"line {s['line']}"
 
 
 def _station_on(point: np.ndarray, host) -> tuple[float, float]:
@@ -770,14 +774,54 @@ def _g(value: float) -> str:
     return "0" if text == "-0" else text
 
 
-def _yaml(name, avl: AvlFile, src, length, mass_unit, factor, surfaces, bodies, flight) -> str:
+def _flow(value) -> str:
     import yaml
 
-    def flow(value) -> str:
-        if isinstance(value, str):
-            return value if re.fullmatch(r"[A-Za-z0-9_./+-]+", value) else json.dumps(value)
-        return yaml.safe_dump(value, default_flow_style=True, width=10**6, sort_keys=False).strip()
+    if isinstance(value, str):
+        return value if re.fullmatch(r"[A-Za-z0-9_./+-]+", value) else json.dumps(value)
+    return yaml.safe_dump(value, default_flow_style=True, width=10**6, sort_keys=False).strip()
 
+
+def _surface_yaml(s: dict, src: str) -> list[str]:
+    """The YAML lines of one imported surface, each number's source named beside it."""
+    where = s["line"] if isinstance(s["line"], str) else f"SURFACE '{s['avl_name']}', line {s['line']}"
+    w = [f"  - name: {s['name']}   # {where}",
+         f"    role: {s['role']}", f"    symmetric: {'true' if s['symmetric'] else 'false'}", "    sections:"]
+    for sec in s["sections"]:
+        where = sec["line"] if isinstance(sec["line"], str) else f"line {sec['line']}"
+        w.append(f"      - {{le: [{', '.join(_g(v) for v in sec['le'])}], chord: {_g(sec['chord'])}, "
+                 f"twist: {_g(sec['twist'])}, airfoil: {_flow(sec['airfoil'])}}}   # {where}")
+    if s.get("component"):
+        w.append(f"    component: {s['component']}" + (f"   # COMPONENT line {s['component_line']}" if s.get("component_line") else ""))
+    p = s["panels"]
+    w.append(f"    panels: {{chordwise: {p['chordwise']}, spanwise: {p['spanwise']}, spacing: {p['spacing']}}}")
+    if s["controls"]:
+        w.append("    controls:")
+        for c in s["controls"]:
+            lines = f"   # lines {c['lines']}" if c.get("lines") else ""
+            w.append(f"      - {{name: {c['name']}, eta: [{_g(c['eta'][0])}, {_g(c['eta'][1])}], hinge: {_g(c['hinge'])}, "
+                     f"gain: {_g(c['gain'])}, sign_dup: {c['sign_dup']}}}{lines}")
+    if s["attach"] == "none":
+        w.append("    attach: none")
+    elif s["attach"]:
+        w.append("    attach:")
+        for a in s["attach"]:
+            if a["surface"] == "none":
+                w.append(f"      - {{end: {a['end']}, surface: none}}   # free: meets no surface in {src}")
+            else:
+                w.append(f"      - {{end: {a['end']}, surface: {a['surface']}, eta: {_g(a['eta'])}, xc: {_g(a['xc'])}}}")
+    return w
+
+
+def _body_yaml(b: dict) -> str:
+    where = b["line"] if isinstance(b["line"], str) else f"BODY line {b['line']}"
+    return (f"  - {{name: {b['name']}, role: {b['role']}, length: {_g(b['length'])}, max_diameter: "
+            f"{_g(b['max_diameter'])}, nose_length: {_g(b['nose_length'])}, tail_length: {_g(b['tail_length'])}, "
+            f"position: [{', '.join(_g(v) for v in b['position'])}], symmetric: {'true' if b['symmetric'] else 'false'}}}   # {where}")
+
+
+def _yaml(name, avl: AvlFile, src, length, mass_unit, factor, surfaces, bodies, flight) -> str:
+    flow = _flow
     ref = avl.marks.get("reference") or dict(area=avl.sref * factor**2, chord=avl.cref * factor, span=avl.bref * factor,
                                              cg=[v * factor for v in avl.xref])
     w = []
@@ -792,40 +836,10 @@ def _yaml(name, avl: AvlFile, src, length, mass_unit, factor, surfaces, bodies, 
     w.append(f"  cg: [{', '.join(_g(v) for v in ref['cg'])}]   # Xref Yref Zref")
     w.append("surfaces:")
     for s in surfaces:
-        w.append(f"  - name: {s['name']}   # SURFACE '{s['avl_name']}', line {s['line']}")
-        w.append(f"    role: {s['role']}")
-        w.append(f"    symmetric: {'true' if s['symmetric'] else 'false'}")
-        w.append("    sections:")
-        for sec in s["sections"]:
-            airfoil = sec["airfoil"]
-            w.append(f"      - {{le: [{', '.join(_g(v) for v in sec['le'])}], chord: {_g(sec['chord'])}, "
-                     f"twist: {_g(sec['twist'])}, airfoil: {flow(airfoil)}}}   # line {sec['line']}")
-        if s["component"]:
-            w.append(f"    component: {s['component']}   # COMPONENT line {s['component_line']}")
-        p = s["panels"]
-        w.append(f"    panels: {{chordwise: {p['chordwise']}, spanwise: {p['spanwise']}, spacing: {p['spacing']}}}")
-        if s["controls"]:
-            w.append("    controls:")
-            for c in s["controls"]:
-                lines = f"   # lines {c['lines']}" if c.get("lines") else ""
-                w.append(f"      - {{name: {c['name']}, eta: [{_g(c['eta'][0])}, {_g(c['eta'][1])}], hinge: {_g(c['hinge'])}, "
-                         f"gain: {_g(c['gain'])}, sign_dup: {c['sign_dup']}}}{lines}")
-        if s["attach"] == "none":
-            w.append("    attach: none")
-        elif s["attach"]:
-            w.append("    attach:")
-            for a in s["attach"]:
-                if a["surface"] == "none":
-                    w.append(f"      - {{end: {a['end']}, surface: none}}   # free: meets no surface in {src}")
-                else:
-                    w.append(f"      - {{end: {a['end']}, surface: {a['surface']}, eta: {_g(a['eta'])}, xc: {_g(a['xc'])}}}")
+        w += _surface_yaml(s, src)
     if bodies:
         w.append("bodies:")
-        for b in bodies:
-            w.append(f"  - {{name: {b['name']}, role: {b['role']}, length: {_g(b['length'])}, max_diameter: "
-                     f"{_g(b['max_diameter'])}, nose_length: {_g(b['nose_length'])}, tail_length: {_g(b['tail_length'])}, "
-                     f"position: [{', '.join(_g(v) for v in b['position'])}], symmetric: "
-                     f"{'true' if b['symmetric'] else 'false'}}}   # BODY line {b['line']}")
+        w += [_body_yaml(b) for b in bodies]
     if avl.marks.get("mass"):
         w.append(f"mass: {flow(avl.marks['mass'])}")
     w.append(f"flight: {flow(flight)}")
