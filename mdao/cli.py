@@ -206,6 +206,9 @@ def cmd_analyze(args) -> int:
             plots = [spanwise_plot(an.result, lattice, folder / f"{tag}_spanwise.png", title, unit, L),
                      trefftz_plot(an.result, an.system, folder / f"{tag}_trefftz.png", title, unit, L),
                      delta_cp_plot(an.result, lattice, folder / f"{tag}_dcp.png", title, unit, L)]
+            from .io.vspaero import write_vspaero
+
+            out["vspaero_files"] = [str(p) for p in write_vspaero(an, folder, tag)]
         plots.append(geometry_plot(ac, folder / f"{ac.name}_geometry.png", unit, L))
         out["plots"] = [str(p) for p in plots]
         write_atomic(folder / f"{tag}.json", dumps(out, "analysis", indent=2) + "\n")
@@ -246,6 +249,13 @@ def cmd_stability(args) -> int:
                        altitude=altitude, fidelity=args.fidelity)
     out = Path(args.out) if args.out else Path("results") / ac.name
     paths = write_stability(st, out)
+    if st.fidelity == "vlm" and altitude is None:  # (at another altitude the analysis would need its state)
+        from .io.vspaero import write_vspaero
+        from .studies.analyze import analyze
+
+        base = analyze(ac, alpha=args.alpha, beta=args.beta, mach=args.mach, fidelity="vlm",
+                       compressibility=args.compressibility)
+        paths += write_vspaero(base, out, paths[0].stem)
     paths.append(geometry_plot(ac, out / f"{ac.name}_geometry.png", ac.config.units.length, length_factor_of(ac)))
     if args.json:
         print(dumps(summary(st), "stability derivatives"))
@@ -450,7 +460,20 @@ def cmd_sweep(args) -> int:
         raise CliError(f"mdao sweep: --alpha {start:g} {stop:g} {step:g}: {int((stop - start) / step) + 1} angles, "
                        f"over the {MAX_SWEEP_POINTS} a sweep may have (a larger STEP)")
     ac = _load(args.config)
-    out = run_sweep(ac, *args.alpha, fidelity=args.fidelity, mach=args.mach, compressibility=args.compressibility)
+    analyses = [] if args.polar else None
+    out = run_sweep(ac, *args.alpha, fidelity=args.fidelity, mach=args.mach, compressibility=args.compressibility,
+                    analyses=analyses)
+    if args.polar:
+        from .io.vspaero import polar_row, polar_text
+
+        if out["fidelity"] != "vlm":
+            raise CliError(f"mdao sweep: {args.config}: --polar writes VSPAERO's polar of the lattice; this sweep is "
+                           f"{out['fidelity']} (--fidelity vlm)")
+        flight = analyses[0].flight
+        reynolds = flight.speed * ac.si.reference.chord / flight.kinematic_viscosity
+        target = Path(args.polar)
+        target.parent.mkdir(parents=True, exist_ok=True)
+        write_atomic(target, polar_text(ac, [polar_row(a, reynolds) for a in analyses]))
     if args.plot:
         Path(args.plot).parent.mkdir(parents=True, exist_ok=True)
         sweep_plot(out, args.plot)
@@ -809,6 +832,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--compressibility", choices=["none", "pg", "kt", "vspaero"])
     p.add_argument("--json", action="store_true")
     p.add_argument("--plot", metavar="FILE", help="PNG: CL-alpha, drag polar, Cm-alpha and L/D-CL, stall marked")
+    p.add_argument("--polar", metavar="FILE", help="the lattice's sweep as a VSPAERO .polar file")
     p.set_defaults(func=cmd_sweep)
 
     p = sub.add_parser("performance", help="trimmed polars, speed polar, best glide, minimum sink, stall speed")

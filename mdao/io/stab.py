@@ -71,6 +71,20 @@ def _number(value) -> str:
     return f"{NOT_MODELLED:>16}" if value is None else NUMBER.format(value)
 
 
+def case_header(ac, ref, mach: float, alpha: float, beta: float, density: float, speed: float) -> list[str]:
+    """VSPAERO's case header (WriteCaseHeader): the asterisk line, then name-value-unit lines in the
+    configuration's units (SI reference, density and speed in; one unit system, see the module)."""
+    L, _, mass, _ = _units(ac)
+    header = [("Sref_", ref.area / L**2, "Lunit^2"), ("Cref_", ref.chord / L, "Lunit"), ("Bref_", ref.span / L, "Lunit"),
+              ("Xcg_", ref.point[0] / L, "Lunit"), ("Ycg_", ref.point[1] / L, "Lunit"),
+              ("Zcg_", ref.point[2] / L, "Lunit"), ("Mach_", mach, "no_unit"), ("AoA_", alpha, "deg"),
+              ("Beta_", beta, "deg"), ("Rho_", density / mass * L**3, "Munit/Lunit^3"),
+              ("Vinf_", speed / L, "Lunit/Tunit"), ("Roll__Rate", 0.0, "rad/Tunit"),
+              ("Pitch_Rate", 0.0, "rad/Tunit"), ("Yaw___Rate", 0.0, "rad/Tunit")]
+    return [CASE_HEADER, "", f"{'# Name':<20} {'Value   ':>12} {'  Units':<20}"] + [
+        f"{name:<20} {NUMBER.format(value):>12} {unit:<20}" for name, value, unit in header]
+
+
 def stab_text(st) -> str:
     """The `.stab` file of a stability study (mdao.studies.stability.StabilityStudy)."""
     ac, r, ref = st.aircraft, st.result, st.result.reference
@@ -79,15 +93,8 @@ def stab_text(st) -> str:
     lines = [f"# mdao stability: {ac.name} ({ac.path}), {st.fidelity} ({r.compressibility}), {st.panels} "
              f"{'panels' if st.fidelity == 'vlm' else 'stations'}",
              f"# Lunit = {length}, Munit = {mass_unit}, Tunit = s; VSPAERO's geometry axes (x aft, y right, z up); "
-             "moments about Xcg_, Ycg_, Zcg_",
-             "", CASE_HEADER, "", f"{'# Name':<20} {'Value   ':>12} {'  Units':<20}"]
-    header = [("Sref_", ref.area / L**2, "Lunit^2"), ("Cref_", ref.chord / L, "Lunit"), ("Bref_", ref.span / L, "Lunit"),
-              ("Xcg_", ref.point[0] / L, "Lunit"), ("Ycg_", ref.point[1] / L, "Lunit"),
-              ("Zcg_", ref.point[2] / L, "Lunit"), ("Mach_", r.mach, "no_unit"), ("AoA_", r.condition.alpha, "deg"),
-              ("Beta_", r.condition.beta, "deg"), ("Rho_", st.flight.density / mass * L**3, "Munit/Lunit^3"),
-              ("Vinf_", speed / L, "Lunit/Tunit"), ("Roll__Rate", 0.0, "rad/Tunit"),
-              ("Pitch_Rate", 0.0, "rad/Tunit"), ("Yaw___Rate", 0.0, "rad/Tunit")]
-    lines += [f"{name:<20} {NUMBER.format(value):>12} {unit:<20}" for name, value, unit in header]
+             "moments about Xcg_, Ycg_, Zcg_", ""]
+    lines += case_header(ac, ref, r.mach, r.condition.alpha, r.condition.beta, st.flight.density, speed)
     lines += ["", "#", "Case                   Delta    Units    " + "".join(f"{row:>17}" for row, _, _ in ROWS), "#"]
     base = {row: vspaero_value(r.base, row) for row, _, _ in ROWS}
     computed = set(r.variables())

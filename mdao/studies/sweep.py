@@ -12,7 +12,9 @@ from ..inputs import flight_state_of
 
 
 def run_sweep(ac: LoadedAircraft, start: float, stop: float, step: float, fidelity: str | None = None,
-              mach: float | None = None, compressibility: str | None = None) -> dict:
+              mach: float | None = None, compressibility: str | None = None, analyses: list | None = None) -> dict:
+    """The lift curve over alpha; `analyses`, when given, receives each lattice point as an Analysis
+    (for the VSPAERO polar)."""
     if step <= 0 or stop < start:
         raise ValueError("sweep needs START <= STOP and STEP > 0")
     alphas = np.arange(start, stop + 0.5 * step, step)
@@ -38,8 +40,13 @@ def run_sweep(ac: LoadedAircraft, start: float, stop: float, step: float, fideli
         state = flight_state_of(ac, mach, 0.0, 0.0)
         add_buildup = buildup_adder(ac, "vlm")
         for a in alphas:
-            c = system.solve(Condition(alpha=float(a))).coefficients
+            result = system.solve(Condition(alpha=float(a)))
+            c = result.coefficients
             add_buildup(c, state)
+            if analyses is not None:
+                from .analyze import Analysis
+
+                analyses.append(Analysis(ac, system, result, "vlm", state))
             rows.append(dict(alpha=float(a), CL=c["CL"], CD=c["CD"], CDi=c["CDi"], Cm=c["Cm"], converged=True,
                              method="linear (one factorisation)", stations_past_clmax=0, continued_from=None))
         summary = {"note": "the VLM is linear: no stall"}
