@@ -176,7 +176,7 @@ def _check_attachments(ac: Aircraft, surfaces: dict[str, SurfaceGeometry], add):
         attached_ends = set()
         if surf.name == FREE:
             add(("surfaces", i, "name"), f"'{FREE}' names a free end in attach lists; give the surface another name")
-        for k, spec in enumerate([] if surf.attach == FREE else surf.attach):
+        for k, spec in enumerate(surf.attach):
             loc = ("surfaces", i, "attach", k)
             if spec.end in attached_ends:
                 add(loc + ("end",), f"the {spec.end} end is attached twice")

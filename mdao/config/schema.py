@@ -14,7 +14,7 @@ import re
 from pathlib import Path
 from typing import Annotated, Literal, Optional
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, model_validator
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, field_validator, model_validator
 
 PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
@@ -171,21 +171,30 @@ class Surface(StrictModel):
         None, description="Surfaces naming one component are one lifting system to the lattice: each sees the "
         "others' vortices with its own core, without the junction rule's wider core across surfaces (AVL's "
         "COMPONENT; for a wing meeting a fuselage sheet end to end). Unset: the surface is its own component.")
-    attach: list[Attachment] | Literal["none"] = Field(
+    attach: list[Attachment] = Field(
         default_factory=list,
-        description="Strut/jury ends that lie on another surface; the member follows its host. `none`: both ends "
-        "are free (a member need then meet nothing); an item with `surface: none` frees one end.",
+        description="Strut/jury ends that lie on another surface; the member follows its host. An item with "
+        "`surface: none` declares that end free (it need meet nothing); `attach: none` frees both ends.",
     )
+
+    @field_validator("attach", mode="before")
+    @classmethod
+    def _both_ends_free(cls, value):
+        if value == FREE:
+            return [{"end": "root", "surface": FREE}, {"end": "tip", "surface": FREE}]
+        if value is None:
+            raise ValueError(f"give a list of attachments, or {FREE} (both ends free)")
+        return value
 
     @property
     def hosted(self) -> list[Attachment]:
         """The attachments that have a host (free ends left out)."""
-        return [] if self.attach == FREE else [a for a in self.attach if a.surface != FREE]
+        return [a for a in self.attach if a.surface != FREE]
 
     @property
     def free_ends(self) -> set[str]:
         """The ends declared free."""
-        return {"root", "tip"} if self.attach == FREE else {a.end for a in self.attach if a.surface == FREE}
+        return {a.end for a in self.attach if a.surface == FREE}
 
 
 class Body(StrictModel):

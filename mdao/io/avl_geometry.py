@@ -69,6 +69,7 @@ class AvlSection:
     controls: list[AvlControl] = field(default_factory=list)
     design: list[str] = field(default_factory=list)
     marks: dict = field(default_factory=dict)  # from #mdao: comments
+    keyword_lines: dict = field(default_factory=dict)  # CLAF / CDCL / DESIGN / AFILE ... -> its line
 
 
 @dataclass
@@ -276,6 +277,7 @@ def read_avl(path: str | Path) -> AvlFile:
             if section is None:
                 avl.ignored.append((n, text))
                 continue
+            section.keyword_lines[key] = n
             if key == "AIRF":
                 section.coordinates = _inline_airfoil(path, lines, n)
                 continue
@@ -545,14 +547,15 @@ def avl_to_config(avl: AvlFile, units: str | None = None, name: str | None = Non
             airfoil = _section_airfoil(sec, src, s.name, surface_name, k, avl.path.parent, files, note)
             out_sections.append(dict(le=le[k].tolist(), chord=float(chord[k]), twist=float(twist[k]),
                                      airfoil=airfoil, line=sec.line))
+            kl = sec.keyword_lines
             if sec.claf is not None:
-                note(f"{src}: line {sec.line}: CLAF {sec.claf:g} is not carried per section; "
+                note(f"{src}: line {kl.get('CLAF', sec.line)}: CLAF {sec.claf:g} is not carried per section; "
                      "fidelity.aero.section_lift_slope (thickness or viscous) computes each section's slope")
             if sec.cdcl is not None:
-                note(f"{src}: line {sec.line}: CDCL (a three-point drag polar) is not carried; give the section polar "
+                note(f"{src}: line {kl.get('CDCL', sec.line)}: CDCL (a three-point drag polar) is not carried; give the section polar "
                      "tables, or use the drag build-up")
             for d in sec.design:
-                note(f"{src}: line {sec.line}: DESIGN {d} is not carried; a study's design variables take its place")
+                note(f"{src}: line {kl.get('DESI', sec.line)}: DESIGN {d} is not carried; a study's design variables take its place")
         s_coord = _arclength(le)
         controls = _controls(item, s_coord, src, note)
         attach = s.marks.get("attach")
@@ -588,14 +591,16 @@ def _arclength(le: np.ndarray) -> np.ndarray:
 
 def _section_airfoil(sec: AvlSection, src, surface_name, name, k, folder: Path, files, note) -> str:
     if sec.afile_range is not None:
-        note(f"{src}: line {sec.line}: the airfoil's x range {sec.afile_range} is not carried: the whole section is used")
+        line = sec.keyword_lines.get("AFIL", sec.keyword_lines.get("NACA", sec.line))
+        note(f"{src}: line {line}: the airfoil's x range {sec.afile_range} is not carried: the whole section is used")
     if sec.naca:
         return f"naca{sec.naca}"
     if sec.afile:
         source = Path(sec.afile) if Path(sec.afile).is_absolute() else folder / sec.afile
         if not source.is_file():
-            note(f"{src}: line {sec.line}: airfoil file '{sec.afile}' not found: a flat camber line (naca0012), as AVL "
-                 "uses for a missing file")
+            line = sec.keyword_lines.get("AFIL", sec.line)
+            note(f"{src}: line {line}: airfoil file '{sec.afile}' not found: a flat camber line (naca0012), as AVL uses "
+                 "for a missing file")
             return "naca0012"
         target = "airfoils/" + safe_name(Path(sec.afile).name, set())
         files[target] = source
@@ -905,7 +910,7 @@ def avl_text(ac, folder: Path) -> tuple[str, dict[str, Path | str], list[str]]:
     for surf in config.surfaces:
         surface_marks = {"role": surf.role, "panels": surf.panels.model_dump()}
         if surf.attach:
-            surface_marks["attach"] = surf.attach if surf.attach == "none" else [a.model_dump(exclude_defaults=False) for a in surf.attach]
+            surface_marks["attach"] = [a.model_dump(exclude_none=True) for a in surf.attach]
         if surf.component:
             surface_marks["component"] = surf.component
         p = surf.panels

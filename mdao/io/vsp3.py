@@ -240,7 +240,7 @@ def _body(geom, name: str, kind: str, path, notes) -> dict | None:
     if len(xs) < 2:
         raise Vsp3FormatError(f"{path}: Fuselage '{name}': fewer than 2 readable XSecs")
     radii = np.array(radii)
-    full = np.flatnonzero(radii >= radii.max() * (1 - 1e-6))
+    full = np.flatnonzero(radii >= radii.max() * (1 - 1e-3))  # sections within 0.1 % of the largest: the constant part
     nose, tail = xs[full[0]] - xs[0], xs[-1] - xs[full[-1]]
     scale = xform.get("Scale", 1.0)
     position = origin + np.array([xs[0], 0.0, zs[full[0]]]) * scale
