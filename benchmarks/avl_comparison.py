@@ -1,4 +1,4 @@
-"""This project against AVL 3.40 (OptVL, the `bench` extra) on the same .avl files: CL, Cm, CL_alpha and
+"""The project against AVL 3.40 (OptVL, the `bench` extra) on the same .avl files: CL, Cm, CL_alpha and
 Cm_alpha at alpha 2 deg, Mach 0, printed as a table, and the values recorded in
 tests/data/avl/optvl_reference.yaml recomputed (the default tests compare against those). Run on demand:
 
