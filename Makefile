@@ -14,16 +14,21 @@ $(STAMP): pyproject.toml
 
 install: $(STAMP)
 
+# The Georgia Tech TBW's own OpenVSP model (reference data beside the checkout), imported and compared too
+GT_TBW := ../shared/reference/aircraft/data/sarojini2022_gt_asdl/TBW/OpenVSP/tbw.vsp3
+
 # The most complete study available on the TBW-I: validate (with a three-view), design structure matrix
 # + N2 page, VLM analysis with plots, stability derivatives (.stab), the trimmed drag breakdown, the SBW /
-# TBW-I / TBW-II comparison report, and a design of experiments over span and strut station.
+# TBW-I / TBW-II comparison report (with the Georgia Tech TBW imported from its .vsp3 when ../shared is
+# there), and a design of experiments over span and strut station.
 demo: $(STAMP)
 	$(BIN)/mdao check configs/tbw --plot results/tbw
 	$(BIN)/mdao dsm configs/tbw --out results/tbw/n2.html
 	$(BIN)/mdao analyze configs/tbw --alpha 2.5 --plot results/tbw
 	$(BIN)/mdao stability configs/tbw --alpha 2.5 --mach 0.7 --out results/tbw
 	$(BIN)/mdao performance configs/tbw --speeds 700 900 5 --csv results/tbw --plot results/tbw/performance.png
-	$(BIN)/mdao compare configs/sbw configs/tbw configs/tbw2 --alpha 2 2.5 3 --mach 0.7 0.8 --out results/compare
+	@if [ -f $(GT_TBW) ]; then $(BIN)/mdao import $(GT_TBW) --name gt_tbw_vsp3 --out results/gt_tbw --overwrite; fi
+	$(BIN)/mdao compare configs/sbw configs/tbw configs/tbw2 $$([ -d results/gt_tbw ] && echo results/gt_tbw) --alpha 2 2.5 3 --mach 0.7 0.8 --out results/compare
 	$(BIN)/mdao run configs/tbw/doe.yaml --out results/tbw/doe --overwrite
 
 test: $(STAMP) mpi-ci browser-ci

@@ -567,6 +567,15 @@ def cmd_export(args) -> int:
     return 0
 
 
+def _safe_name_arg(text: str) -> str:
+    from .config.schema import _safe_name
+
+    try:
+        return _safe_name(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
 def cmd_import(args) -> int:
     from .io.avl_geometry import AvlFormatError, avl_to_config, read_avl, write_import
     from .io.vsp3 import Vsp3FormatError
@@ -577,11 +586,11 @@ def cmd_import(args) -> int:
         raise CliError(f"mdao import: {source}: not an .avl or .vsp3 file (the two formats read)")
     try:
         if kind == ".avl":
-            converted = avl_to_config(read_avl(source), args.units)
+            converted = avl_to_config(read_avl(source), args.units, name=args.name)
         else:
             from .io.vsp3 import read_vsp3, vsp3_to_config
 
-            converted = vsp3_to_config(read_vsp3(source), args.units or "ft")
+            converted = vsp3_to_config(read_vsp3(source), args.units or "ft", name=args.name)
     except (AvlFormatError, Vsp3FormatError) as exc:
         raise CliError(f"mdao import: {exc}") from None
     folder = Path(args.out or source.stem)
@@ -870,6 +879,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help=".avl: the length unit of its numbers (AVL has none; in is written as ft). Default: the unit "
                    "an exported file records, else m")
     p.add_argument("--out", help="folder for aircraft.yaml and airfoils/ (default: the file's stem, here)")
+    p.add_argument("--name", type=_safe_name_arg, help="the configuration's name (default: the file's title or stem)")
     p.add_argument("--overwrite", action="store_true")
     p.set_defaults(func=cmd_import)
 

@@ -597,6 +597,7 @@ def _section_airfoil(sec: AvlSection, src, surface_name, name, k, folder: Path, 
         return f"naca{sec.naca}"
     if sec.afile:
         source = Path(sec.afile) if Path(sec.afile).is_absolute() else folder / sec.afile
+        _inside(sec.afile, source, folder, src, sec.keyword_lines.get("AFIL", sec.line))
         if not source.is_file():
             line = sec.keyword_lines.get("AFIL", sec.line)
             note(f"{src}: line {line}: airfoil file '{sec.afile}' not found: a flat camber line (naca0012), as AVL uses "
@@ -611,6 +612,19 @@ def _section_airfoil(sec: AvlSection, src, surface_name, name, k, folder: Path, 
             f"{x:.8f} {y:.8f}" for x, y in sec.coordinates) + "\n"
         return target
     return "naca0012"  # AVL's default section is a flat camber line; 0012's is flat too
+
+
+def _inside(spec: str, path: Path, folder: Path, src: str, line) -> None:
+    """A file an .avl names stays in its folder's tree (the configuration loader's rule), unless
+    mdao --allow-outside-files: an AVL file someone else wrote must not make the import copy any file."""
+    from components.geometry.airfoils import AirfoilError
+
+    from ..config.loader import _inside_tree
+
+    try:
+        _inside_tree(spec, path, folder, "file")
+    except AirfoilError as exc:
+        raise AvlFormatError(f"{src}: line {line}: {exc}") from None
 
 
 def _controls(item, s_coord, src, note) -> list[dict]:
@@ -730,6 +744,7 @@ def _body(b: AvlBody, folder: Path, factor: float, taken, src, note) -> dict | N
         note(f"{src}: line {b.line}: BODY '{b.name}' has no BFILE shape: not imported")
         return None
     path = Path(b.bfile) if Path(b.bfile).is_absolute() else folder / b.bfile
+    _inside(b.bfile, path, folder, src, b.bfile_line)
     try:
         rows = [[float(v) for v in line.replace(",", " ").split()[:2]]
                 for line in read_text(path, "AVL body file").splitlines()[1:] if line.strip()]

@@ -250,7 +250,7 @@ def _body(geom, name: str, kind: str, path, notes) -> dict | None:
                      f"from x {xs[full[0]] * scale:.5g} to {xs[full[-1]] * scale:.5g}; cones over nose and tail")
 
 
-def vsp3_to_config(root, units: str = "ft") -> Converted:
+def vsp3_to_config(root, units: str = "ft", name: str | None = None) -> Converted:
     """The aircraft YAML of a parsed OpenVSP model (read_vsp3). OpenVSP has no unit: `units` is the one its
     numbers are in (the Georgia Tech models: ft)."""
     from ..config.checks import END_TOLERANCE_CHORDS
@@ -265,30 +265,30 @@ def vsp3_to_config(root, units: str = "ft") -> Converted:
         name_el, type_el = geom.find("ParmContainer/Name"), geom.find("GeomBase/TypeName")
         if name_el is None or type_el is None:
             raise Vsp3FormatError(f"{path}: a <Geom> without ParmContainer/Name or GeomBase/TypeName")
-        name, kind = (name_el.text or "").strip(), (type_el.text or "").strip()
+        geom_name, kind = (name_el.text or "").strip(), (type_el.text or "").strip()
         if kind == "Wing":
-            w = _wing(geom, name, path, notes, files)
-            role, guessed = _role(name, w["le"])
+            w = _wing(geom, geom_name, path, notes, files)
+            role, guessed = _role(geom_name, w["le"])
             if guessed:
-                notes.append(f"{src}: Wing '{name}': no role word in its name: taken as a {role} from its orientation")
+                notes.append(f"{src}: Wing '{geom_name}': no role word in its name: taken as a {role} from its orientation")
             if role == "plate":
-                notes.append(f"{src}: Wing '{name}' stands in for a body or fairing: role plate (it lifts; its drag is a body's)")
-            sname = safe_name(name, taken)
+                notes.append(f"{src}: Wing '{geom_name}' stands in for a body or fairing: role plate (it lifts; its drag is a body's)")
+            sname = safe_name(geom_name, taken)
             sections = [dict(le=w["le"][k].tolist(), chord=float(w["chord"][k]), twist=float(w["twist"][k]),
                              airfoil=w["airfoils"][k][0], line=f"XSec {k}") for k in range(len(w["chord"]))]
             surfaces.append(dict(name=sname, role=role, symmetric=w["symmetric"], sections=sections, controls=[],
                                  panels=dict(chordwise=8 if role not in ("strut", "jury") else 4,
                                              spanwise=max(6, 4 * (w["xsecs"] - 1)) if role != "wing" else 40,
                                              spacing="cosine"),
-                                 attach=None, line=f"Geom '{name}'", avl_name=name, component=None))
+                                 attach=None, line=f"Geom '{geom_name}'", avl_name=geom_name, component=None))
         elif kind in ("Fuselage", "Pod"):
-            b = _body(geom, name, kind, path, notes)
+            b = _body(geom, geom_name, kind, path, notes)
             notes.append(f"{src}: {b.pop('note')}")
-            bodies.append(dict(name=safe_name(name, taken), role="fuselage" if kind == "Fuselage" else "pod",
+            bodies.append(dict(name=safe_name(geom_name, taken), role="fuselage" if kind == "Fuselage" else "pod",
                                length=b["length"], max_diameter=b["diameter"], nose_length=b["nose"],
-                               tail_length=b["tail"], position=b["position"], symmetric=False, line=f"Geom '{name}'"))
+                               tail_length=b["tail"], position=b["position"], symmetric=False, line=f"Geom '{geom_name}'"))
         else:
-            notes.append(f"{src}: Geom '{name}' of type {kind} is not read (wings, fuselages and pods are)")
+            notes.append(f"{src}: Geom '{geom_name}' of type {kind} is not read (wings, fuselages and pods are)")
     if not surfaces:
         raise Vsp3FormatError(f"{path}: no Wing component: nothing this project can analyse")
     notes.append(f"{src}: panels are this project's defaults (wing 8 x 40, tails 8 x 4 per segment, members 4 x ...); "
@@ -308,7 +308,7 @@ def vsp3_to_config(root, units: str = "ft") -> Converted:
     length = units if units in ("m", "ft") else "ft"
     rho, speed = (1.225, 50.0) if length == "m" else (0.0023769, 50.0 / 0.3048)
     lines = [f"# Imported by `mdao import` from {src} (OpenVSP); the import's notes list what was approximated.",
-             f"name: {safe_name(path.stem, set())}", f"units: {{length: {length}, mass: {'kg' if length == 'm' else 'slug'}}}",
+             f"name: {name or safe_name(path.stem, set())}", f"units: {{length: {length}, mass: {'kg' if length == 'm' else 'slug'}}}",
              "reference:", f"  area: {_g(props.area)}", f"  chord: {_g(props.mac)}", f"  span: {_g(props.span)}",
              f"  cg: [{', '.join(_g(v) for v in cg)}]", "surfaces:"]
     for s in surfaces:

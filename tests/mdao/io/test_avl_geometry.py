@@ -179,6 +179,20 @@ def test_truncated_and_broken_files_are_one_line_exit_2(tmp_path, capsys):
     assert not (tmp_path / "o1").exists() and not (tmp_path / "o2").exists()
 
 
+def test_files_an_avl_names_stay_in_its_folder_tree(tmp_path, capsys):
+    secret = tmp_path / "outside" / "secret.dat"
+    secret.parent.mkdir()
+    secret.write_text("not an airfoil\n")
+    deep = tmp_path / "a" / "b"
+    deep.mkdir(parents=True)
+    (deep / "x.avl").write_text("t\n0.0\n0 0 0\n10 1 10\n0 0 0\nSURFACE\nW\n8 1 10 1\nSECTION\n0 0 0 1 0\n"
+                                "AFILE\n../../outside/secret.dat\nSECTION\n0 5 0 1 0\n")
+    assert main(["import", str(deep / "x.avl"), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "line 11" in err and "outside the configuration's folder tree" in err and "not an airfoil" not in err
+    assert not (tmp_path / "o").exists()
+
+
 def test_import_never_overwrites_without_asking(tmp_path, capsys):
     folder = tmp_path / "b737"
     folder.mkdir()

@@ -11,7 +11,7 @@ from mdao.config import load_aircraft
 from mdao.io.avl_geometry import avl_to_config, read_avl, write_import
 from mdao.io.vsp3 import Vsp3FormatError, cst_coordinates, read_vsp3, stated_wing, vsp3_to_config
 from mdao.studies.analyze import analyze
-from tests.conftest import reference
+from tests.conftest import CONFIGS, reference
 
 GT = ("aircraft", "data", "sarojini2022_gt_asdl")
 FT = 0.3048
@@ -29,6 +29,7 @@ def test_georgia_tech_tbw_planform_matches_openvsp_and_avl(tmp_path):
     path = reference(*GT, "TBW", "OpenVSP", "tbw.vsp3")
     root = read_vsp3(path)
     converted = vsp3_to_config(root)
+    assert "\nname: tbw\n" in converted.text and "\nname: gt_x\n" in vsp3_to_config(root, name="gt_x").text
     ac = load_aircraft(write_import(converted, tmp_path / "vsp"))
     span, area = _wing(ac)
     stated = stated_wing(root, "Wing")
@@ -47,6 +48,33 @@ def test_georgia_tech_tbw_planform_matches_openvsp_and_avl(tmp_path):
     assert body.length == pytest.approx(124.75) and body.nose_length == pytest.approx(0.17 * 124.75, rel=1e-6)
     assert body.max_diameter == pytest.approx(np.sqrt(13.875 * 12.3917), rel=1e-4)  # equal-area circle
     assert analyze(ac, alpha=2.5, mach=0.7).result.coefficients["CL"] > 0
+
+
+def test_per_surface_planforms_against_the_avl_and_configs_tbw(tmp_path):
+    """Span, area and aspect ratio per surface: the .vsp3 import against the .avl import of the same GT model
+    (within 0.1 %; the jury 0.2 %; the strut not, since the .vsp3's strut narrows to 1.81 ft at the jury
+    station where the .avl's keeps 3.93 ft, as the data's README notes), and against configs/tbw, whose
+    tails come from the GT model (within 0.1 %) and whose wing, strut and jury follow the seed thesis
+    (its wing area 1588.79 ft^2 against the GT 1478; its span within 0.6 %)."""
+    def planforms(ac):
+        out = {}
+        for name, s in ac.surfaces.items():
+            p = planform_properties(s.le, s.chord, s.symmetric)
+            out[name.lower()] = np.array([p.span / FT, p.area / FT**2, p.aspect_ratio])
+        return out
+
+    vsp = planforms(load_aircraft(write_import(vsp3_to_config(read_vsp3(reference(*GT, "TBW", "OpenVSP", "tbw.vsp3"))),
+                                               tmp_path / "vsp")))
+    avl = planforms(load_aircraft(write_import(avl_to_config(read_avl(reference(*GT, "TBW", "AVL", "Tbw.avl")), "in"),
+                                               tmp_path / "avl")))
+    derived = planforms(load_aircraft(CONFIGS / "tbw"))
+    for name, tol in (("wing", 1e-3), ("htail", 1e-3), ("vtail", 1e-3), ("jury", 2e-3)):
+        assert vsp[name] == pytest.approx(avl[name], rel=tol), name
+    assert vsp["strut"][1] / avl["strut"][1] == pytest.approx(0.89, abs=0.01)
+    for name in ("htail", "vtail"):
+        assert derived[name] == pytest.approx(vsp[name], rel=1e-3), name
+    assert derived["wing"][0] == pytest.approx(vsp["wing"][0], rel=6e-3)
+    assert derived["wing"][1] == pytest.approx(1588.79, rel=1e-6) and vsp["wing"][1] == pytest.approx(1478.0, rel=1e-4)
 
 
 def test_b737_vsp3_imports_and_runs(tmp_path):
