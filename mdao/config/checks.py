@@ -88,7 +88,9 @@ def _check_size(ac: Aircraft, add):
         stations.append(surf.panels.spanwise * halves)
     plates = sum(2 * PLATE_CHORDWISE * PLATE_SPANWISE * (2 if b.symmetric else 1) for b in ac.bodies)
     n_panels, n_stations = sum(panels) + plates, sum(stations)
-    need = max(LATTICE_BYTES_PER_PAIR * float(n_panels) ** 2, LINE_BYTES_PER_PAIR * float(n_stations) ** 2) / 1e9
+    # counts clamped before squaring: a count of 1e300 is refused as too large, not by a float overflow
+    need = max(LATTICE_BYTES_PER_PAIR * min(float(n_panels), 1e12) ** 2,
+               LINE_BYTES_PER_PAIR * min(float(n_stations), 1e12) ** 2) / 1e9
     limit = memory_limit_gb()
     if need > limit and panels:
         i = int(max(range(len(panels)), key=panels.__getitem__))

@@ -33,6 +33,7 @@ import numpy as np
 
 from components.files import excerpt, read_text
 
+MAX_COUNT = 100_000  # vortices along one direction of one surface: far past any lattice AVL or this project solves
 MARK = "#mdao:"  # a full-line comment AVL skips, carrying what AVL lacks as JSON
 KEYWORDS = ("SURF", "SECT", "YDUP", "COMP", "INDE", "SCAL", "TRAN", "ANGL", "NOWA", "NOAL", "NOLO", "NACA", "AIRF",
             "AFIL", "CONT", "CLAF", "CDCL", "DESI", "BODY", "BFIL")
@@ -224,11 +225,13 @@ def read_avl(path: str | Path) -> AvlFile:
             _, name = lines.get("the surface's name")
             n2, head = lines.get("Nchordwise Cspace [Nspanwise Sspace]")
             values = _numbers(path, n2, head, 2, "Nchordwise Cspace")
+            counts = [values[0]] + ([values[2]] if len(values) >= 4 else [])
+            if not all(1 <= c <= MAX_COUNT for c in counts):
+                raise AvlFormatError(f"{path}: line {n2}: vortex counts {', '.join(f'{c:g}' for c in counts)}: each must be "
+                                     f"1 to {MAX_COUNT}")
             surface = AvlSurface(name.strip(), n, int(values[0] + 0.001), values[1], marks=dict(marks))
             if len(values) >= 4:
                 surface.nspan, surface.sspace = int(values[2] + 0.001), values[3]
-            if surface.nchord < 1:
-                raise AvlFormatError(f"{path}: line {n2}: Nchordwise {values[0]:g} must be at least 1")
             avl.surfaces.append(surface)
             body, section = None, None
         elif key == "BODY":
@@ -270,6 +273,8 @@ def read_avl(path: str | Path) -> AvlFile:
             n2, value_line = lines.get("Xle Yle Zle Chord Ainc [Nspan Sspace]")
             values = _numbers(path, n2, value_line, 5, "Xle Yle Zle Chord Ainc")
             section = AvlSection(tuple(values[:3]), values[3], values[4], n2, marks=dict(marks))
+            if len(values) >= 7 and not 0 <= values[5] <= MAX_COUNT:
+                raise AvlFormatError(f"{path}: line {n2}: Nspan {values[5]:g}: must be 0 to {MAX_COUNT}")
             if len(values) >= 7:
                 section.nspan, section.sspace = int(values[5] + 0.001), values[6]
             surface.sections.append(section)
@@ -412,6 +417,7 @@ def avl_to_config(avl: AvlFile, units: str | None = None, name: str | None = Non
     symmetric surface; YDUPLICATE 0 makes a surface symmetric; strut and jury ends within the attachment
     tolerance of another surface attach to it, the others are declared free."""
     from ..config.checks import END_TOLERANCE_CHORDS
+    from ..config.schema import LENGTH_MAX
 
     src = avl.path.name
     notes: list[str] = []
@@ -439,8 +445,13 @@ def avl_to_config(avl: AvlFile, units: str | None = None, name: str | None = Non
     built = []  # dicts per surface, before mirror merging
     for s in avl.surfaces:
         scale, shift = np.array(s.scale), np.array(s.translate)
-        le = (np.array([sec.xyz for sec in s.sections]) * scale + shift) * factor
-        chord = np.array([sec.chord for sec in s.sections]) * scale[0] * factor
+        with np.errstate(over="ignore", invalid="ignore"):
+            le = (np.array([sec.xyz for sec in s.sections]) * scale + shift) * factor
+            chord = np.array([sec.chord for sec in s.sections]) * scale[0] * factor
+        for sec, point, c in zip(s.sections, le, chord):  # the schema's range, before any arithmetic on them
+            if not (np.all(np.abs(point) <= LENGTH_MAX) and 0 < c <= LENGTH_MAX):
+                raise AvlFormatError(f"{avl.path}: line {sec.line}: section of '{excerpt(s.name)}' at {point.tolist()} "
+                                     f"with chord {c:g}: outside (0, {LENGTH_MAX:g}] after SCALE and TRANSLATE")
         twist = np.array([sec.ainc for sec in s.sections]) + s.angle
         built.append(dict(avl=s, le=le, chord=chord, twist=twist, sections=list(s.sections), symmetric=False,
                           mirror_of=None, ydup=s.ydup))
@@ -699,7 +710,9 @@ def _attach_members(surfaces: list[dict], tolerance_chords: float, src, note) ->
         attach = []
         le, chord = geoms[s["name"]].le, geoms[s["name"]].chord
         for end, i in (("root", 0), ("tip", -1)):
-            best = min(((planform_distance(le[i], g), n) for n, g in geoms.items() if n != s["name"]), default=(np.inf, None))
+            with np.errstate(divide="ignore", invalid="ignore"):  # a degenerate host (the checks refuse it later)
+                gaps = [(float(planform_distance(le[i], g)), n) for n, g in geoms.items() if n != s["name"]]
+            best = min(((d if np.isfinite(d) else np.inf, n) for d, n in gaps), default=(np.inf, None))
             gap, host = best
             tol = tolerance_chords * chord[i]
             if host is not None and gap <= tol:
@@ -722,14 +735,20 @@ def _station_on(point: np.ndarray, host) -> tuple[float, float]:
     """(eta, x/c) of the host planform point nearest to `point`: eta by the y-z arclength of the host's
     leading edge, x/c clipped to [0, 1]."""
     s = _arclength(host.le)
+    if not s[-1] > 0:  # a host with no span (the checks refuse it): its root
+        return 0.0, 0.0
     best = (np.inf, 0.0, 0.0)
     for k in range(len(s) - 1):
         a, b = host.le[k, 1:], host.le[k + 1, 1:]
         d = b - a
+        if not np.dot(d, d) > 0:
+            continue
         u = float(np.clip(np.dot(point[1:] - a, d) / np.dot(d, d), 0.0, 1.0))
         yz = a + u * d
         x_le = host.le[k, 0] + u * (host.le[k + 1, 0] - host.le[k, 0])
         c = host.chord[k] + u * (host.chord[k + 1] - host.chord[k])
+        if not c > 0:
+            continue
         xc = float(np.clip((point[0] - x_le) / c, 0.0, 1.0))
         dist = float(np.hypot(np.linalg.norm(point[1:] - yz), point[0] - (x_le + xc * c)))
         if dist < best[0]:

@@ -34,6 +34,8 @@ from .avl_geometry import Converted, _attach_members, _body_yaml, _g, _role, _su
 
 CURVE_FOUR_SERIES, CURVE_SIX_SERIES, CURVE_CST = 7, 8, 13
 CURVE_POINT, CURVE_CIRCLE, CURVE_ELLIPSE, CURVE_SUPER_ELLIPSE = 0, 1, 2, 3
+PARM_MAX = 1e5  # lengths and angles past this are no aircraft (the configuration schema's length range)
+MAX_CST_DEGREE = 20  # OpenVSP's MAX_CST_DEG is 20
 
 
 class Vsp3FormatError(ValueError):
@@ -68,16 +70,23 @@ def _parms(element) -> dict[str, float]:
         value = p.get("Value")
         if value is not None:
             try:
-                out[p.tag] = float(value)
+                number = float(value)
             except ValueError:
-                pass
+                continue
+            if math.isfinite(number):  # a value that is not a finite number counts as missing
+                out[p.tag] = number
     return out
 
 
-def _need(parms: dict, key: str, where: str, path) -> float:
-    if key not in parms or not math.isfinite(parms[key]):
+def _need(parms: dict, key: str, where: str, path, low: float = -PARM_MAX, high: float = PARM_MAX,
+          positive: bool = False) -> float:
+    """A parameter that must be there, a finite number within [low, high] (and > 0 with positive)."""
+    if key not in parms:
         raise Vsp3FormatError(f"{path}: {where}: the parameter {key} is missing or not a number")
-    return parms[key]
+    value = parms[key]
+    if not low <= value <= high or (positive and value <= 0):
+        raise Vsp3FormatError(f"{path}: {where}: {key} = {value:g} is outside {'(0' if positive else f'[{low:g}'}, {high:g}]")
+    return value
 
 
 def _rotation(xform: dict) -> np.ndarray:
@@ -118,7 +127,7 @@ def _section_shape(xsec, name: str, k: int, path, notes, files) -> tuple[str, fl
         p.update(_parms(group))  # XSecCurve, UpperCoeff, LowerCoeff, ...
     where = f"{name} XSec {k}"
     if kind in (CURVE_FOUR_SERIES, CURVE_SIX_SERIES):
-        t = _need(p, "ThickChord", where, path)
+        t = _need(p, "ThickChord", where, path, 0.0, 0.5, positive=True)
         m = p.get("Camber", 0.0) if kind == CURVE_FOUR_SERIES else 0.0
         loc = p.get("CamberLoc", 0.4)
         if kind == CURVE_SIX_SERIES:
@@ -136,8 +145,10 @@ def _section_shape(xsec, name: str, k: int, path, notes, files) -> tuple[str, fl
         files[target] = f"{name} XSec {k}: {shape.name}\n" + "\n".join(f"{x:.8f} {y:.8f}" for x, y in zip(shape.x, shape.y)) + "\n"
         return target, t
     if kind == CURVE_CST:
-        upper = [p[f"Au_{i}"] for i in range(int(p.get("UpDegree", 0)) + 1) if f"Au_{i}" in p]
-        lower = [p[f"Al_{i}"] for i in range(int(p.get("LowDegree", 0)) + 1) if f"Al_{i}" in p]
+        up = int(_need(p, "UpDegree", where, path, 1, MAX_CST_DEGREE))
+        low = int(_need(p, "LowDegree", where, path, 1, MAX_CST_DEGREE))
+        upper = [_need(p, f"Au_{i}", where, path, -10.0, 10.0) for i in range(up + 1)]
+        lower = [_need(p, f"Al_{i}", where, path, -10.0, 10.0) for i in range(low + 1)]
         if len(upper) < 2 or len(lower) < 2:
             raise Vsp3FormatError(f"{path}: {where}: a CST airfoil without its Au_/Al_ coefficients")
         x, y = cst_coordinates(upper, lower)
@@ -160,7 +171,7 @@ def _wing(geom, name: str, path, notes, files) -> dict:
     if len(xsecs) < 2:
         raise Vsp3FormatError(f"{path}: Wing '{name}': {len(xsecs)} XSec(s); a wing needs a root and a segment")
     segs = [_parms(x.find("ParmContainer/XSec")) for x in xsecs]
-    root_chord = _need(segs[1], "Root_Chord", f"Wing '{name}' XSec 1", path)
+    root_chord = _need(segs[1], "Root_Chord", f"Wing '{name}' XSec 1", path, 0.0, PARM_MAX, positive=True)
     le = [np.zeros(3)]
     chords = [root_chord]
     twists = [segs[0].get("Twist", 0.0)]
@@ -168,16 +179,18 @@ def _wing(geom, name: str, path, notes, files) -> dict:
     dihedral = 0.0
     for k in range(1, len(segs)):
         s, where = segs[k], f"Wing '{name}' XSec {k}"
-        span, c_root, c_tip = (_need(s, key, where, path) for key in ("Span", "Root_Chord", "Tip_Chord"))
-        sweep, loc = math.radians(_need(s, "Sweep", where, path)), s.get("Sweep_Location", 0.0)
-        d = s.get("Dihedral", 0.0)
+        span, c_root, c_tip = (_need(s, key, where, path, 0.0, PARM_MAX, positive=True)
+                               for key in ("Span", "Root_Chord", "Tip_Chord"))
+        sweep = math.radians(_need(s, "Sweep", where, path, -89.0, 89.0))
+        loc = _need(s, "Sweep_Location", where, path, 0.0, 1.0) if "Sweep_Location" in s else 0.0
+        d = _need(s, "Dihedral", where, path, -360.0, 360.0) if "Dihedral" in s else 0.0
         dihedral = dihedral + d if flags.get("RelativeDihedralFlag", 0.0) else d
         base = le[-1]
         tip = base + np.array([span * math.tan(sweep) + loc * (c_root - c_tip), span * math.cos(math.radians(dihedral)),
                                span * math.sin(math.radians(dihedral))])
         le.append(tip)
         chords.append(c_tip)
-        t = s.get("Twist", 0.0)
+        t = _need(s, "Twist", where, path, -90.0, 90.0) if "Twist" in s else 0.0
         twists.append(twists[-1] + t if flags.get("RelativeTwistFlag", 0.0) else t)
         twist_locs.append(s.get("Twist_Location", 0.0))
     le, chords, twists = np.array(le), np.array(chords), np.array(twists)
@@ -185,8 +198,9 @@ def _wing(geom, name: str, path, notes, files) -> dict:
     th = np.radians(twists)
     le[:, 0] += np.array(twist_locs) * chords * (1 - np.cos(th))
     le[:, 2] += np.array(twist_locs) * chords * np.sin(th)
-    scale = xform.get("Scale", 1.0)
-    origin = np.array([xform.get("X_Location", 0.0), xform.get("Y_Location", 0.0), xform.get("Z_Location", 0.0)])
+    scale = _need(xform, "Scale", f"Wing '{name}' XForm", path, 0.0, 1e3, positive=True) if "Scale" in xform else 1.0
+    origin = np.array([_need(xform, k, f"Wing '{name}' XForm", path) if k in xform else 0.0
+                       for k in ("X_Location", "Y_Location", "Z_Location")])
     R = _rotation(xform)
     le = origin + (R @ (le * scale).T).T
     chords = chords * scale
@@ -203,13 +217,14 @@ def _body(geom, name: str, kind: str, path, notes) -> dict | None:
     pc = geom.find("ParmContainer")
     xform = _parms(pc.find("XForm"))
     design = _parms(pc.find("Design"))
-    origin = np.array([xform.get("X_Location", 0.0), xform.get("Y_Location", 0.0), xform.get("Z_Location", 0.0)])
+    origin = np.array([_need(xform, k, f"{kind} '{name}' XForm", path) if k in xform else 0.0
+                       for k in ("X_Location", "Y_Location", "Z_Location")])
     if kind == "Pod":
-        length = _need(design, "Length", f"Pod '{name}'", path)
-        fine = _need(design, "FineRatio", f"Pod '{name}'", path)
+        length = _need(design, "Length", f"Pod '{name}'", path, 0.0, PARM_MAX, positive=True)
+        fine = _need(design, "FineRatio", f"Pod '{name}'", path, 0.0, 1e3, positive=True)
         return dict(name=name, length=length, diameter=length / fine, nose=0.5 * length, tail=0.5 * length,
                     position=origin.tolist(), note=f"Pod '{name}': length {length:.5g}, fineness {fine:.4g}; taken as two cones")
-    length = _need(design, "Length", f"Fuselage '{name}'", path)
+    length = _need(design, "Length", f"Fuselage '{name}'", path, 0.0, PARM_MAX, positive=True)
     xs, radii, zs = [], [], []
     for k, x in enumerate(geom.findall("FuselageGeom/XSecSurf/XSec")):
         loc = _parms(x.find("ParmContainer/XSec"))
@@ -220,25 +235,27 @@ def _body(geom, name: str, kind: str, path, notes) -> dict | None:
         if ctype == CURVE_POINT:
             r = 0.0
         elif ctype == CURVE_CIRCLE:
-            r = 0.5 * _need(p, "Circle_Diameter", f"Fuselage '{name}' XSec {k}", path)
+            r = 0.5 * _need(p, "Circle_Diameter", f"Fuselage '{name}' XSec {k}", path, 0.0, PARM_MAX)
         elif ctype in (CURVE_ELLIPSE, CURVE_SUPER_ELLIPSE):
             h = p.get("Ellipse_Height", p.get("Super_Height"))
             w = p.get("Ellipse_Width", p.get("Super_Width"))
-            if h is None or w is None:
-                raise Vsp3FormatError(f"{path}: Fuselage '{name}' XSec {k}: an ellipse without its height and width")
+            if h is None or w is None or not (0 <= h <= PARM_MAX and 0 <= w <= PARM_MAX):
+                raise Vsp3FormatError(f"{path}: Fuselage '{name}' XSec {k}: an ellipse without a height and width in "
+                                      f"[0, {PARM_MAX:g}]")
             r = 0.5 * math.sqrt(h * w)  # the circle of equal area
         else:
             h, w = p.get("Height"), p.get("Width")
-            if h is None or w is None:
+            if h is None or w is None or not (0 <= h <= PARM_MAX and 0 <= w <= PARM_MAX):
                 notes.append(f"{path.name}: Fuselage '{name}' XSec {k}: curve type {ctype} not read: skipped")
                 continue
             r = 0.5 * math.sqrt(h * w)
             notes.append(f"{path.name}: Fuselage '{name}' XSec {k}: curve type {ctype} taken as the circle of its height x width")
-        xs.append(loc.get("XLocPercent", 0.0) * length)
-        zs.append(loc.get("ZLocPercent", 0.0) * length)
+        where = f"Fuselage '{name}' XSec {k}"
+        xs.append((_need(loc, "XLocPercent", where, path, 0.0, 1.0) if "XLocPercent" in loc else 0.0) * length)
+        zs.append((_need(loc, "ZLocPercent", where, path, -10.0, 10.0) if "ZLocPercent" in loc else 0.0) * length)
         radii.append(r)
-    if len(xs) < 2:
-        raise Vsp3FormatError(f"{path}: Fuselage '{name}': fewer than 2 readable XSecs")
+    if len(xs) < 2 or max(radii) <= 0 or xs[-1] <= xs[0]:
+        raise Vsp3FormatError(f"{path}: Fuselage '{name}': fewer than 2 readable XSecs, or no length or width")
     radii = np.array(radii)
     full = np.flatnonzero(radii >= radii.max() * (1 - 1e-3))  # sections within 0.1 % of the largest: the constant part
     nose, tail = xs[full[0]] - xs[0], xs[-1] - xs[full[-1]]

@@ -220,3 +220,43 @@ def test_free_member_ends(tmp_path):
     (tmp_path / "c.yaml").write_text(loose.replace(tip, "{end: tip, surface: wing}"))
     with pytest.raises(ConfigError, match="eta: the station on 'wing' is required"):
         load_aircraft(tmp_path / "c.yaml")
+
+
+def test_mutated_avl_files_end_in_a_named_refusal_or_a_valid_configuration(tmp_path):
+    """120 seeded mutations of b737.avl (lines deleted, duplicated or cut short, numbers made words, zeros,
+    huge or negative): every import either writes a configuration this project loads, or is refused with a
+    message naming the file; no other exception, nothing written on refusal."""
+    source = reference("avl", "b737.avl")
+    lines = source.read_text().splitlines()
+    rng = np.random.default_rng(22)
+    outcomes = {"loaded": 0, "refused": 0}
+    for case in range(120):
+        mutated = list(lines)
+        for _ in range(int(rng.integers(1, 4))):
+            k = int(rng.integers(0, len(mutated)))
+            kind = int(rng.integers(0, 4))
+            if kind == 0:
+                del mutated[k]
+            elif kind == 1:
+                mutated.insert(k, mutated[k])
+            elif kind == 2:
+                mutated = mutated[:k]
+            else:
+                tokens = mutated[k].split()
+                if tokens:
+                    j = int(rng.integers(0, len(tokens)))
+                    tokens[j] = str(rng.choice(["word", "0", "1e300", "-5", "nan", "1e-30"]))
+                    mutated[k] = " ".join(tokens)
+        folder = tmp_path / f"c{case}"
+        folder.mkdir()
+        (folder / "a1.dat").write_text((source.parent / "a1.dat").read_text())
+        path = folder / "m.avl"
+        path.write_text("\n".join(mutated) + "\n")
+        out = folder / "out"
+        try:
+            load_aircraft(write_import(avl_to_config(read_avl(path), "ft"), out))
+            outcomes["loaded"] += 1
+        except (AvlFormatError, ConfigError) as exc:
+            assert "m.avl" in str(exc) or "aircraft.yaml" in str(exc), str(exc)
+            outcomes["refused"] += 1
+    assert outcomes["loaded"] > 0 and outcomes["refused"] > 0

@@ -7,7 +7,7 @@ import pytest
 from components.geometry.airfoils import naca, split_surfaces
 from components.geometry.surface import planform_properties
 from mdao.cli import main
-from mdao.config import load_aircraft
+from mdao.config import ConfigError, load_aircraft
 from mdao.io.avl_geometry import avl_to_config, read_avl, write_import
 from mdao.io.vsp3 import Vsp3FormatError, cst_coordinates, read_vsp3, stated_wing, vsp3_to_config
 from mdao.studies.analyze import analyze
@@ -115,3 +115,35 @@ def test_files_that_are_not_openvsp_are_one_line_exit_2(tmp_path, capsys):
     with pytest.raises(Vsp3FormatError, match="ENTITY"):
         read_vsp3(tmp_path / "c.vsp3")
     assert not (tmp_path / "o").exists()
+
+
+def test_mutated_vsp3_files_end_in_a_named_refusal_or_a_valid_configuration(tmp_path):
+    """60 seeded mutations of the GT TBW .vsp3 (elements removed, parameter values made words, zero,
+    negative or huge): every import loads or is refused naming the file; no other exception."""
+    import xml.etree.ElementTree as ET
+
+    text = reference(*GT, "TBW", "OpenVSP", "tbw.vsp3").read_text()
+    rng = np.random.default_rng(22)
+    outcomes = {"loaded": 0, "refused": 0}
+    for case in range(60):
+        root = ET.fromstring(text)
+        elements = list(root.iter())
+        parents = {child: parent for parent in elements for child in parent}
+        for _ in range(int(rng.integers(1, 4))):
+            element = elements[int(rng.integers(1, len(elements)))]
+            if rng.random() < 0.4 and element in parents:
+                try:
+                    parents[element].remove(element)
+                except ValueError:
+                    pass
+            elif element.get("Value") is not None:
+                element.set("Value", str(rng.choice(["word", "0", "-3", "1e300", "nan"])))
+        path = tmp_path / f"m{case}.vsp3"
+        path.write_text(ET.tostring(root, encoding="unicode"))
+        try:
+            load_aircraft(write_import(vsp3_to_config(read_vsp3(path)), tmp_path / f"o{case}"))
+            outcomes["loaded"] += 1
+        except (Vsp3FormatError, ConfigError) as exc:
+            assert f"m{case}.vsp3" in str(exc) or "aircraft.yaml" in str(exc), str(exc)
+            outcomes["refused"] += 1
+    assert outcomes["loaded"] > 0 and outcomes["refused"] > 0
