@@ -464,13 +464,12 @@ def cmd_sweep(args) -> int:
     out = run_sweep(ac, *args.alpha, fidelity=args.fidelity, mach=args.mach, compressibility=args.compressibility,
                     analyses=analyses)
     if args.polar:
-        from .io.vspaero import polar_row, polar_text
+        from .io.vspaero import polar_row, polar_text, reference_reynolds
 
         if out["fidelity"] != "vlm":
             raise CliError(f"mdao sweep: {args.config}: --polar writes VSPAERO's polar of the lattice; this sweep is "
                            f"{out['fidelity']} (--fidelity vlm)")
-        flight = analyses[0].flight
-        reynolds = flight.speed * ac.si.reference.chord / flight.kinematic_viscosity
+        reynolds = reference_reynolds(analyses[0].flight, analyses[0].system.reference)
         target = Path(args.polar)
         target.parent.mkdir(parents=True, exist_ok=True)
         write_atomic(target, polar_text(ac, [polar_row(a, reynolds) for a in analyses]))
@@ -542,14 +541,14 @@ def cmd_deck(args) -> int:
 def cmd_export(args) -> int:
     ac = _load(args.config)
     if args.avl:
-        from .io.avl_geometry import avl_text, write_avl
+        from .io.avl_geometry import write_avl
 
         out = Path(args.out or Path("results") / ac.name / "avl")
         try:
-            path = write_avl(ac, out, overwrite=args.overwrite)
+            path, notes = write_avl(ac, out, overwrite=args.overwrite)
         except FileExistsError as exc:
             raise CliError(f"mdao export: {exc}") from None
-        for line in avl_text(ac, out)[2]:
+        for line in notes:
             print(f"note: {line}", file=sys.stderr)
         print(f"wrote {path}")
         return 0

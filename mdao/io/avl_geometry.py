@@ -1025,9 +1025,9 @@ def _airfoil_lines(spec: str, base: Path, folder: Path, files, notes, surface: s
     return ["AFILE", name]
 
 
-def write_avl(ac, out: Path, overwrite: bool = False) -> Path:
+def write_avl(ac, out: Path, overwrite: bool = False) -> tuple[Path, list[str]]:
     """Write `<out>/<name>.avl` and its airfoil and body files; an existing file that differs is refused
-    unless `overwrite`."""
+    unless `overwrite`. Returns the file and the notes on what AVL cannot hold."""
     out = Path(out)
     text, files, notes = avl_text(ac, out)
     target = out / f"{ac.config.name}.avl"
@@ -1046,4 +1046,4 @@ def write_avl(ac, out: Path, overwrite: bool = False) -> Path:
     from .jsonout import write_atomic
 
     write_atomic(target, converted.text)
-    return target
+    return target, notes

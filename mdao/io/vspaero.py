@@ -54,6 +54,11 @@ def _wind_axes(alpha_deg: float, beta_deg: float):
     return drag, side, lift
 
 
+def reference_reynolds(flight, reference) -> float:
+    """VSPAERO's ReCref: the free stream's Reynolds number on the reference chord (SI in)."""
+    return flight.speed * reference.chord / flight.kinematic_viscosity
+
+
 def polar_row(an, reynolds: float) -> dict:
     """One `.polar` row of a lattice analysis (mdao.studies.analyze.Analysis) at the configuration's
     reference Reynolds number."""
@@ -194,9 +199,7 @@ def write_vspaero(an, folder: Path, stem: str) -> list[Path]:
     """`<stem>.polar` and `<stem>.lod` of one lattice analysis, written whole."""
     from .jsonout import NonFiniteResult
 
-    flight = an.flight
-    reynolds = flight.speed * an.system.reference.chord / flight.kinematic_viscosity
-    row = polar_row(an, reynolds)
+    row = polar_row(an, reference_reynolds(an.flight, an.system.reference))
     bad = [k for k, v in row.items() if not math.isfinite(v) and k not in ("L/D", "E", "LoDw", "Ew")]
     if bad:
         raise NonFiniteResult(f"the polar row is not finite in {', '.join(bad)}")

@@ -83,7 +83,7 @@ def test_yaml_avl_yaml_round_trip(tmp_path):
     configuration to 1e-9 (sections, panels, controls, attachments, bodies, reference, flight, mass,
     fidelity); control ends inside a segment travel as marked sections AVL reads and the import drops."""
     ac = load_aircraft(CONFIGS / "tbw")
-    path = write_avl(ac, tmp_path / "avl")
+    path, _ = write_avl(ac, tmp_path / "avl")
     text = path.read_text()
     assert "YDUPLICATE" in text and "CONTROL" in text and "BODY" in text and '#mdao: {"control_break": true}' in text
     back = load_aircraft(write_import(avl_to_config(read_avl(path)), tmp_path / "back"))
@@ -104,7 +104,7 @@ def test_yaml_avl_yaml_round_trip(tmp_path):
 
 def test_imported_file_exports_and_imports_to_itself(tmp_path):
     ac, _ = _import(reference("avl", "b737.avl"), tmp_path / "first", "ft")
-    again = load_aircraft(write_import(avl_to_config(read_avl(write_avl(ac, tmp_path / "x"))), tmp_path / "second"))
+    again = load_aircraft(write_import(avl_to_config(read_avl(write_avl(ac, tmp_path / "x")[0])), tmp_path / "second"))
     a, b = ac.config.model_dump(), again.config.model_dump()
     for s in a["surfaces"] + b["surfaces"]:
         for sec in s["sections"]:
