@@ -96,3 +96,47 @@ integrator: {{method: DOP853, rtol: 1.0e-10, atol: 1.0e-10}}
     q_jsb, theta_jsb = np.interp(t, jt, jq), np.interp(t, jt, jtheta)
     assert np.max(np.abs(q_jsb - q_ours)) <= 0.01 * np.max(np.abs(q_ours))
     assert np.max(np.abs(theta_jsb - theta_ours)) <= 0.01 * np.ptp(theta_ours)
+
+
+def test_jsbsim_linearisation_has_the_projects_modes(tmp_path, monkeypatch):
+    """The exported ASW-24's modes in JSBSim equal this project's (`mdao modes configs/asw24/glide.yaml`).
+    JSBSim is linearised here by central differences of its own body accelerations (udot ... rdot) and the
+    Euler kinematics over (u, v, w, p, q, r, phi, theta) at the project's glide trim; its FGLinearization
+    crashes (segmentation fault) on a model without an engine. Measured: short period and roll subsidence
+    within 0.1 %, Dutch roll 0.2 %, phugoid 0.3 % in frequency and 1 % in its real part, spiral 0.7 %."""
+    from mdao.studies.simulate import run_modes
+
+    monkeypatch.setenv("MDAO_AERO_CACHE", str(tmp_path / "cache"))
+    assert main(["export", "--jsbsim", str(CONFIGS / "asw24"), "--out", str(tmp_path / "jsb")]) == 0
+    fdm = _jsbsim(tmp_path / "jsb")
+    fdm["ic/h-sl-ft"], fdm["ic/lat-geod-deg"], fdm["ic/long-gc-deg"] = ALTITUDE / FT, 0.0, 0.0
+    fdm["ic/vt-fps"] = SPEED / FT
+    fdm.run_ic()
+    gravity = fdm["accelerations/gravity-ft_sec2"] * FT - 7.292115e-5**2 * (6378137.0 + ALTITUDE)
+    base = load_simulation(CONFIGS / "asw24" / "glide.yaml")
+    t0 = trim(vehicle_of(base, with_control=False), [Control("elevator", -25.0, 25.0, -5.0)], SPEED, ALTITUDE,
+              gamma=np.radians(-2.0), free_gamma=True, gravity=gravity, fixed={"aileron": 0.0, "rudder": 0.0})
+    elevator = t0.controls["elevator"]
+
+    def rates(x):
+        u, v, w, p, q, r, phi, theta = x
+        fdm["ic/u-fps"], fdm["ic/v-fps"], fdm["ic/w-fps"] = u / FT, v / FT, w / FT
+        fdm["ic/p-rad_sec"], fdm["ic/q-rad_sec"], fdm["ic/r-rad_sec"] = p, q, r
+        fdm["ic/phi-deg"], fdm["ic/theta-deg"], fdm["ic/psi-true-deg"] = np.degrees(phi), np.degrees(theta), 0.0
+        fdm["ic/h-sl-ft"] = ALTITUDE / FT
+        fdm["fcs/elevator-deg"] = elevator
+        fdm.run_ic()
+        body = [fdm[f"accelerations/{k}dot-ft_sec2"] * FT for k in "uvw"] + [fdm[f"accelerations/{k}dot-rad_sec2"] for k in "pqr"]
+        return np.array(body + [p + (q * np.sin(phi) + r * np.cos(phi)) * np.tan(theta), q * np.cos(phi) - r * np.sin(phi)])
+
+    x0 = np.array([SPEED * np.cos(t0.alpha), 0.0, SPEED * np.sin(t0.alpha), 0.0, 0.0, 0.0, 0.0, t0.euler[1]])
+    steps = np.array([1e-3] * 3 + [1e-4] * 5)
+    a = np.column_stack([(rates(x0 + np.eye(8)[k] * steps[k]) - rates(x0 - np.eye(8)[k] * steps[k])) / (2 * steps[k])
+                         for k in range(8)])
+    jsb = np.linalg.eigvals(a)
+    ours = {m["name"]: complex(*m["eigenvalue"]) for m in run_modes(base)["modes"]}
+    for name, tol in (("short period", 1e-3), ("roll subsidence", 1e-3), ("Dutch roll", 3e-3), ("phugoid", 4e-3),
+                      ("spiral", 1e-2)):
+        lam = ours[name]
+        nearest = jsb[np.argmin(np.abs(jsb - lam))]
+        assert abs(nearest - lam) <= tol * abs(lam) + (0.02 * abs(lam.real) if name == "phugoid" else 0.0), name
