@@ -10,9 +10,10 @@ What is read, and by which of OpenVSP's rules (its Vehicle file as OpenVSP 3.x w
   the XZ plane makes it symmetric. The twist's pivot (`Twist_Location`) moves the section's leading edge as
   the rotation about it does;
 - section shapes: `FOUR_SERIES` (camber, its position, thickness: a NACA designation when whole percent,
-  else coordinates), `SIX_SERIES` (written as a 4-digit thickness form of its t/c: noted), and
+  else coordinates), `SIX_SERIES` (written as a 4-digit thickness form of its t/c: noted),
   `CST_AIRFOIL` (Kulfan's class-shape transformation, class exponents 0.5 and 1, the upper and lower
-  Bernstein coefficients at their degrees), written as coordinate files;
+  Bernstein coefficients at their degrees) and `FILE_AIRFOIL` (the points OpenVSP keeps in the model,
+  the thickness scaled to ThickChord as OpenVSP does), written as coordinate files;
 - `Fuselage` and `Pod` components as bodies of revolution: the length, the largest section (a circle of
   equal area), the nose and tail as the runs before and after the largest sections, and the axis height
   of those sections;
@@ -32,7 +33,7 @@ from components.files import read_text
 
 from .avl_geometry import Converted, _attach_members, _body_yaml, _g, _role, _surface_yaml, safe_name
 
-CURVE_FOUR_SERIES, CURVE_SIX_SERIES, CURVE_CST = 7, 8, 13
+CURVE_FOUR_SERIES, CURVE_SIX_SERIES, CURVE_FILE, CURVE_CST = 7, 8, 12, 13
 CURVE_POINT, CURVE_CIRCLE, CURVE_ELLIPSE, CURVE_SUPER_ELLIPSE = 0, 1, 2, 3
 PARM_MAX = 1e5  # lengths and angles past this are no aircraft (the configuration schema's length range)
 MAX_CST_DEGREE = 20  # OpenVSP's MAX_CST_DEG is 20
@@ -113,6 +114,36 @@ def cst_coordinates(upper: list[float], lower: list[float], n: int = 81) -> tupl
     return np.concatenate([x[::-1], x[1:]]), np.concatenate([yu[::-1], yl[1:]])
 
 
+def _points(text: str | None, what: str, where: str, path) -> np.ndarray:
+    """OpenVSP's vector of vec3d: comma-separated x, y, z triples (XmlUtil::ExtractVectorVec3dNode)."""
+    try:
+        values = np.array([float(v) for v in (text or "").replace("\n", ",").split(",") if v.strip()])
+    except ValueError:
+        raise Vsp3FormatError(f"{path}: {where}: FileAirfoil {what} holds something that is not a number") from None
+    if len(values) < 9 or len(values) % 3 or not np.all(np.isfinite(values)) or np.any(np.abs(values) > 10):
+        raise Vsp3FormatError(f"{path}: {where}: FileAirfoil {what}: fewer than 3 finite x, y, z points")
+    return values.reshape(-1, 3)
+
+
+def _file_airfoil(curve, where: str, path, p: dict) -> tuple[np.ndarray, np.ndarray]:
+    """A FILE_AIRFOIL curve's Selig-ordered (x, y): the points OpenVSP keeps in the model (upper and lower,
+    leading edge to trailing edge), with the thickness about the camber line scaled to ThickChord as
+    OpenVSP composes it (FileAirfoil::UpdateCurve: camber + t/c / base t/c x half-thickness)."""
+    upper = _points(curve.findtext("FileAirfoil/UpperPnts"), "UpperPnts", where, path)
+    lower = _points(curve.findtext("FileAirfoil/LowerPnts"), "LowerPnts", where, path)
+    xu, yu = upper[np.argsort(upper[:, 0]), 0], upper[np.argsort(upper[:, 0]), 1]
+    xl, yl = lower[np.argsort(lower[:, 0]), 0], lower[np.argsort(lower[:, 0]), 1]
+    x = np.unique(np.concatenate([xu, xl]))
+    top, bottom = np.interp(x, xu, yu), np.interp(x, xl, yl)
+    camber, half = 0.5 * (top + bottom), 0.5 * (top - bottom)
+    base = float(np.max(top - bottom))
+    if not base > 0:
+        raise Vsp3FormatError(f"{path}: {where}: FileAirfoil points enclose no thickness")
+    ratio = _need(p, "ThickChord", where, path, 0.0, 0.5, positive=True) / base if "ThickChord" in p else 1.0
+    top, bottom = camber + ratio * half, camber - ratio * half
+    return np.concatenate([x[::-1], x[1:]]), np.concatenate([top[::-1], bottom[1:]])
+
+
 def _section_shape(xsec, name: str, k: int, path, notes, files) -> tuple[str, float]:
     """(airfoil spec, t/c) of a wing XSec's curve; writes coordinate files into files."""
     from components.geometry.airfoils import four_digit
@@ -158,6 +189,13 @@ def _section_shape(xsec, name: str, k: int, path, notes, files) -> tuple[str, fl
         target = f"airfoils/{name}_section_{k}.dat"
         files[target] = f"{name} XSec {k}: CST, upper {len(upper) - 1}, lower {len(lower) - 1} degrees\n" + "\n".join(
             f"{a:.8f} {b:.8f}" for a, b in zip(x, y)) + "\n"
+        n = len(x) // 2
+        return target, float(np.max(y[:n + 1][::-1] - np.interp(x[:n + 1][::-1], x[n:], y[n:])))
+    if kind == CURVE_FILE:
+        x, y = _file_airfoil(curve, where, path, p)
+        target = f"airfoils/{name}_section_{k}.dat"
+        label = (curve.findtext("FileAirfoil/AirfoilName") or "file airfoil").strip()[:60]
+        files[target] = f"{name} XSec {k}: {label}\n" + "\n".join(f"{a:.8f} {b:.8f}" for a, b in zip(x, y)) + "\n"
         n = len(x) // 2
         return target, float(np.max(y[:n + 1][::-1] - np.interp(x[:n + 1][::-1], x[n:], y[n:])))
     notes.append(f"{path.name}: {where}: section curve type {kind} is not read: a NACA 0012 stands in for it")

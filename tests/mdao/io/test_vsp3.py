@@ -4,7 +4,7 @@ the .avl OpenVSP exported from the same model."""
 import numpy as np
 import pytest
 
-from components.geometry.airfoils import naca, split_surfaces
+from components.geometry.airfoils import Airfoil, naca, split_surfaces
 from components.geometry.surface import planform_properties
 from mdao.cli import main
 from mdao.config import ConfigError, load_aircraft
@@ -147,3 +147,37 @@ def test_mutated_vsp3_files_end_in_a_named_refusal_or_a_valid_configuration(tmp_
             assert f"m{case}.vsp3" in str(exc) or "aircraft.yaml" in str(exc), str(exc)
             outcomes["refused"] += 1
     assert outcomes["loaded"] > 0 and outcomes["refused"] > 0
+
+
+def test_file_airfoil_points_kept_in_the_model(tmp_path):
+    """A FILE_AIRFOIL section (OpenVSP keeps the points in the .vsp3: UpperPnts and LowerPnts, x, y, z
+    triples): the GT TBW's horizontal tail given NACA 2412's points reads back as NACA 2412 (camber within
+    1e-4), and with ThickChord 0.06 half as thick about the same camber line, as OpenVSP composes it."""
+    import xml.etree.ElementTree as ET
+
+    shape = naca("naca2412")
+    upper, lower = split_surfaces(shape.x, shape.y)
+
+    def triples(x, y):
+        return ", ".join(f"{a:.8f}, {b:.8f}, 0.0" for a, b in zip(x, y))
+
+    for thick, expected in ((0.12, 0.12), (0.06, 0.06)):
+        root = ET.fromstring(reference(*GT, "TBW", "OpenVSP", "tbw.vsp3").read_text())
+        tail = next(g for g in root.find("Vehicle").findall("Geom") if g.findtext("ParmContainer/Name") == "Htail")
+        for xsec in tail.findall("WingGeom/XSecSurf/XSec"):
+            curve = xsec.find("XSec/XSecCurve")
+            curve.find("XSecCurve/Type").text = "12"
+            curve.find("ParmContainer/XSecCurve/ThickChord").set("Value", str(thick))
+            file_airfoil = ET.SubElement(curve, "FileAirfoil")
+            ET.SubElement(file_airfoil, "AirfoilName").text = "NACA 2412"
+            ET.SubElement(file_airfoil, "UpperPnts").text = triples(*upper)
+            ET.SubElement(file_airfoil, "LowerPnts").text = triples(*lower)
+        path = tmp_path / f"t{thick}.vsp3"
+        path.write_text(ET.tostring(root, encoding="unicode"))
+        ac = load_aircraft(write_import(vsp3_to_config(read_vsp3(path)), tmp_path / f"o{thick}"))
+        section = ac.surfaces["Htail"].airfoils[0]
+        xs = np.linspace(0.02, 0.98, 49)
+        points_only = Airfoil("NACA 2412 points", shape.x, shape.y)  # the camber of the points, as the import's
+        assert np.allclose(section.camber_line(xs), points_only.camber_line(xs), atol=1e-4)
+        top, bottom = split_surfaces(section.x, section.y)
+        assert np.max(np.interp(xs, *top) - np.interp(xs, *bottom)) == pytest.approx(expected, rel=0.01)
