@@ -84,15 +84,21 @@ class FlightState:
 
 
 def density_altitude(density: float) -> float:
-    """ISA geopotential altitude at which the density equals `density` (m), by Brent's method
-    (scipy brentq: density falls monotonically with altitude, so the root is bracketed by the ISA range)."""
-    from scipy.optimize import brentq
-
-    lo, hi = H_MIN, H_MAX
-    f = lambda h: isa(h).density - density  # noqa: E731
-    if f(lo) < 0 or f(hi) > 0:
-        raise AtmosphereError(f"density {density:g} kg/m^3 outside the ISA range")
-    return brentq(f, lo, hi, xtol=1e-6)
+    """ISA geopotential altitude at which the density equals `density` (m): each layer's density law
+    inverted in closed form (rho = rho_b (T / T_b)^(-g / (R L) - 1) with a lapse rate L, rho_b exp(-g dh /
+    (R T_b)) without), in the layer whose base density is the first at or below it. Density falls
+    monotonically with altitude, so the inverse is unique; outside the model's range it is refused."""
+    rho = float(density)
+    if not (math.isfinite(rho) and isa(H_MAX).density <= rho <= isa(H_MIN).density):
+        raise AtmosphereError(f"density {rho:g} kg/m^3 outside the ISA range")
+    i = 3
+    while i > 0 and rho > _P[i] / (R_AIR * _T[i]):
+        i -= 1
+    base = _P[i] / (R_AIR * _T[i])
+    if _LAPSE[i] == 0.0:
+        return float(_H[i] - R_AIR * _T[i] / G0 * math.log(rho / base))
+    exponent = -G0 / (R_AIR * _LAPSE[i]) - 1.0
+    return float(_H[i] + _T[i] * ((rho / base) ** (1.0 / exponent) - 1.0) / _LAPSE[i])
 
 
 def flight_state(mach: float, alpha: float = 0.0, beta: float = 0.0, altitude: float | None = None,

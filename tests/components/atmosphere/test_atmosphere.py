@@ -1,6 +1,7 @@
 """ISA against the U.S. Standard Atmosphere 1976 tables (NOAA-S/T 76-1562, Table I, geopotential
 altitude): sea level 288.15 K, 101325 Pa, 1.2250 kg/m^3, a 340.29 m/s, mu 1.7894e-5 Pa s;
 11 km 216.65 K, 22632 Pa, 0.36392 kg/m^3; 20 km 5474.9 Pa, 0.088035 kg/m^3."""
+import numpy as np
 import openmdao.api as om
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials
@@ -48,3 +49,16 @@ def test_flight_component_partials(mode, values):
         prob.set_val(name, value)
     prob.run_model()
     assert_check_partials(prob.check_partials(out_stream=None, form="central", step=1e-3), atol=1e-6, rtol=1e-6)
+
+
+def test_density_altitude_inverts_each_layers_density_law():
+    """The closed-form inverse returns the altitude whose ISA density it is, in every layer and at the
+    layer bases, to 1e-9 m (the forward model is checked against the 1976 standard above); outside the
+    range it is refused."""
+    from components.atmosphere.isa import AtmosphereError, density_altitude
+
+    for h in np.concatenate([np.linspace(-610.0, 47000.0, 97), [0.0, 11000.0, 20000.0, 32000.0]]):
+        assert abs(density_altitude(isa(h).density) - h) < 1e-9
+    for rho in (1.4, 1e-4, float("nan")):
+        with pytest.raises(AtmosphereError):
+            density_altitude(rho)
