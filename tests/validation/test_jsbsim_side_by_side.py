@@ -35,22 +35,27 @@ def _jsbsim(folder):
     return fdm
 
 
-def test_jsbsim_flies_the_exported_deck_as_the_project_does(tmp_path, monkeypatch):
+def _exported_and_trimmed(tmp_path, monkeypatch):
+    """JSBSim with the exported ASW-24 at the equator, and the project's glide trim at JSBSim's apparent
+    gravity there (its gravitation less the Earth's rotation's centripetal part): (fdm, simulation, trim)."""
     monkeypatch.setenv("MDAO_AERO_CACHE", str(tmp_path / "cache"))
     assert main(["export", "--jsbsim", str(CONFIGS / "asw24"), "--out", str(tmp_path / "jsb")]) == 0
     fdm = _jsbsim(tmp_path / "jsb")
     fdm["ic/h-sl-ft"], fdm["ic/lat-geod-deg"], fdm["ic/long-gc-deg"] = ALTITUDE / FT, 0.0, 0.0
     fdm["ic/vt-fps"] = SPEED / FT
     fdm.run_ic()
-    # the apparent gravity at the equator: gravitation less the Earth's rotation's centripetal part
     gravity = fdm["accelerations/gravity-ft_sec2"] * FT - 7.292115e-5**2 * (6378137.0 + ALTITUDE)
-    # the project's glide trim at JSBSim's local gravity, then both fly from that one state
+    base = load_simulation(CONFIGS / "asw24" / "glide.yaml")
+    t0 = trim(vehicle_of(base, with_control=False), [Control("elevator", -25.0, 25.0, -5.0)], SPEED, ALTITUDE,
+              gamma=np.radians(-2.0), free_gamma=True, gravity=gravity, fixed={"aileron": 0.0, "rudder": 0.0})
+    return fdm, base, t0
+
+
+def test_jsbsim_flies_the_exported_deck_as_the_project_does(tmp_path, monkeypatch):
+    fdm, base, t0 = _exported_and_trimmed(tmp_path, monkeypatch)
+    # both fly from the project's trim state
     sim_file = tmp_path / "doublet.yaml"
     (tmp_path / "doublet.csv").write_text("time,elevator\n" + "\n".join(f"{t},{d}" for t, d in DOUBLET) + "\n")
-    base = load_simulation(CONFIGS / "asw24" / "glide.yaml")
-    vehicle = vehicle_of(base, with_control=False)
-    t0 = trim(vehicle, [Control("elevator", -25.0, 25.0, -5.0)], SPEED, ALTITUDE, gamma=np.radians(-2.0),
-              free_gamma=True, gravity=gravity, fixed={"aileron": 0.0, "rudder": 0.0})
     elevator = t0.controls["elevator"]
     vn, ve, vd = t0.initial.velocity_ned
     sim_file.write_text(f"""name: asw24_doublet
@@ -106,16 +111,7 @@ def test_jsbsim_linearisation_has_the_projects_modes(tmp_path, monkeypatch):
     within 0.1 %, Dutch roll 0.2 %, phugoid 0.3 % in frequency and 1 % in its real part, spiral 0.7 %."""
     from mdao.studies.simulate import run_modes
 
-    monkeypatch.setenv("MDAO_AERO_CACHE", str(tmp_path / "cache"))
-    assert main(["export", "--jsbsim", str(CONFIGS / "asw24"), "--out", str(tmp_path / "jsb")]) == 0
-    fdm = _jsbsim(tmp_path / "jsb")
-    fdm["ic/h-sl-ft"], fdm["ic/lat-geod-deg"], fdm["ic/long-gc-deg"] = ALTITUDE / FT, 0.0, 0.0
-    fdm["ic/vt-fps"] = SPEED / FT
-    fdm.run_ic()
-    gravity = fdm["accelerations/gravity-ft_sec2"] * FT - 7.292115e-5**2 * (6378137.0 + ALTITUDE)
-    base = load_simulation(CONFIGS / "asw24" / "glide.yaml")
-    t0 = trim(vehicle_of(base, with_control=False), [Control("elevator", -25.0, 25.0, -5.0)], SPEED, ALTITUDE,
-              gamma=np.radians(-2.0), free_gamma=True, gravity=gravity, fixed={"aileron": 0.0, "rudder": 0.0})
+    fdm, base, t0 = _exported_and_trimmed(tmp_path, monkeypatch)
     elevator = t0.controls["elevator"]
 
     def rates(x):
