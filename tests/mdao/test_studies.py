@@ -326,12 +326,14 @@ def _grid_points(folder):
 
 
 def test_sigterm_finishes_the_case_and_sigkill_twenty_times_loses_nothing(tmp_path):
-    """Issue 21's fault checks on a 4^3 full-factorial DOE of the minimal aircraft.
+    """Issue 21's fault checks on a 5^3 full-factorial DOE of the minimal aircraft.
     - SIGTERM during the run: the case in progress finishes, the database is closed, the run exits 2
       with a message, and what it recorded is whole.
-    - SIGKILL at a random point (after 0 to 3 newly recorded cases, seeded), 20 times in a row, each
+    - SIGKILL at a random point (after 0 to 2 newly recorded cases, seeded), 20 times in a row, each
       time resumed with --resume; then one last --resume to the end. Every case recorded before a kill
-      is in the databases exactly once, and together they equal the uninterrupted run's 64 points.
+      is in the databases exactly once, and together they equal the uninterrupted run's 125 points.
+      (125, not 64: a run may record a case or two more between the poll and the kill, and on a quiet
+      machine the 20 kills had used up a 64-point grid.)
     Each wait is on a condition (the committed case count, read from the database), never on a fixed
     sleep; the runs are subprocesses, killed for real."""
     import random
@@ -340,7 +342,7 @@ def test_sigterm_finishes_the_case_and_sigkill_twenty_times_loses_nothing(tmp_pa
     import sys
     import time
 
-    study = minimal_study(tmp_path / "grid.yaml", "driver: {type: doe, doe: full_factorial, samples: 4}")
+    study = minimal_study(tmp_path / "grid.yaml", "driver: {type: doe, doe: full_factorial, samples: 5}")
     out = tmp_path / "results"
     command = [sys.executable, "-m", "mdao.cli", "run", str(study), "--out", str(out), "--resume"]
 
@@ -363,7 +365,7 @@ def test_sigterm_finishes_the_case_and_sigkill_twenty_times_loses_nothing(tmp_pa
     rng = random.Random(21)
     kills = 0
     while kills < 20:
-        proc = start_and_wait(rng.randrange(4))
+        proc = start_and_wait(rng.randrange(3))
         assert proc.poll() is None, f"the DOE ended before kill {kills + 1}"
         proc.send_signal(signal.SIGKILL)
         proc.wait()
@@ -373,7 +375,7 @@ def test_sigterm_finishes_the_case_and_sigkill_twenty_times_loses_nothing(tmp_pa
     done = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr[-800:]
     points = _grid_points(out)
-    assert len(points) == 64 and len(set(points)) == 64
+    assert len(points) == 125 and len(set(points)) == 125
     reference = tmp_path / "uninterrupted"
     subprocess.run([sys.executable, "-m", "mdao.cli", "run", str(study), "--out", str(reference)], cwd=ROOT,
                    check=True, capture_output=True, timeout=600)
