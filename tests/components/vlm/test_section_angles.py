@@ -32,7 +32,7 @@ def _cl(tmp_path, twist, alpha):
 def test_uniform_incidence_is_the_same_as_angle_of_attack_on_a_swept_wing(tmp_path):
     """A 35 deg swept flat wing set at 3 deg incidence in a level stream lifts as the same wing at 3 deg
     angle of attack (to second order in the angle: within 0.2 %). Rotating the normal about the swept bound
-    vortex instead gave the section 3 cos(35 deg) = 2.46 deg, 18 % less lift."""
+    vortex instead gave the section 3 cos(35 deg) = 2.46 deg: measured, CL 0.1763 against 0.2059 (14 % less)."""
     assert np.degrees(np.arctan(4.2 / 6.0)) == pytest.approx(35.0, abs=0.01)
     by_incidence = _cl(tmp_path, 3.0, 0.0)
     by_alpha = _cl(tmp_path, 0.0, 3.0)
