@@ -245,16 +245,19 @@ def cmd_stability(args) -> int:
 
     ac = _load(args.config)
     altitude = altitude_m(ac, args.altitude, "stability")
+    systems = {}  # the study's factorised lattices: the base case's VSPAERO files reuse its own
     st = run_stability(ac, args.alpha, args.mach, beta=args.beta, compressibility=args.compressibility,
-                       altitude=altitude, fidelity=args.fidelity)
+                       altitude=altitude, fidelity=args.fidelity, systems=systems)
     out = Path(args.out) if args.out else Path("results") / ac.name
     paths = write_stability(st, out)
-    if st.fidelity == "vlm" and altitude is None:  # (at another altitude the analysis would need its state)
-        from .io.vspaero import write_vspaero
-        from .studies.analyze import analyze
+    if st.fidelity == "vlm":
+        from components.vlm import Condition
 
-        base = analyze(ac, alpha=args.alpha, beta=args.beta, mach=args.mach, fidelity="vlm",
-                       compressibility=args.compressibility)
+        from .io.vspaero import write_vspaero
+        from .studies.analyze import lattice_analysis
+
+        system = systems[(st.result.compressibility, round(st.result.mach, 12))]
+        base = lattice_analysis(ac, system, Condition(alpha=args.alpha, beta=args.beta), st.flight)
         paths += write_vspaero(base, out, paths[0].stem)
     paths.append(geometry_plot(ac, out / f"{ac.name}_geometry.png", ac.config.units.length, length_factor_of(ac)))
     if args.json:

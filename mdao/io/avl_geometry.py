@@ -32,6 +32,7 @@ from pathlib import Path
 import numpy as np
 
 from components.files import excerpt, read_text
+from components.geometry.surface import spanwise_coordinate
 
 MAX_COUNT = 100_000  # vortices along one direction of one surface: far past any lattice AVL or this project solves
 MARK = "#mdao:"  # a full-line comment AVL skips, carrying what AVL lacks as JSON
@@ -454,7 +455,7 @@ def avl_to_config(avl: AvlFile, units: str | None = None, name: str | None = Non
                                      f"with chord {c:g}: outside (0, {LENGTH_MAX:g}] after SCALE and TRANSLATE")
         twist = np.array([sec.ainc for sec in s.sections]) + s.angle
         built.append(dict(avl=s, le=le, chord=chord, twist=twist, sections=list(s.sections), symmetric=False,
-                          mirror_of=None, ydup=s.ydup))
+                          mirror_of=None))
         for flag, n in s.flags.items():
             note(f"{src}: line {n}: {flag} on '{s.name}' is not represented: the surface "
                  + {"NOWAKE": "sheds a wake like any other", "NOALBE": "sees the free-stream angles and rates",
@@ -567,7 +568,7 @@ def avl_to_config(avl: AvlFile, units: str | None = None, name: str | None = Non
                      "tables, or use the drag build-up")
             for d in sec.design:
                 note(f"{src}: line {kl.get('DESI', sec.line)}: DESIGN {d} is not carried; a study's design variables take its place")
-        s_coord = _arclength(le)
+        s_coord = spanwise_coordinate(le)
         controls = _controls(item, s_coord, src, note)
         attach = s.marks.get("attach")
         out_surfaces.append(dict(name=surface_name, role=role, symmetric=item["symmetric"],
@@ -593,11 +594,6 @@ def avl_to_config(avl: AvlFile, units: str | None = None, name: str | None = Non
              "(they set Reynolds numbers and dimensional loads)")
     text = _yaml(name, avl, src, length, mass_unit, factor, out_surfaces, bodies, flight)
     return Converted(text, notes, files)
-
-
-def _arclength(le: np.ndarray) -> np.ndarray:
-    d = np.diff(le[:, 1:], axis=0)
-    return np.concatenate([[0.0], np.cumsum(np.sqrt(np.sum(d * d, axis=1)))])
 
 
 def _section_airfoil(sec: AvlSection, src, surface_name, name, k, folder: Path, files, note) -> str:
@@ -734,7 +730,7 @@ def _where(s: dict) -> str:
 def _station_on(point: np.ndarray, host) -> tuple[float, float]:
     """(eta, x/c) of the host planform point nearest to `point`: eta by the y-z arclength of the host's
     leading edge, x/c clipped to [0, 1]."""
-    s = _arclength(host.le)
+    s = spanwise_coordinate(host.le)
     if not s[-1] > 0:  # a host with no span (the checks refuse it): its root
         return 0.0, 0.0
     best = (np.inf, 0.0, 0.0)
@@ -860,7 +856,6 @@ def _body_yaml(b: dict) -> str:
 
 
 def _yaml(name, avl: AvlFile, src, length, mass_unit, factor, surfaces, bodies, flight) -> str:
-    flow = _flow
     ref = avl.marks.get("reference") or dict(area=avl.sref * factor**2, chord=avl.cref * factor, span=avl.bref * factor,
                                              cg=[v * factor for v in avl.xref])
     w = []
@@ -880,9 +875,9 @@ def _yaml(name, avl: AvlFile, src, length, mass_unit, factor, surfaces, bodies, 
         w.append("bodies:")
         w += [_body_yaml(b) for b in bodies]
     if avl.marks.get("mass"):
-        w.append(f"mass: {flow(avl.marks['mass'])}")
-    w.append(f"flight: {flow(flight)}")
-    w.append(f"fidelity: {flow(avl.marks.get('fidelity', {'aero': {'method': 'vlm'}}))}")
+        w.append(f"mass: {_flow(avl.marks['mass'])}")
+    w.append(f"flight: {_flow(flight)}")
+    w.append(f"fidelity: {_flow(avl.marks.get('fidelity', {'aero': {'method': 'vlm'}}))}")
     return "\n".join(w) + "\n"
 
 
@@ -957,7 +952,7 @@ def avl_text(ac, folder: Path) -> tuple[str, dict[str, Path | str], list[str]]:
         le = np.array([s.le for s in surf.sections])
         chord = np.array([s.chord for s in surf.sections])
         twist = np.array([s.twist for s in surf.sections])
-        s_coord = _arclength(le)
+        s_coord = spanwise_coordinate(le)
         eta = s_coord / s_coord[-1]
         # a control end within 1e-9 of a section is that section (the import writes 12 digits)
         stations = sorted({float(v) for c in surf.controls for v in c.eta if np.min(np.abs(eta - v)) > 1e-9})

@@ -144,8 +144,8 @@ def _file_airfoil(curve, where: str, path, p: dict) -> tuple[np.ndarray, np.ndar
     return np.concatenate([x[::-1], x[1:]]), np.concatenate([top[::-1], bottom[1:]])
 
 
-def _section_shape(xsec, name: str, k: int, path, notes, files) -> tuple[str, float]:
-    """(airfoil spec, t/c) of a wing XSec's curve; writes coordinate files into files."""
+def _section_shape(xsec, name: str, k: int, path, notes, files) -> str:
+    """The airfoil spec of a wing XSec's curve; writes coordinate files into files."""
     from components.geometry.airfoils import four_digit
 
     curve = xsec.find("XSec/XSecCurve")
@@ -170,11 +170,11 @@ def _section_shape(xsec, name: str, k: int, path, notes, files) -> tuple[str, fl
         digits = (round(m * 100), round(loc * 10), round(t * 100))
         if (abs(m * 100 - digits[0]) < 1e-6 and abs(t * 100 - digits[2]) < 1e-6 and (m == 0 or abs(loc * 10 - digits[1]) < 1e-6)
                 and digits[2] > 0):
-            return (f"naca{digits[0]}{digits[1] if m else 0}{digits[2]:02d}", t)
+            return f"naca{digits[0]}{digits[1] if m else 0}{digits[2]:02d}"
         shape = four_digit(m, loc if m else 0.0, t)
         target = f"airfoils/{name}_section_{k}.dat"
         files[target] = f"{name} XSec {k}: {shape.name}\n" + "\n".join(f"{x:.8f} {y:.8f}" for x, y in zip(shape.x, shape.y)) + "\n"
-        return target, t
+        return target
     if kind == CURVE_CST:
         up = int(_need(p, "UpDegree", where, path, 1, MAX_CST_DEGREE))
         low = int(_need(p, "LowDegree", where, path, 1, MAX_CST_DEGREE))
@@ -189,17 +189,15 @@ def _section_shape(xsec, name: str, k: int, path, notes, files) -> tuple[str, fl
         target = f"airfoils/{name}_section_{k}.dat"
         files[target] = f"{name} XSec {k}: CST, upper {len(upper) - 1}, lower {len(lower) - 1} degrees\n" + "\n".join(
             f"{a:.8f} {b:.8f}" for a, b in zip(x, y)) + "\n"
-        n = len(x) // 2
-        return target, float(np.max(y[:n + 1][::-1] - np.interp(x[:n + 1][::-1], x[n:], y[n:])))
+        return target
     if kind == CURVE_FILE:
         x, y = _file_airfoil(curve, where, path, p)
         target = f"airfoils/{name}_section_{k}.dat"
         label = (curve.findtext("FileAirfoil/AirfoilName") or "file airfoil").strip()[:60]
         files[target] = f"{name} XSec {k}: {label}\n" + "\n".join(f"{a:.8f} {b:.8f}" for a, b in zip(x, y)) + "\n"
-        n = len(x) // 2
-        return target, float(np.max(y[:n + 1][::-1] - np.interp(x[:n + 1][::-1], x[n:], y[n:])))
+        return target
     notes.append(f"{path.name}: {where}: section curve type {kind} is not read: a NACA 0012 stands in for it")
-    return "naca0012", 0.12
+    return "naca0012"
 
 
 def _wing(geom, name: str, path, notes, files) -> dict:
@@ -247,8 +245,7 @@ def _wing(geom, name: str, path, notes, files) -> dict:
     if symmetric and np.any(le[:, 1] < -1e-9 * max(1.0, float(np.ptp(le[:, 1])))):
         notes.append(f"{path.name}: Wing '{name}': mirrored about y = 0 while reaching below it: written as two halves")
         symmetric = False
-    return dict(name=name, le=le, chord=chords, twist=twists, airfoils=airfoils, symmetric=symmetric,
-                tess=int(_parms(pc.find("Shape")).get("Tess_W", 0)), xsecs=len(xsecs))
+    return dict(name=name, le=le, chord=chords, twist=twists, airfoils=airfoils, symmetric=symmetric, xsecs=len(xsecs))
 
 
 def _body(geom, name: str, kind: str, path, notes) -> dict | None:
@@ -330,7 +327,7 @@ def vsp3_to_config(root, units: str = "ft", name: str | None = None) -> Converte
                 notes.append(f"{src}: Wing '{geom_name}' stands in for a body or fairing: role plate (it lifts; its drag is a body's)")
             sname = safe_name(geom_name, taken)
             sections = [dict(le=w["le"][k].tolist(), chord=float(w["chord"][k]), twist=float(w["twist"][k]),
-                             airfoil=w["airfoils"][k][0], line=f"XSec {k}") for k in range(len(w["chord"]))]
+                             airfoil=w["airfoils"][k], line=f"XSec {k}") for k in range(len(w["chord"]))]
             surfaces.append(dict(name=sname, role=role, symmetric=w["symmetric"], sections=sections, controls=[],
                                  panels=dict(chordwise=8 if role not in ("strut", "jury") else 4,
                                              spanwise=max(6, 4 * (w["xsecs"] - 1)) if role != "wing" else 40,

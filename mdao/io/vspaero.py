@@ -47,8 +47,10 @@ NUMBER = "{:18.10f}"
 def _wind_axes(alpha_deg: float, beta_deg: float):
     """Unit drag, side and lift directions in geometry axes (x aft, y right, z up), VSPAERO's
     CL = -CFx sin(a) + CFz cos(a), CD = (CFx cos(a) + CFz sin(a)) cos(b) - CFy sin(b), CS = ... sin(b) + CFy cos(b)."""
+    from components.vlm.solver import freestream
+
     a, b = math.radians(alpha_deg), math.radians(beta_deg)
-    drag = np.array([math.cos(a) * math.cos(b), -math.sin(b), math.sin(a) * math.cos(b)])
+    drag = freestream(alpha_deg, beta_deg)  # along the free stream
     side = np.array([math.cos(a) * math.sin(b), math.cos(b), math.sin(a) * math.sin(b)])
     lift = np.array([-math.sin(a), 0.0, math.cos(a)])
     return drag, side, lift

@@ -73,9 +73,14 @@ def analyze(ac: LoadedAircraft, alpha: float | None = None, beta: float | None =
         result = line.solve(alpha, beta, deflections=deflections)
         add_buildup(ac, result.coefficients, state, fidelity)
         return Analysis(ac, line, result, "lifting_line", state, skipped)
-    system = vlm_system(ac, mach, compressibility)
-    result = system.solve(Condition(alpha=alpha, beta=beta, deflections=deflections or {}))
-    add_buildup(ac, result.coefficients, state, fidelity)
+    return lattice_analysis(ac, vlm_system(ac, mach, compressibility),
+                            Condition(alpha=alpha, beta=beta, deflections=deflections or {}), state)
+
+
+def lattice_analysis(ac: LoadedAircraft, system: VLMSystem, cond: Condition, state) -> Analysis:
+    """One condition on an already factorised lattice, with the drag build-up at `state`."""
+    result = system.solve(cond)
+    add_buildup(ac, result.coefficients, state, "vlm")
     return Analysis(ac, system, result, "vlm", state)
 
 
