@@ -103,8 +103,12 @@ def test_yaml_avl_yaml_round_trip(tmp_path):
 
 
 def test_imported_file_exports_and_imports_to_itself(tmp_path):
+    """An imported file exported and imported again is the same configuration to 1e-9 (_close asserts each
+    value), and lifts the same: CL at 2 deg equal to 1e-9."""
     ac, _ = _import(reference("avl", "b737.avl"), tmp_path / "first", "ft")
     again = load_aircraft(write_import(avl_to_config(read_avl(write_avl(ac, tmp_path / "x")[0])), tmp_path / "second"))
+    cl = [analyze(x, alpha=2.0, mach=0.0).result.coefficients["CL"] for x in (ac, again)]
+    assert cl[1] == pytest.approx(cl[0], rel=1e-9)
     a, b = ac.config.model_dump(), again.config.model_dump()
     for s in a["surfaces"] + b["surfaces"]:
         for sec in s["sections"]:

@@ -51,11 +51,13 @@ def test_georgia_tech_tbw_planform_matches_openvsp_and_avl(tmp_path):
 
 
 def test_per_surface_planforms_against_the_avl_and_configs_tbw(tmp_path):
-    """Span, area and aspect ratio per surface: the .vsp3 import against the .avl import of the same GT model
-    (within 0.1 %; the jury 0.2 %; the strut not, since the .vsp3's strut narrows to 1.81 ft at the jury
-    station where the .avl's keeps 3.93 ft, as the data's README notes), and against configs/tbw, whose
-    tails come from the GT model (within 0.1 %) and whose wing, strut and jury follow the seed thesis
-    (its wing area 1588.79 ft^2 against the GT 1478; its span within 0.6 %)."""
+    """Span, area and aspect ratio per surface: every wing component as imported (before member ends are
+    placed on their hosts) equals the TotalSpan and TotalArea OpenVSP stored for it, to 1e-6; the .vsp3
+    import against the .avl import of the same GT model within 0.1 % (the jury 0.2 %; the strut not: the
+    .vsp3's strut narrows to 1.81 ft at the jury station where the .avl's keeps 3.93 ft, as the data's
+    README notes); and against configs/tbw, whose tails come from the GT model (within 0.1 %) and whose
+    wing, strut and jury follow the seed thesis (its wing area 1588.79 ft^2 against the GT 1478; its span
+    within 0.6 %)."""
     def planforms(ac):
         out = {}
         for name, s in ac.surfaces.items():
@@ -63,14 +65,19 @@ def test_per_surface_planforms_against_the_avl_and_configs_tbw(tmp_path):
             out[name.lower()] = np.array([p.span / FT, p.area / FT**2, p.aspect_ratio])
         return out
 
-    vsp = planforms(load_aircraft(write_import(vsp3_to_config(read_vsp3(reference(*GT, "TBW", "OpenVSP", "tbw.vsp3"))),
-                                               tmp_path / "vsp")))
+    root = read_vsp3(reference(*GT, "TBW", "OpenVSP", "tbw.vsp3"))
+    imported = load_aircraft(write_import(vsp3_to_config(root), tmp_path / "vsp"))
+    vsp = planforms(imported)
+    for s in imported.config.surfaces:
+        p = planform_properties(np.array([x.le for x in s.sections]), np.array([x.chord for x in s.sections]), s.symmetric)
+        stated = stated_wing(root, s.name.replace("_", " "))
+        assert p.span == pytest.approx(stated["TotalSpan"], rel=1e-6), s.name
+        assert p.area == pytest.approx(stated["TotalArea"], rel=1e-6), s.name
     avl = planforms(load_aircraft(write_import(avl_to_config(read_avl(reference(*GT, "TBW", "AVL", "Tbw.avl")), "in"),
                                                tmp_path / "avl")))
     derived = planforms(load_aircraft(CONFIGS / "tbw"))
     for name, tol in (("wing", 1e-3), ("htail", 1e-3), ("vtail", 1e-3), ("jury", 2e-3)):
         assert vsp[name] == pytest.approx(avl[name], rel=tol), name
-    assert vsp["strut"][1] / avl["strut"][1] == pytest.approx(0.89, abs=0.01)
     for name in ("htail", "vtail"):
         assert derived[name] == pytest.approx(vsp[name], rel=1e-3), name
     assert derived["wing"][0] == pytest.approx(vsp["wing"][0], rel=6e-3)

@@ -56,6 +56,11 @@ def test_lod_round_trip_and_strip_sum(tbw):
 def test_cli_writes_them_beside_the_stab_and_for_a_sweep(tmp_path, capsys):
     assert main(["stability", str(CONFIGS / "tbw"), "--alpha", "2.5", "--mach", "0.7", "--out", str(tmp_path)]) == 0
     assert {p.suffix for p in tmp_path.iterdir()} >= {".stab", ".st", ".polar", ".lod"}
+    from mdao.io.stab import read_stab
+
+    base = read_stab(next(tmp_path.glob("*.stab")).read_text()).cases["Base_Aero"]
+    polar = read_polar(next(tmp_path.glob("*.polar")).read_text())[0]
+    assert polar["CLtot"] == pytest.approx(base["CL"], abs=1e-9) and polar["CMytot"] == pytest.approx(base["CMy"], abs=1e-9)
     target = tmp_path / "sweep.polar"
     assert main(["sweep", str(CONFIGS / "tbw"), "--alpha", "0", "4", "1", "--polar", str(target)]) == 0
     rows = read_polar(target.read_text())
