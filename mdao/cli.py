@@ -765,6 +765,60 @@ def cmd_replay(args) -> int:
     return 0 if worst <= 1e-12 else EXIT_ERROR
 
 
+def fly_target(target: str, speed: float | None, altitude: float | None):
+    """The simulation `mdao fly` flies: a simulation file as written, or a configuration (aircraft.yaml or
+    its folder) trimmed in a glide (mdao.fly.session.aircraft_simulation)."""
+    from .config import load_simulation
+    from .fly.session import aircraft_simulation
+
+    path = Path(target)
+    simulation = path.is_file() and path.suffix in (".yaml", ".yml") and path.name != "aircraft.yaml"
+    if simulation:
+        if speed is not None or altitude is not None:
+            raise CliError(f"mdao fly: {path}: --speed and --altitude are for a configuration; a simulation file "
+                           "sets its own trim")
+        return load_simulation(path)
+    return aircraft_simulation(path, speed, altitude)
+
+
+def cmd_fly(args) -> int:
+    from .fly.server import Cockpit, serve
+    from .fly.session import FlightSession
+
+    loaded = fly_target(args.target, args.speed, args.altitude)
+    folder = Path(args.out) if args.out else Path("results") / "fly" / loaded.simulation.name
+    cockpit = Cockpit(FlightSession(loaded, folder))
+    try:
+        server = serve(cockpit, args.host, args.port)
+    except OSError as exc:
+        raise CliError(f"mdao fly: cannot listen on {args.host}:{args.port}: {exc.strerror}") from None
+    host, port = server.server_address[:2]
+    url = f"http://{host}:{port}/"
+    for axis, lever in cockpit.session.levers.items():
+        print(f"  {axis:<9}{lever.control} {lever.lower:g} to {lever.upper:g} (centre {lever.neutral:.3f}; "
+              f"range: {lever.range_from})")
+    for note in cockpit.session.notes:
+        print(f"  note: {note}")
+    print(f"mdao fly: {loaded.simulation.name} at {url} (flights recorded in {folder}; Ctrl-C stops)", flush=True)
+    if args.open:
+        import webbrowser
+
+        webbrowser.open(url)
+    try:
+        server.serve_forever(poll_interval=0.2)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        server.server_close()
+        cockpit.close()
+        for saved in cockpit.saved:
+            print(f"mdao fly: recorded {saved['folder']} ({saved['duration']:g} s; replayed to a largest state "
+                  f"difference of {saved['largest_state_difference']:.1e})")
+        for message in cockpit.errors:
+            print(f"mdao fly: {message}", file=sys.stderr)
+    return 0
+
+
 def cmd_run(args) -> int:
     from .config import load_study
     from .studies.run import StudyError, run_study
@@ -868,6 +922,16 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("replay", help="re-run a recorded simulation and check it reproduces its results")
     p.add_argument("record", help="record.json of a run")
     p.set_defaults(func=cmd_replay)
+
+    p = sub.add_parser("fly", help="fly a configuration or simulation file in real time from a local web page")
+    p.add_argument("target", help="simulation YAML, or aircraft.yaml or its folder (trimmed in a glide)")
+    p.add_argument("--speed", type=_number(1.0, 1e4), metavar="M_S", help="a configuration's trim speed (default: its flight speed)")
+    p.add_argument("--altitude", type=_number(0.0, 8e4), metavar="M", help="a configuration's start altitude (default 1000 m)")
+    p.add_argument("--host", default="127.0.0.1", help="address to serve on (default 127.0.0.1: this machine only)")
+    p.add_argument("--port", type=_number(0, 65535, int), default=8765, help="port (default 8765; 0: any free port)")
+    p.add_argument("--out", metavar="DIR", help="where flights are recorded (default results/fly/NAME)")
+    p.add_argument("--open", action="store_true", help="open the page in the default browser")
+    p.set_defaults(func=cmd_fly)
 
     p = sub.add_parser("report", help="write a results folder's report page (index.html): tables, plots, DSM, links")
     p.add_argument("folder")

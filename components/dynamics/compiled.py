@@ -192,8 +192,16 @@ def _vehicle_module(built: dict):
 def fly(vehicle, earth, x0: np.ndarray, times: np.ndarray, h: float, controls: np.ndarray, planned):
     """Run the compiled RK4: planned = plan(...), controls from sample_controls. Returns (states,
     status, time of the status)."""
-    _, built = planned
     start, size, record = rk4_steps(times, h)
+    return fly_steps(vehicle, earth, x0, start, size, record, controls, planned)
+
+
+def fly_steps(vehicle, earth, x0: np.ndarray, start: np.ndarray, size: np.ndarray, record: np.ndarray,
+              controls: np.ndarray, planned):
+    """The compiled RK4 over given steps (start time, size; the state kept after each step marked in
+    `record`), controls (steps x 3 stages x names) as sample_controls lays them out: a run in pieces
+    (mdao fly) takes the same steps as one. Returns (x0 and the kept states, status, its time)."""
+    _, built = planned
     empty_i, empty_f = np.full(0, -1, dtype=np.int64), np.zeros(0)
     args = [isinstance(earth, RotatingEarth), float(getattr(earth, "g", 0.0)), vehicle.mass.mass,
             vehicle.mass.inertia, vehicle.mass.inverse]

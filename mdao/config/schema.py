@@ -601,6 +601,33 @@ class SimGust(StrictModel):
     amplitude: Vector3 = Field(description="Air-mass velocity at the peak, length/s, in `axes`.")
 
 
+class CockpitLever(StrictModel):
+    """The control a cockpit axis of `mdao fly` drives, and its travel where the models do not give it."""
+
+    control: str = Field(min_length=1, description="A control of the vehicle's models (model units).")
+    lower: Optional[FiniteFloat] = Field(None, description="Full travel one way; with upper, instead of the "
+                                         "models' limits or table breakpoints.")
+    upper: Optional[FiniteFloat] = None
+
+    @model_validator(mode="after")
+    def _bounds(self):
+        if (self.lower is None) != (self.upper is None):
+            raise ValueError("give both lower and upper, or neither")
+        if self.lower is not None and self.upper <= self.lower:
+            raise ValueError(f"upper {self.upper} must be greater than lower {self.lower}")
+        return self
+
+
+class Cockpit(StrictModel):
+    """Which control each cockpit axis of `mdao fly` drives; an axis not given is found from the vehicle's
+    model (the control that accelerates the body most about it)."""
+
+    pitch: Optional[CockpitLever] = None
+    roll: Optional[CockpitLever] = None
+    yaw: Optional[CockpitLever] = None
+    throttle: Optional[CockpitLever] = None
+
+
 class Simulation(StrictModel):
     name: SafeName
     units: Literal["m", "ft"] = Field("m", description="Length unit of the file.")
@@ -619,3 +646,4 @@ class Simulation(StrictModel):
     outside_tables: Literal["clamp", "stop"] = Field(
         "clamp", description="A state beyond a model's table or variable range: clamp the value (as the DAVE-ML "
         "file declares, logged once per variable and limit), or end the run there, naming it.")
+    cockpit: Optional[Cockpit] = Field(None, description="mdao fly: the control each cockpit axis drives.")

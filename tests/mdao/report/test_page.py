@@ -2,7 +2,6 @@
 in headless Chromium as a reader would load it: no console error, every image drawn, every link to a
 file that is there, and a screenshot that shows the page."""
 import re
-import shutil
 from html.parser import HTMLParser
 from pathlib import Path
 
@@ -13,9 +12,6 @@ import pytest
 from mdao.cli import main
 from mdao.report.page import MAX_ROWS, write_page
 from tests.conftest import CONFIGS, minimal_study
-
-CHROMIUM, CHROMEDRIVER = shutil.which("chromium"), shutil.which("chromedriver")
-
 
 class _Links(HTMLParser):
     def __init__(self):
@@ -50,29 +46,6 @@ def compare_folder(tmp_path_factory):
     folder = tmp_path_factory.mktemp("compare")
     assert main(["compare", str(CONFIGS / "p92j"), str(CONFIGS / "asw24"), "--alpha", "2", "--out", str(folder)]) == 0
     return folder
-
-
-@pytest.fixture(scope="module")
-def browser(tmp_path_factory):
-    """Debian's Chromium driven by its ChromeDriver (make browser installs both), with the flags this
-    machine's closed network needs; skipped, saying why, where either is missing."""
-    if not (CHROMIUM and CHROMEDRIVER):
-        pytest.skip("Chromium or ChromeDriver is not installed (Debian packages chromium, chromium-driver: make browser)")
-    webdriver = pytest.importorskip("selenium.webdriver", reason="selenium is not installed (the test extra)")
-    from selenium.webdriver.chrome.service import Service
-
-    options = webdriver.ChromeOptions()
-    options.binary_location = CHROMIUM
-    for flag in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                 "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                 "--disable-dev-shm-usage", f"--user-data-dir={tmp_path_factory.mktemp('chromium')}",
-                 "--window-size=1280,1800"):
-        options.add_argument(flag)
-    options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-    driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
-    driver.set_page_load_timeout(120)
-    yield driver
-    driver.quit()
 
 
 def check_in_browser(driver, page: Path, shot: Path) -> dict:
