@@ -804,11 +804,19 @@ def cmd_fly(args) -> int:
         import webbrowser
 
         webbrowser.open(url)
+
+    def stop(signum, frame):  # SIGTERM ends it as Ctrl-C does: the flight under way is recorded first
+        raise KeyboardInterrupt
+
+    import signal
+
+    previous = signal.signal(signal.SIGTERM, stop)
     try:
         server.serve_forever(poll_interval=0.2)
     except KeyboardInterrupt:
         pass
     finally:
+        signal.signal(signal.SIGTERM, previous)
         server.server_close()
         cockpit.close()
         for saved in cockpit.saved:

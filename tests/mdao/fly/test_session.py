@@ -140,3 +140,20 @@ def test_a_configuration_flies_without_a_simulation_file(tmp_path):
 def test_lever_positions_clip():
     lever = Lever("roll", "aileron", -10.0, 20.0, 5.0, 1, "test")
     assert lever.value(2.0) == 20.0 and lever.value(-3.0) == -10.0 and lever.value(-0.5) == -2.5
+
+
+def test_fly_refuses_bad_targets_with_status_2(tmp_path, capsys):
+    """A missing file, trim options given to a simulation file, and a port already taken each end with
+    one line naming the file or the argument, and status 2, before any page is served."""
+    assert main(["fly", str(tmp_path / "nowhere.yaml")]) == 2
+    assert "nowhere.yaml" in capsys.readouterr().err
+    assert main(["fly", str(CONFIGS / "asw24" / "glide.yaml"), "--speed", "30"]) == 2
+    assert "--speed and --altitude are for a configuration" in capsys.readouterr().err
+    import socket
+
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        assert main(["fly", str(CONFIGS / "asw24" / "glide.yaml"), "--port", str(port), "--out", str(tmp_path)]) == 2
+    assert f"cannot listen on 127.0.0.1:{port}" in capsys.readouterr().err
