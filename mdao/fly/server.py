@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .session import AXES, FlightSession, FlyError, recorded_flights
+from .session import FlightSession, FlyError, recorded_flights
 
 PAGE = Path(__file__).with_name("page.html")
 MAX_BODY = 4096  # bytes: a step request is well under 200
@@ -79,7 +79,8 @@ class Cockpit:
                 "frame": s.flight.frames[0], "results": str(s.folder)}
 
     def step(self, body: dict) -> dict:
-        inputs = {a: float(body[a]) for a in AXES if isinstance(body.get(a), (int, float))}
+        levers = self.session.levers
+        inputs = {a: float(body[a]) for a in levers if isinstance(body.get(a), (int, float))}
         with self.lock:
             now = self.clock()
             elapsed = 0.0 if self.last_request is None else now - self.last_request
@@ -98,15 +99,17 @@ class Cockpit:
         if len(flight.states) < 2:
             return {"saved": None, "why": "the flight has not reached its first recorded time"}
 
-        def work():
+        def work() -> dict:
             try:
-                self.saved.append(self.session.save(flight))
+                out = self.session.save(flight)
+                self.saved.append(out)
+                return out
             except Exception as exc:  # noqa: BLE001 - reported on the page and on stderr, never lost silently
                 self.errors.append(f"flight {flight.number}: not recorded: {exc}")
+                return {"saved": None, "why": self.errors[-1]}
 
         if not background:
-            work()
-            return self.saved[-1] if self.saved and not self.errors else {"saved": None, "why": self.errors[-1]}
+            return work()
         thread = threading.Thread(target=work, name=f"record flight {flight.number}")
         self.saving[str(flight.number)] = thread
         thread.start()

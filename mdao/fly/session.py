@@ -73,6 +73,8 @@ class Lever:
     range_from: str  # where the range was read (page and note)
 
     def value(self, position: float) -> float:
+        if self.axis == "auxiliary":  # set in the control's own units
+            return min(max(position, self.lower), self.upper)
         if self.axis == "throttle":
             return self.lower + min(max(position, 0.0), 1.0) * (self.upper - self.lower)
         d = min(max(position, -1.0), 1.0) * self.sign
@@ -80,6 +82,8 @@ class Lever:
 
     def position(self, value: float) -> float:
         """The input that gives `value` (the throttle's starting position at the trim)."""
+        if self.axis == "auxiliary":
+            return value
         if self.axis == "throttle":
             return (value - self.lower) / (self.upper - self.lower)
         side = (self.upper - self.neutral) if (value - self.neutral) >= 0 else (self.neutral - self.lower)
@@ -140,7 +144,8 @@ def control_effects(vehicle, earth, x: np.ndarray, constants: dict, ranges: dict
 
 def assign_levers(vehicle, earth, x: np.ndarray, constants: dict, candidates: list[str], chosen: dict | None = None,
                   given_ranges: dict | None = None) -> tuple[dict, list[str]]:
-    """The cockpit's levers ({axis: Lever}) and notes on the controls left out (see the module docstring).
+    """The cockpit's levers ({axis: Lever}, and {name: Lever} of axis 'auxiliary' for each control with a
+    range but no axis, which the page sets on keys) and notes (see the module docstring).
     chosen: {axis: control name} from a cockpit block; given_ranges: {name: (lower, upper)} from it or from
     the trim block (the last resort)."""
     chosen = dict(chosen or {})
@@ -187,7 +192,10 @@ def assign_levers(vehicle, earth, x: np.ndarray, constants: dict, candidates: li
         best = max(names, key=lambda n: abs(effects[n][0][k]))
         levers[axis] = lever(axis, best, 1 if effects[best][0][k] >= 0 else -1)
     used = {lv.control for lv in levers.values()}
-    notes += [f"{n}: no cockpit axis (held at {constants.get(n, 0.0):g})" for n in ranges if n not in used]
+    for n in ranges:
+        if n not in used:  # on the page's keys, set directly in its own units (a flap's settings)
+            levers[n] = lever("auxiliary", n, 1)
+            notes.append(f"{n}: no cockpit axis; set with keys F/V on the page (starts at {levers[n].neutral:g})")
     return levers, notes
 
 
@@ -247,7 +255,9 @@ class Flight:
 
 
 class FlightSession:
-    """The vehicle of a simulation file, trimmed, with its cockpit levers, and the flight under way."""
+    """The vehicle of a simulation file, trimmed, with its cockpit levers, and the flight under way.
+    Flights are recorded below `folder`; `cockpit` (a dict shaped as mdao.config.schema.Cockpit) replaces
+    the file's cockpit block."""
 
     def __init__(self, loaded: LoadedSimulation, folder: Path, cockpit: dict | None = None):
         from ..studies.simulate import earth_of, initial_of, run_trim, vehicle_of
@@ -310,10 +320,7 @@ class FlightSession:
         """The compiled loop's plan where simulate() would compile this run, else None (Python steps)."""
         from components.dynamics import compiled
 
-        try:
-            return compiled.plan(self.vehicle, self.earth, None, self.control_names)
-        except Exception:  # noqa: BLE001 - numba missing or a model it cannot take: simulate() flies Python then too
-            return None
+        return compiled.plan(self.vehicle, self.earth, None, self.control_names)
 
     def _grid(self, seconds: float):
         times = np.round(np.arange(0.0, seconds + 0.5 * RECORD_STEP, RECORD_STEP), 12)
@@ -333,13 +340,13 @@ class FlightSession:
         return self.flight
 
     def inputs_to_controls(self, inputs: dict) -> dict:
-        """Cockpit inputs {axis: position} to control values; an axis not given keeps its lever centred
-        (the throttle: at its trimmed value)."""
+        """Cockpit inputs {axis or auxiliary control: position} to control values; an axis not given keeps
+        its lever centred (the throttle and the auxiliary controls: at their trimmed values)."""
         out = {}
         for axis, lv in self.levers.items():
             position = inputs.get(axis)
             if position is None or not math.isfinite(float(position)):
-                position = lv.position(self.constants.get(lv.control, lv.neutral)) if axis == "throttle" else 0.0
+                position = lv.position(lv.neutral) if lv.axis in ("throttle", "auxiliary") else 0.0
             out[lv.control] = lv.value(float(position))
         return out
 
@@ -425,9 +432,16 @@ class FlightSession:
         """What the instruments show at state x: SI and deg (airspeeds m/s, altitude m, vario m/s)."""
         from components.dynamics.rigid_body import dcm_from_quaternion
 
+        from components.dynamics.models import limit_logs
+
         air = air_data(self.earth, t, x)
         controls = self.schedule(t)
+        logs = limit_logs(self.vehicle.forces) if self.vehicle.forces is not None else []
+        before = [{key: entry[0] for key, entry in log.entries.items()} for log in logs]
         force, _ = self.vehicle.forces(air, controls) if self.vehicle.forces is not None else (np.zeros(3), None)
+        # the values the models held at a table's or variable's end here: the flight is outside what they know
+        clamped = sorted({f"{name} {what} {entry[2]:g}" for log, old in zip(logs, before)
+                          for (name, what), entry in log.entries.items() if entry[0] != old.get((name, what), 0)})
         c_bi = dcm_from_quaternion(x[6:10])
         place = air.place
         v_ned = place.C_in.T @ self.earth.earth_fixed_velocity(t, x[0:3], c_bi.T @ x[3:6])
@@ -442,7 +456,8 @@ class FlightSession:
                 "altitude": place.altitude, "vario": float(-v_ned[2]), "alpha": air.alpha / DEG, "beta": air.beta / DEG,
                 "heading": round(yaw / DEG, 9) % 360.0, "pitch": pitch / DEG, "roll": roll / DEG, "g": float(load[2]),
                 "p": float(x[10] / DEG), "q": float(x[11] / DEG), "r": float(x[12] / DEG), "north": north, "east": east,
-                "mach": air.mach, "controls": {lv.axis: controls[lv.control] for lv in self.levers.values()}}
+                "mach": air.mach, "controls": {key: controls[lv.control] for key, lv in self.levers.items()},
+                "clamped": clamped}
 
     # ------------------------------------------------------------------ record and replay
 

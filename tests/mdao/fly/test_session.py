@@ -58,7 +58,12 @@ def test_levers_of_a_powered_vehicle_and_a_stabilator(tmp_path):
     assert throttle.value(throttle.position(throttle.neutral)) == pytest.approx(throttle.neutral)
     p92j = FlightSession(load_simulation(CONFIGS / "p92j" / "stall.yaml"), tmp_path / "p92j")
     assert p92j.levers["pitch"].control == "stabilator"
-    assert any(note.startswith("flap:") for note in p92j.notes)
+    flap = p92j.levers["flap"]  # no axis: set on the page's keys, in degrees, within its tables' range
+    assert flap.axis == "auxiliary" and flap.neutral == 0.0 and any(note.startswith("flap:") for note in p92j.notes)
+    for _ in range(8):
+        frame = p92j.fly({"flap": 15.0}, 0.1)
+    assert frame["controls"]["flap"] == 15.0 and p92j.fly({"flap": 99.0}, 0.1)["controls"]["flap"] == flap.upper
+    assert p92j.save()["largest_state_difference"] == 0.0
 
 
 def test_hands_off_holds_the_trimmed_glide(asw24):
@@ -157,3 +162,16 @@ def test_fly_refuses_bad_targets_with_status_2(tmp_path, capsys):
         port = taken.getsockname()[1]
         assert main(["fly", str(CONFIGS / "asw24" / "glide.yaml"), "--port", str(port), "--out", str(tmp_path)]) == 2
     assert f"cannot listen on 127.0.0.1:{port}" in capsys.readouterr().err
+
+
+def test_a_state_outside_the_deck_is_reported(asw24):
+    """At 40 deg of sideslip the ASW-24's deck (sideslip tables to 20 deg) holds its table ends: the
+    frame names what was held, so the page can say the flight has left what the model knows."""
+    asw24.start()
+    x = asw24.flight.x.copy()
+    speed, beta, alpha = float(np.linalg.norm(x[3:6])), np.radians(40.0), np.radians(4.0)
+    x[3:6] = speed * np.array([np.cos(alpha) * np.cos(beta), np.sin(beta), np.sin(alpha) * np.cos(beta)])
+    frame = asw24.frame(0.0, x)
+    assert frame["beta"] == pytest.approx(40.0)
+    assert frame["clamped"] == ["angleOfSideslip above the table range 20"]
+    assert asw24.frame(0.0, asw24.flight.x)["clamped"] == []
