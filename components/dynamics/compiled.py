@@ -113,7 +113,7 @@ def plan(vehicle, earth, wind, control_names: list[str]):
     prop = [p for p in parts if isinstance(p, DavePropulsion)]
     if len(aero) + len(prop) != len(parts) or len(aero) > 1 or len(prop) > 1:
         return None
-    if aero and not aero[0].body_axes:
+    if aero and (not aero[0].body_axes or aero[0].uses_alpha_dot):  # the loop feeds no alpha-dot
         return None
     names = list(control_names)
     if any(isinstance(t, UngriddedTable) for p in aero + prop for t in p.model.tables.values()):

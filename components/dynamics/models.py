@@ -21,6 +21,7 @@ from .daveml import DaveMLError, DaveModel, LimitLog, read_daveml
 from .rigid_body import MassProperties, cross
 from .units import factor, to_si
 
+ALPHA_RATE = "angleOfAttackRate"  # rad/s; fed where a model declares it (the project's decks do)
 AIR_INPUTS = ("trueAirspeed", "angleOfAttack", "angleOfSideslip", "bodyAngularRate_Roll", "bodyAngularRate_Pitch",
               "bodyAngularRate_Yaw")
 
@@ -96,7 +97,9 @@ class DaveAero:
         self.model = read_daveml(model) if not isinstance(model, DaveModel) else model
         self.use_forces, self.use_moments = forces, moments
         self.moment_reference = np.asarray(moment_reference, float)
-        self.signals = _Signals(self.model, AIR_INPUTS, _AERO_OUTPUTS)
+        self.signals = _Signals(self.model, AIR_INPUTS + (ALPHA_RATE,), _AERO_OUTPUTS)
+        # a model with an angle-of-attack-rate input makes the equations implicit (state_derivatives solves them)
+        self.uses_alpha_dot = any(name == ALPHA_RATE for name, _, _ in self.signals.inputs)
         if "referenceWingArea" not in self.signals.outputs:
             raise DaveMLError(f"{self.model.path.name}: no referenceWingArea, which the loads are scaled by")
         self.body_axes = "aeroBodyForceCoefficient_X" in self.signals.outputs
@@ -106,7 +109,8 @@ class DaveAero:
         rates = air.rates_b
         out = self.signals.evaluate(
             {"trueAirspeed": air.speed, "angleOfAttack": air.alpha, "angleOfSideslip": air.beta,
-             "bodyAngularRate_Roll": rates[0], "bodyAngularRate_Pitch": rates[1], "bodyAngularRate_Yaw": rates[2]},
+             "bodyAngularRate_Roll": rates[0], "bodyAngularRate_Pitch": rates[1], "bodyAngularRate_Yaw": rates[2],
+             ALPHA_RATE: air.alpha_dot},
             controls, self.warnings)
         coefficients = np.array([out.get(name, 0.0) for name in _AERO_OUTPUTS])
         if not self.body_axes:  # wind-axis lift and drag into body axes

@@ -130,20 +130,27 @@ def state_derivatives(vehicle: Vehicle, earth, t: float, x: np.ndarray, controls
     of the angle of attack (`uses_alpha_dot`) makes the equations implicit; as those loads are linear in
     alpha-dot, two evaluations (alpha-dot 0 and 1) give the exact solution of
     alpha_dot = (u w_dot - w u_dot) / (u^2 + w^2) with the body accelerations the loads produce."""
+    return derivatives_and_air(vehicle, earth, t, x, controls, inverse, wind)[0]
+
+
+def derivatives_and_air(vehicle: Vehicle, earth, t: float, x: np.ndarray, controls: dict, inverse=None,
+                        wind=None) -> tuple[np.ndarray, AirData]:
+    """state_derivatives, and the air data with the angle-of-attack rate they imply (0 for models without
+    alpha-dot terms): what an instrument or an output of the loads at x must use."""
     inverse = vehicle.mass.inverse if inverse is None else inverse
     air = air_data(earth, t, x, wind)
     g = earth.gravitation(t, x[0:3])
     force, moment = _loads(vehicle, air, controls)
     dx0 = derivatives(x, force, moment, g, vehicle.mass, inverse)
     if not getattr(vehicle.forces, "uses_alpha_dot", False):
-        return dx0
+        return dx0, air
     force, moment = _loads(vehicle, dataclasses.replace(air, alpha_dot=1.0), controls)
     dx1 = derivatives(x, force, moment, g, vehicle.mass, inverse)
     u, w = air.velocity_b[0], air.velocity_b[2]
     r0 = (u * dx0[5] - w * dx0[3]) / (u * u + w * w)
     r1 = (u * dx1[5] - w * dx1[3]) / (u * u + w * w)
     alpha_dot = r0 / (1.0 - (r1 - r0))
-    return dx0 + alpha_dot * (dx1 - dx0)
+    return dx0 + alpha_dot * (dx1 - dx0), dataclasses.replace(air, alpha_dot=alpha_dot)
 
 
 def simulate(vehicle: Vehicle, earth, init: InitialState, t_end: float, dt_out: float, method: str = "DOP853",
@@ -288,8 +295,9 @@ def rk4_steps(times: np.ndarray, h: float):
 def outputs(vehicle: Vehicle, earth, times: np.ndarray, states: np.ndarray, schedule, wind=None) -> dict:
     """The S-119 named time histories (check-case units: ft, ft/s, deg, deg/s, slug/ft^3, lbf, ...)."""
     rows = []
+    alpha_dot = getattr(vehicle.forces, "uses_alpha_dot", False)
     for t, x in zip(times, states):
-        air = air_data(earth, t, x, wind)
+        air = derivatives_and_air(vehicle, earth, t, x, schedule(t), None, wind)[1] if alpha_dot else air_data(earth, t, x, wind)
         c_bi = dcm_from_quaternion(x[6:10])
         place = air.place
         c_bn = c_bi @ place.C_in
@@ -326,4 +334,4 @@ def outputs(vehicle: Vehicle, earth, times: np.ndarray, states: np.ndarray, sche
 
 
 __all__ = ["AirData", "FlatEarth", "InitialState", "Result", "RotatingEarth", "SimulationError", "Vehicle",
-           "air_data", "initial_vector", "outputs", "simulate"]
+           "air_data", "derivatives_and_air", "initial_vector", "outputs", "simulate"]

@@ -38,7 +38,8 @@ import yaml
 from components.dynamics.daveml import DaveModel
 from components.dynamics.earth import FlatEarth
 from components.dynamics.models import DavePropulsion
-from components.dynamics.simulate import SimulationError, air_data, initial_vector, rk4_steps, state_derivatives
+from components.dynamics.simulate import (SimulationError, air_data, derivatives_and_air, initial_vector, rk4_steps,
+                                          state_derivatives)
 from components.dynamics.units import DEG
 
 from ..config.loader import LoadedSimulation
@@ -434,8 +435,8 @@ class FlightSession:
 
         from components.dynamics.models import limit_logs
 
-        air = air_data(self.earth, t, x)
         controls = self.schedule(t)
+        air = derivatives_and_air(self.vehicle, self.earth, t, x, controls)[1]  # with its alpha-dot
         logs = limit_logs(self.vehicle.forces) if self.vehicle.forces is not None else []
         before = [{key: entry[0] for key, entry in log.entries.items()} for log in logs]
         force, _ = self.vehicle.forces(air, controls) if self.vehicle.forces is not None else (np.zeros(3), None)

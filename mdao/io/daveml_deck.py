@@ -76,6 +76,8 @@ def write_deck(deck, path: Path) -> Path:
         _variable("bodyAngularRate_Roll", "p", "rad_s", "body roll rate", 0.0, standard=True),
         _variable("bodyAngularRate_Pitch", "q", "rad_s", "body pitch rate", 0.0, standard=True),
         _variable("bodyAngularRate_Yaw", "r", "rad_s", "body yaw rate", 0.0, standard=True),
+        _variable("angleOfAttackRate", "adot", "rad_s", "time rate of the angle of attack (the simulator solves "
+                  "for it with the accelerations this model gives)", 0.0),
     ]
     for c in deck.deflections:
         out.append(_variable(c, f"d_{c}", "deg", f"control {c}, trailing edge down on the right-hand side", 0.0))
@@ -88,7 +90,10 @@ def write_deck(deck, path: Path) -> Path:
             _variable("q_hat", "q_hat", "nd", "q c / 2V",
                       calculation=_apply("divide", _apply("times", _ci("q"), _ci("cref")), _apply("times", "<cn>2</cn>", speed))),
             _variable("r_hat", "r_hat", "nd", "r b / 2V",
-                      calculation=_apply("divide", _apply("times", _ci("r"), _ci("bref")), _apply("times", "<cn>2</cn>", speed)))]
+                      calculation=_apply("divide", _apply("times", _ci("r"), _ci("bref")), _apply("times", "<cn>2</cn>", speed))),
+            _variable("alphadot_hat", "alphadot_hat", "nd", "alpha-dot c / 2V",
+                      calculation=_apply("divide", _apply("times", _ci("adot"), _ci("cref")),
+                                         _apply("times", "<cn>2</cn>", speed)))]
     functions = []
     for k in BODY:
         terms = [_ci(f"{k}_base"), _ci(f"{k}_beta")]
@@ -101,10 +106,11 @@ def write_deck(deck, path: Path) -> Path:
             out.append(_variable(vid, vid, "nd", f"{k} increment of {c}"))
             functions.append((vid, ("alpha", f"d_{c}"), (f"ALPHA_{c}", f"DELTA_{c}"), deck.increments[c][k]))
             terms.append(_ci(vid))
-        for rate in ("p_hat", "q_hat", "r_hat"):
+        for rate in deck.rates:
             vid = f"{k}_{rate}"
             out.append(_variable(vid, vid, "nd", f"d{k}/d{rate}"))
-            functions.append((vid, ("alpha",), ("ALPHA",), deck.rates[rate][k]))
+            own = rate in deck.table_alphas  # the alpha-dot table has its own alpha range
+            functions.append((vid, ("alpha",), (f"ALPHA_{rate}" if own else "ALPHA",), deck.rates[rate][k]))
             terms.append(_apply("times", _ci(vid), _ci(rate)))
         out.append(_variable(S119[k], k, "nd", f"total {k}", output=True, standard=True,
                              calculation=_apply("plus", *terms)))

@@ -21,7 +21,7 @@ from .jsonout import write_atomic
 AXIS = {"CL": "LIFT", "Cl_b": "ROLL", "Cm_b": "PITCH", "Cn_b": "YAW"}
 LENGTH = {"Cl_b": "metrics/bw-ft", "Cm_b": "metrics/cbarw-ft", "Cn_b": "metrics/bw-ft"}
 RATE = {"p_hat": ("aero/bi2vel", "velocities/p-aero-rad_sec"), "q_hat": ("aero/ci2vel", "velocities/q-aero-rad_sec"),
-        "r_hat": ("aero/bi2vel", "velocities/r-aero-rad_sec")}
+        "r_hat": ("aero/bi2vel", "velocities/r-aero-rad_sec"), "alphadot_hat": ("aero/ci2vel", "aero/alphadot-rad_sec")}
 
 
 def _table_1d(var: str, x, y) -> str:
@@ -46,8 +46,11 @@ def _coefficient_function(name: str, coefficient: str, deck) -> str:
         terms.append(_table_2d("aero/alpha-deg", f"fcs/{control}-deg", deck.table_alphas[control], values,
                                deck.increments[control][coefficient]))
     for rate, (scale, prop) in RATE.items():
+        if rate not in deck.rates:
+            continue
+        alphas = deck.table_alphas.get(rate, deck.alphas)
         terms.append(f"<product><property>{scale}</property><property>{prop}</property>"
-                     f"{_table_1d('aero/alpha-deg', deck.alphas, deck.rates[rate][coefficient])}</product>")
+                     f"{_table_1d('aero/alpha-deg', alphas, deck.rates[rate][coefficient])}</product>")
     body = "\n          ".join(terms)
     return f'    <function name="aero/coefficient/{name}">\n      <sum>\n          {body}\n      </sum>\n    </function>'
 

@@ -7,9 +7,12 @@ moments about the configured centre of mass:
 - C(alpha) of the six coefficients at beta 0, controls at zero, no rotation;
 - dC(alpha, beta): C(alpha, beta) - C(alpha, 0);
 - dC(alpha, delta) of each control: C(alpha, 0, delta) - C(alpha, 0, 0);
-- dC/dp_hat, dC/dq_hat, dC/dr_hat (alpha): the rate derivatives at beta 0 (exact, complex step).
+- dC/dp_hat, dC/dq_hat, dC/dr_hat, dC/dalphadot_hat (alpha): the rate derivatives at beta 0 (exact,
+  complex step); alpha-dot is the lag of the wing's downwash at the tail (components.lifting_line.model,
+  components.vlm.model).
 The simulator sums them: C = C(alpha) + dC(alpha, beta) + sum dC(alpha, delta) + C_p p b/2V + C_q q c/2V
-+ C_r r b/2V.
++ C_r r b/2V + C_alphadot alpha-dot c/2V (the deck's input angleOfAttackRate, rad/s, which the simulator
+solves for with the accelerations it gives: components.dynamics.simulate.state_derivatives).
 Alpha is asked from -20 to 90 deg on the lifting line, whose continuation sweep follows the polar past
 stall (every other solve at an alpha starts from that sweep's circulation, and beta and deflections are
 continued outwards from zero, so the tables stay on one branch); the lattice, linear, stops at 20 deg.
@@ -21,7 +24,7 @@ logs each clamp). Nothing is interpolated across a gap. All of it is listed in t
 ASW-24 the sideslip table stops near 23 deg alpha and the rudder's near 35 (the aileron's reaches 90
 since the section polars cover +/-180 deg): past stall those asymmetric solves have no converged
 solution yet, while the symmetric line goes on. The alpha-dot
-derivatives are not in the deck: the simulator gives its models no alpha-dot input yet.
+derivatives are in the deck since version 12.
 The deck is cached on disk (MDAO_AERO_CACHE/decks, default ~/.cache/mdao-aero/decks), keyed by the
 configuration's validated content, the files it reads and the deck settings.
 """
@@ -55,7 +58,8 @@ ALPHA_LATTICE = np.arange(-10.0, 20.001, 1.0)
 BETAS = np.array([-20.0, -10.0, -5.0, 0.0, 5.0, 10.0, 20.0])
 DEFLECTIONS = np.array([-20.0, -15.0, -10.0, -7.5, -5.0, -2.5, 0.0, 2.5, 5.0, 7.5, 10.0, 15.0, 20.0])
 RATES = ("p_hat", "q_hat", "r_hat")
-DECK_VERSION = 10
+LAG = "alphadot_hat"  # its own alpha range: the downwash lag needs solves at alpha +- 0.25 deg
+DECK_VERSION = 12
 
 
 class DeckError(ValueError):
@@ -76,7 +80,7 @@ class Deck:
     left_out: list = field(default_factory=list)  # (alpha, reason)
     sources: dict = field(default_factory=dict)  # table -> the stage that produced it
     key: str = ""
-    table_alphas: dict = field(default_factory=dict)  # beta / control -> its table's alpha breakpoints
+    table_alphas: dict = field(default_factory=dict)  # beta / control / alphadot_hat -> its table's alpha breakpoints
     sideslip: dict = field(default_factory=dict)  # coefficient -> (n_alpha_beta, n_beta): C(alpha, beta) - C(alpha, 0)
 
 
@@ -125,8 +129,9 @@ def build_deck(ac: LoadedAircraft, method: str | None = None, alphas=None, betas
     # Outwards from zero. The base (alpha-only) coefficients and the rates go as far as the line converges;
     # each grid (beta, each control) as far as it still reaches +-MIN_HALF_RANGE: its table ends there
     # (the simulator clamps its alpha beyond, as the header says), never bridging a gap.
+    lag_alphas = set()
     for order in (range(start, len(alphas)), range(start - 1, -1, -1)):
-        active = set(grids)
+        active, lag_on = set(grids), True
         for i in order:
             a = float(alphas[i])
             if any(abs(a - x) < 1e-9 for x, _ in left_out):
@@ -137,6 +142,14 @@ def build_deck(ac: LoadedAircraft, method: str | None = None, alphas=None, betas
             except AeroModelError as err:
                 left_out.append((a, str(err)))
                 break
+            if lag_on:
+                try:
+                    columns[LAG] = derivative_column(model, Condition(alpha=a), LAG)
+                    lag_alphas.add(a)
+                except AeroModelError as err:
+                    lag_on = False
+                    narrowed[f"{LAG} alphas"] = (f"stops before {a:g} deg ({err}); beyond, the simulator holds its "
+                                                 "end values")
             solved = {}
             for name in sorted(active):
                 if name == "beta":
@@ -173,14 +186,16 @@ def build_deck(ac: LoadedAircraft, method: str | None = None, alphas=None, betas
                              for a in table_alphas["beta"]]) for k in BODY}
     increments = {c: {k: np.array([[float(np.real(per_alpha[a][2][c][d][k] - per_alpha[a][0][k])) for d in grids[c]]
                                    for a in table_alphas[c]]) for k in BODY} for c in controls}
-    rates = {r: {k: np.array([float(np.real(per_alpha[a][1][r][COEFFICIENTS.index(_COLUMN[k])])) for a in kept])
-                 for k in BODY} for r in RATES}
+    table_alphas[LAG] = sorted(lag_alphas)
+    rates = {r: {k: np.array([float(np.real(per_alpha[a][1][r][COEFFICIENTS.index(_COLUMN[k])]))
+                              for a in (table_alphas[LAG] if r == LAG else kept)])
+                 for k in BODY} for r in (*RATES, LAG)}
     betas = grids["beta"]
     ref = ac.si.reference
     stage = model.description
     sources = {"base": f"{stage}: coefficients at each (alpha, beta)",
                "controls": f"{stage}: increments of each control at beta 0",
-               "rates": f"{stage}: complex-step derivatives at beta 0"}
+               "rates": f"{stage}: complex-step derivatives at beta 0 (p, q, r, and alpha-dot: the tail's downwash lag)"}
     sources.update({f"{name} range": why for name, why in narrowed.items()})
     return Deck(ac.name, stage, np.array(kept), np.asarray(betas, float), {c: grids[c] for c in controls},
                 base, increments, rates, {"area": ref.area, "span": ref.span, "chord": ref.chord},

@@ -49,6 +49,17 @@ def test_deck_reproduces_the_model_between_its_breakpoints(deck):
         assert v["CL"] == pytest.approx(y["CL"], abs=tol[0])
         assert v["CD"] == pytest.approx(y["CD"], abs=tol[1])
         assert v["Cm_b"] == pytest.approx(y["Cm_b"], abs=tol[2])
+    # the alpha-dot terms at a breakpoint: the deck's input angleOfAttackRate (rad/s) scaled by c/2V gives
+    # the model's own derivative per alphadot c/2V (complex step) to 1e-9
+    from components.stability.derivatives import COEFFICIENTS, derivative_column
+
+    column = derivative_column(model, Condition(alpha=4.0), "alphadot_hat")
+    speed, chord = 28.0, ac.si.reference.chord
+    still, moving = (dml.evaluate({"vt": speed, "alpha": 4.0, "beta": 0.0, "adot": rate}) for rate in (0.0, 0.1))
+    per_hat = 0.1 * chord / (2 * speed)
+    assert (moving["Cm_b"] - still["Cm_b"]) / per_hat == pytest.approx(column[COEFFICIENTS.index("CMy")], rel=1e-9)
+    assert (moving["CL"] - still["CL"]) / per_hat == pytest.approx(column[COEFFICIENTS.index("CL")], rel=1e-9)
+    assert column[COEFFICIENTS.index("CMy")] < -3.0  # the tail's downwash lag damps pitch (Cm_alphadot < 0)
 
 
 def test_deck_header_names_its_stage_and_what_it_left_out(deck):
@@ -181,9 +192,12 @@ outside_tables: stop
 def test_glide_modes_from_the_deck_equal_the_derivative_model(deck):
     """`mdao modes configs/asw24/glide.yaml` (the 6-DOF equations linearised on the tabulated deck) against
     the classical small-perturbation matrices (components.dynamics.linear_model, Nelson eq. 4.48) built from
-    the stability stage's derivatives of the same model at the same trim, alpha-dot left out as the deck
-    does: short period within 2 %, phugoid frequency within 2 % and damping within 0.01. Measured:
-    -2.070 +- 2.608j against -2.090 +- 2.611j; 0.0084 +- 0.4154j against 0.0109 +- 0.4129j. Both say the
+    the stability stage's derivatives of the same model at the same trim, alpha-dot included on both sides
+    (the deck's angleOfAttackRate input, solved for implicitly by the simulator; Nelson's Z_wdot, M_wdot):
+    short period within 2 %, phugoid frequency within 2 % and damping within 0.01. Measured: -2.173 +- 2.510j
+    against -2.193 +- 2.512j (without alpha-dot on both sides: -2.070 +- 2.608j and -2.090 +- 2.611j, so the
+    downwash lag adds 0.10 1/s of short-period damping on each); phugoid 0.0075 +- 0.4154j against
+    0.0100 +- 0.4129j. Both say the
     phugoid is neutral to slightly divergent at this trim (damping -0.02): a property of these derivatives
     (CL 0.75, static margin 0.40), not of the tables; not checked against flight data."""
     from components.atmosphere import isa
@@ -207,7 +221,7 @@ def test_glide_modes_from_the_deck_equal_the_derivative_model(deck):
     mass = MassProperties.from_moments(ac.si.mass.mass, i.Ixx, i.Iyy, i.Izz, i.Ixz, 0.0, 0.0)
     s = DerivativeSet(10.0, 15.0, ac.si.reference.chord, V, isa(300.0).density, mass, y["CL"], y["CD"],
                       {"CL_alpha": d["CLa"], "CD_alpha": d["CDa"], "Cm_alpha": d["Cma"], "CL_q": d["CLq"],
-                       "Cm_q": d["Cmq"]})
+                       "Cm_q": d["Cmq"], "CL_alpha_dot": d["CLad"], "Cm_alpha_dot": d["Cmad"]})
     eigen = np.linalg.eigvals(classical_matrices(s)[0])
     short, phugoid = eigen[np.argmax(np.abs(eigen))], eigen[np.argmin(np.abs(eigen))]
     for ours, theirs in ((found["short period"], short), (found["phugoid"], phugoid)):

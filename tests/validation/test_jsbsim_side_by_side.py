@@ -21,6 +21,7 @@ from tests.conftest import CONFIGS  # noqa: E402
 
 FT = 0.3048
 SPEED, ALTITUDE = 27.7778, 300.0
+ALPHA_DOT_PASSES = 4  # each pass shrinks the alpha-dot error by the factor Z_wdot (about 0.006 here): 4 are ample
 # deg about the trim; ramps of 0.2 s, so that JSBSim's hold of each control value over its steps
 # (evaluated at the step's midpoint) and this simulator's interpolation see the same input
 DOUBLET = [(0.0, 0.0), (2.0, 0.0), (2.2, 2.0), (3.0, 2.0), (3.4, -2.0), (4.2, -2.0), (4.4, 0.0), (30.0, 0.0)]
@@ -121,7 +122,10 @@ def test_jsbsim_linearisation_has_the_projects_modes(tmp_path, monkeypatch):
         fdm["ic/phi-deg"], fdm["ic/theta-deg"], fdm["ic/psi-true-deg"] = np.degrees(phi), np.degrees(theta), 0.0
         fdm["ic/h-sl-ft"] = ALTITUDE / FT
         fdm["fcs/elevator-deg"] = elevator
-        fdm.run_ic()
+        # JSBSim takes alpha-dot from the accelerations of its previous evaluation: repeated at the same
+        # state, that converges to the implicit alpha-dot the project's simulator solves for directly
+        for _ in range(ALPHA_DOT_PASSES):
+            fdm.run_ic()
         body = [fdm[f"accelerations/{k}dot-ft_sec2"] * FT for k in "uvw"] + [fdm[f"accelerations/{k}dot-rad_sec2"] for k in "pqr"]
         return np.array(body + [p + (q * np.sin(phi) + r * np.cos(phi)) * np.tan(theta), q * np.cos(phi) - r * np.sin(phi)])
 
