@@ -24,7 +24,7 @@ GT_TBW := ../shared/reference/aircraft/data/sarojini2022_gt_asdl/TBW/OpenVSP/tbw
 
 # The most complete study available on the TBW-I: validate (with a three-view), design structure matrix
 # + N2 page, VLM analysis with plots, stability derivatives (.stab), the trimmed drag breakdown, the SBW /
-# TBW-I / TBW-II comparison report (with the Georgia Tech TBW imported from its .vsp3 when ../shared is
+# TBW-I / TBW-II comparison report with each one's 6-DOF modes (with the Georgia Tech TBW imported from its .vsp3 when ../shared is
 # there), and a design of experiments over span and strut station.
 demo: $(STAMP) kernels
 	$(BIN)/mdao check configs/tbw --plot results/tbw
@@ -33,7 +33,7 @@ demo: $(STAMP) kernels
 	$(BIN)/mdao stability configs/tbw --alpha 2.5 --mach 0.7 --out results/tbw
 	$(BIN)/mdao performance configs/tbw --speeds 700 900 5 --csv results/tbw --plot results/tbw/performance.png
 	@if [ -f $(GT_TBW) ]; then $(BIN)/mdao import $(GT_TBW) --name gt_tbw_vsp3 --out results/gt_tbw --overwrite; fi
-	$(BIN)/mdao compare configs/sbw configs/tbw configs/tbw2 $$([ -d results/gt_tbw ] && echo results/gt_tbw) --alpha 2 2.5 3 --mach 0.7 0.8 --out results/compare
+	$(BIN)/mdao compare configs/sbw configs/tbw configs/tbw2 $$([ -d results/gt_tbw ] && echo results/gt_tbw) --alpha 2 2.5 3 --mach 0.7 0.8 --modes --out results/compare
 	$(BIN)/mdao run configs/tbw/doe.yaml --out results/tbw/doe --overwrite
 
 test: $(STAMP) kernels mpi-ci browser-ci

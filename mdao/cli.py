@@ -300,7 +300,7 @@ def cmd_compare(args) -> int:
         # the thesis's two Mach numbers for its transports; each configuration's own otherwise
         machs = [0.7, 0.8] if all(ac.name in with_thesis for ac in configs) else sorted(
             {float(ac.si.flight.mach) for ac in configs})
-    cmp = run_compare(configs, args.alpha, machs)
+    cmp = run_compare(configs, args.alpha, machs, modes=args.modes)
     folder = Path(args.out)
     paths = write_report(cmp, folder)
     paths += write_compare_page(configs, folder, args)
@@ -724,11 +724,10 @@ def cmd_simulate(args) -> int:
 
 
 def cmd_modes(args) -> int:
-    from .config import load_simulation
     from .studies.simulate import run_modes
 
     try:
-        out = run_modes(load_simulation(args.simulation))
+        out = run_modes(fly_target(args.target, None, None))
     except ValueError as exc:
         raise CliError(f"mdao modes: {exc}") from None
     if args.plot:
@@ -765,27 +764,34 @@ def cmd_replay(args) -> int:
     return 0 if worst <= 1e-12 else EXIT_ERROR
 
 
-def fly_target(target: str, speed: float | None, altitude: float | None):
+def _is_simulation(target: str) -> bool:
+    """A simulation file, not a configuration (aircraft.yaml or its folder)."""
+    path = Path(target)
+    return path.is_file() and path.suffix in (".yaml", ".yml") and path.name != "aircraft.yaml"
+
+
+def fly_target(target: str, speed: float | None, altitude: float | None, clearance: float = 0.0):
     """The simulation `mdao fly` flies: a simulation file as written, or a configuration (aircraft.yaml or
     its folder) trimmed in a glide (mdao.fly.session.aircraft_simulation)."""
     from .config import load_simulation
     from .fly.session import aircraft_simulation
 
     path = Path(target)
-    simulation = path.is_file() and path.suffix in (".yaml", ".yml") and path.name != "aircraft.yaml"
-    if simulation:
+    if _is_simulation(target):
         if speed is not None or altitude is not None:
             raise CliError(f"mdao fly: {path}: --speed and --altitude are for a configuration; a simulation file "
                            "sets its own trim")
         return load_simulation(path)
-    return aircraft_simulation(path, speed, altitude)
+    return aircraft_simulation(path, speed, altitude, clearance)
 
 
 def cmd_fly(args) -> int:
     from .fly.server import Cockpit, serve
     from .fly.session import FlightSession
 
-    loaded = fly_target(args.target, args.speed, args.altitude)
+    from .fly.session import DEFAULT_ALTITUDE
+
+    loaded = fly_target(args.target, args.speed, args.altitude, clearance=DEFAULT_ALTITUDE)
     folder = Path(args.out) if args.out else Path("results") / "fly" / loaded.simulation.name
     cockpit = Cockpit(FlightSession(loaded, folder))
     try:
@@ -921,8 +927,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", action="store_true", help="also time_history.png")
     p.set_defaults(func=cmd_simulate)
 
-    p = sub.add_parser("modes", help="linearise a simulation file's trimmed vehicle and name its modes")
-    p.add_argument("simulation")
+    p = sub.add_parser("modes", help="linearise a simulation file's (or a configuration's) trimmed vehicle and name its modes")
+    p.add_argument("target", metavar="SIM_OR_CONFIG", help="simulation YAML, or aircraft.yaml or its folder (its deck "
+                   "and mass, trimmed in a glide at its flight speed and altitude)")
     _json_or_csv(p)
     p.add_argument("--plot", metavar="FILE", help="the roots in the complex plane, PNG")
     p.set_defaults(func=cmd_modes)
@@ -934,7 +941,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("fly", help="fly a configuration or simulation file in real time from a local web page")
     p.add_argument("target", help="simulation YAML, or aircraft.yaml or its folder (trimmed in a glide)")
     p.add_argument("--speed", type=_number(1.0, 1e4), metavar="M_S", help="a configuration's trim speed (default: its flight speed)")
-    p.add_argument("--altitude", type=_number(0.0, 8e4), metavar="M", help="a configuration's start altitude (default 1000 m)")
+    p.add_argument("--altitude", type=_number(0.0, 8e4), metavar="M", help="a configuration's start altitude (default: its "
+                   "flight condition's, at least 1000 m)")
     p.add_argument("--host", default="127.0.0.1", help="address to serve on (default 127.0.0.1: this machine only)")
     p.add_argument("--port", type=_number(0, 65535, int), default=8765, help="port (default 8765; 0: any free port)")
     p.add_argument("--out", metavar="DIR", help="where flights are recorded (default results/fly/NAME)")
@@ -1031,6 +1039,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--mach", type=MACH, nargs="+",
                    help="default: 0.7 0.8 (the thesis's) for its transports, else each configuration's own Mach")
     p.add_argument("--out", default="results/compare", help="report folder")
+    p.add_argument("--modes", action="store_true", help="each configuration's 6-DOF modes too (its deck about a glide trim)")
     p.set_defaults(func=cmd_compare)
 
     p = sub.add_parser("polar", help="airfoil polar")

@@ -519,14 +519,32 @@ def recorded_flights(folder: Path) -> list[dict]:
     return out
 
 
-DEFAULT_ALTITUDE = 1000.0  # m: where a configuration without a simulation file starts, clear of the ground
+DEFAULT_ALTITUDE = 1000.0  # m: the lowest a configuration's flight starts at (`mdao fly`), clear of the ground
 
 
-def aircraft_simulation(config: Path, speed: float | None = None, altitude: float | None = None) -> LoadedSimulation:
-    """A simulation of a configuration (aircraft.yaml or its folder) for `mdao fly`: its deck and mass
-    (mdao.studies.simulate.aircraft_files), a flat Earth, trimmed in a steady glide at `speed` (m/s; default
-    the configuration's flight speed) and `altitude` (m, default DEFAULT_ALTITUDE) by its pitch control,
-    which is found as the cockpit finds it (assign_levers, at the flight's angle of attack)."""
+def configured_altitude(ac) -> float:
+    """The configuration's flight altitude, m: as given, or the ISA altitude of its given density."""
+    from scipy.optimize import brentq
+
+    from components.atmosphere.isa import H_MAX, H_MIN, isa
+
+    f = ac.si.flight
+    if f.altitude is not None:
+        return float(f.altitude)
+    low, high = H_MIN, min(H_MAX, 8.0e4)
+    if not isa(high).density <= f.density <= isa(low).density:
+        raise FlyError(f"{ac.path}: flight.density {f.density:g} kg/m^3 is outside the ISA's range")
+    return float(brentq(lambda h: isa(h).density - f.density, low, high, xtol=1e-6))
+
+
+def aircraft_simulation(config: Path, speed: float | None = None, altitude: float | None = None,
+                        clearance: float = 0.0) -> LoadedSimulation:
+    """A simulation of a configuration (aircraft.yaml or its folder) for `mdao fly` and `mdao modes`: its
+    deck and mass (mdao.studies.simulate.aircraft_files), a flat Earth, trimmed in a steady glide (the
+    configurations have no propulsion model) at `speed` (m/s; default the configuration's flight speed)
+    and `altitude` (m; default its flight condition's: configured_altitude, raised to `clearance` for a
+    flight that needs room below it) by its pitch control, which is found as the cockpit finds it
+    (assign_levers, at the flight's angle of attack)."""
     from components.dynamics.simulate import InitialState
 
     from ..config import load_aircraft
@@ -540,11 +558,12 @@ def aircraft_simulation(config: Path, speed: float | None = None, altitude: floa
     f = ac.si.flight
     if speed is None:
         speed = f.speed if f.speed is not None else flight_state_of(ac, f.mach).speed
-    altitude = DEFAULT_ALTITUDE if altitude is None else altitude
+    if altitude is None:
+        altitude = max(configured_altitude(ac), clearance)
     names = [c.name for s in ac.config.surfaces for c in s.controls]
     if not names:
         raise ConfigError([Problem(str(file), "surfaces[].controls", None, "no control surface to fly with")])
-    spec = {"name": f"{ac.name}_fly", "units": "m", "vehicle": {"aircraft": str(Path(file).resolve())}, "earth": "flat",
+    spec = {"name": f"{ac.name}_glide", "units": "m", "vehicle": {"aircraft": str(Path(file).resolve())}, "earth": "flat",
             "initial": {"altitude": altitude}, "controls": {n: 0.0 for n in names}, "duration": 1.0,
             "output_step": RECORD_STEP, "integrator": {"method": "rk4", "step": STEP}}
     probe = LoadedSimulation(Path(file).parent / "fly.yaml", Simulation.model_validate(spec))

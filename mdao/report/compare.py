@@ -77,6 +77,8 @@ def markdown(cmp: Comparison) -> str:
             sm = st.result.static_margin
             rows.append([n, mach, st.result.x_np / _length(st.aircraft), "n/a" if sm is None else sm])
     out += ["## Neutral point and static margin", "", _table(["config", "Mach", "x_np (config length unit)", "static margin"], rows), ""]
+    if cmp.modes:
+        out += modes_section(cmp.modes)
     if cmp.lift_slope:
         out += ["## TBW-I lift-curve slope, alpha 2.5 deg, Mach 0.7 (thesis Table 4.9)", ""]
         aero = _tbw(cmp).config.fidelity.aero
@@ -101,6 +103,39 @@ def markdown(cmp: Comparison) -> str:
     if cmp.plots:
         out += ["## Spanwise loading and geometry plots", ""] + [f"![{p.stem}]({p.name})" for p in cmp.plots] + [""]
     return "\n".join(out)
+
+
+def modes_section(modes: dict) -> list[str]:
+    """Each configuration's 6-DOF modes (mdao.studies.compare.config_modes)."""
+    out = ["## Modes", "",
+           "The 6-DOF equations linearised on each configuration's deck (`mdao deck`: its own stages at its own",
+           "fidelity, with the drag build-up and the body terms), about a steady glide at its flight speed and",
+           "altitude (the configurations carry no propulsion model, so the glide stands in for level flight);",
+           "`mdao modes CONFIG` gives the same.", ""]
+    trims, rows = [], []
+    for name, found in modes.items():
+        if "error" in found:
+            trims.append([name, "n/a", "n/a", "n/a", found["error"]])
+            continue
+        t = found["trim"]
+        trims.append([name, t["alpha_deg"], t["flight_path_deg"],
+                      ", ".join(f"{k} {v:.3f}" for k, v in t["controls"].items()), ""])
+        for m in found["modes"]:
+            time_s = m.get("time_to_half_s", m.get("time_to_double_s"))
+            rows.append([name, m["name"], f"{m['eigenvalue'][0]:.4f} {m['eigenvalue'][1]:+.4f}j", m["frequency_rad_s"],
+                         m["damping"], ("half " if "time_to_half_s" in m else "double ") + f"{time_s:.3g}"])
+    out += [_table(["config", "alpha (deg)", "glide angle (deg)", "trimmed controls (deg)", "note"], trims), "",
+            _table(["config", "mode", "eigenvalue (1/s)", "frequency (rad/s)", "damping", "time to half/double (s)"], rows), ""]
+    return out
+
+
+def modes_csv(modes: dict) -> str:
+    lines = ["config,mode,real,imag,frequency_rad_s,damping,time_to_half_s,time_to_double_s"]
+    for name, found in modes.items():
+        for m in found.get("modes", []):
+            lines.append(f"{name},{m['name']},{m['eigenvalue'][0]!r},{m['eigenvalue'][1]!r},{m['frequency_rad_s']!r},"
+                         f"{m['damping']!r},{m.get('time_to_half_s', '')},{m.get('time_to_double_s', '')}")
+    return "\n".join(lines) + "\n"
 
 
 def thesis_section(rows: list[dict]) -> list[str]:
@@ -195,6 +230,8 @@ def write_report(cmp: Comparison, folder: Path) -> list[Path]:
         files["thesis_comparison.csv"] = thesis_csv(cmp.thesis)
     if cmp.lift_slope:
         files["lift_slope.csv"] = lift_slope_csv(cmp)
+    if cmp.modes:
+        files["modes.csv"] = modes_csv(cmp.modes)
     paths = []
     for name, text in files.items():
         write_atomic(folder / name, text)

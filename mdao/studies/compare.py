@@ -47,9 +47,11 @@ class Comparison:
     thesis: list = field(default_factory=list)  # rows of thesis_comparison
     seconds: float = 0.0
     plots: list = field(default_factory=list)  # spanwise plots written by write_report
+    modes: dict = field(default_factory=dict)  # config -> run_modes' result about its glide trim, or {"error": why}
 
 
-def run_compare(configs: list[LoadedAircraft], alphas: list[float], machs: list[float]) -> Comparison:
+def run_compare(configs: list[LoadedAircraft], alphas: list[float], machs: list[float], modes: bool = False) -> Comparison:
+    """The comparison; with `modes`, each configuration's 6-DOF modes too (config_modes)."""
     start = time.perf_counter()
     cmp = Comparison(configs, alphas, machs)
     derivative_alpha = DERIVATIVE_ALPHA if DERIVATIVE_ALPHA in alphas else alphas[len(alphas) // 2]
@@ -66,8 +68,23 @@ def run_compare(configs: list[LoadedAircraft], alphas: list[float], machs: list[
     if tbw is not None:
         cmp.lift_slope = lift_slope_breakdown(tbw, cmp.systems[tbw.name])
     cmp.thesis = thesis_comparison(configs, machs)
+    if modes:
+        for ac in configs:
+            cmp.modes[ac.name] = config_modes(ac)
     cmp.seconds = time.perf_counter() - start
     return cmp
+
+
+def config_modes(ac: LoadedAircraft) -> dict:
+    """The modes of a configuration's deck about a steady glide at its flight speed and altitude (`mdao modes
+    CONFIG`: mdao.fly.session.aircraft_simulation, mdao.studies.simulate.run_modes), or {"error": why}."""
+    from ..fly.session import aircraft_simulation
+    from .simulate import run_modes
+
+    try:
+        return run_modes(aircraft_simulation(ac.path))
+    except ValueError as exc:  # no mass block, no pitch control, no trim: said in the report, not hidden
+        return {"error": str(exc).splitlines()[0]}
 
 
 def lift_slope(system, alpha: float) -> float:

@@ -175,3 +175,13 @@ def test_a_state_outside_the_deck_is_reported(asw24):
     assert frame["beta"] == pytest.approx(40.0)
     assert frame["clamped"] == ["angleOfSideslip above the table range 20"]
     assert asw24.frame(0.0, asw24.flight.x)["clamped"] == []
+
+
+def test_fly_and_modes_refuse_a_configuration_without_mass(tmp_path, capsys):
+    """The ASW-24 with its mass block taken out: `mdao fly` and `mdao modes` name the file and the field."""
+    text = (CONFIGS / "asw24" / "aircraft.yaml").read_text().replace("../airfoils", str(CONFIGS / "airfoils"))
+    start, end = text.index("\nmass:"), text.index("\nflight:")
+    (tmp_path / "aircraft.yaml").write_text(text[:start] + text[end:])
+    for verb in ("fly", "modes"):
+        assert main([verb, str(tmp_path / "aircraft.yaml")]) == 2
+        assert "aircraft.yaml: mass: the configuration has no mass block" in capsys.readouterr().err
