@@ -235,7 +235,7 @@ def test_p92j_stall_minimum_speed(deck):
     """configs/p92j/stall.yaml: from the 90 km/h glide at 1000 m, a 1 kt/s stabilator deceleration into the
     stall (the P92-J's own deck, built into the test's cache). The minimum speed is within 3 % of
     sqrt(2 W / (rho S CL_max,trim)) with the trimmed CL_max of the performance stage (1.594 at 19 deg:
-    19.25 m/s); measured 18.90 m/s (-1.8 %), peak CL 1.64 at alpha 20.0 deg (the pitch rate's lift on
+    19.25 m/s); measured 18.86 m/s (-2.0 %; -1.8 % before the alpha-dot terms), alpha up to 20.6 deg (the pitch rate's lift on
     top), 83 m lost to the recovery. The lifting line's stall is gentle: the load factor falls when the
     stabilator pushes, not in an aerodynamic break (reported, not asserted)."""
     from components.atmosphere import isa
