@@ -43,3 +43,26 @@ def test_tbw_modes_in_the_comparison_report(tmp_path, capsys):
     assert 0.5 < phugoid["damping"] * np.sqrt(2) * lift_to_drag < 1.5
     assert found["short period"]["damping"] > 0.2 and found["Dutch roll"]["damping"] > 0.0
     assert found["spiral"]["eigenvalue"][0] < 0.0
+
+
+def test_tbw_holds_level_flight_for_60_s_hands_off():
+    """configs/tbw/level.yaml: the TBW-I's deck with a thrust along the body axis through the centre of mass
+    (configs/tbw/thrust.dml), trimmed level by elevator and throttle at its configured condition, flown 60 s
+    hands-off (DOP853, 1e-10): the altitude stays within 1 ft of the trim's (measured: 0.00 ft). The thrust
+    the trim finds balances the drag the glide trim implies: T / W within 2 % of tan(-gamma_glide) (the two
+    trims' lift coefficients differ by the thrust's share, T sin(alpha) / W, under 0.1 %)."""
+    from mdao.config import load_simulation
+    from mdao.studies.simulate import run_simulation
+
+    run = run_simulation(load_simulation(CONFIGS / "tbw" / "level.yaml"))
+    altitude = np.asarray(run["result"].outputs["altitudeMsl_ft"])
+    assert run["result"].outputs["time"][-1] == pytest.approx(60.0)
+    assert np.max(np.abs(altitude - altitude[0])) < 1.0
+    thrust_lbf = run["trim"].controls["throttle"] * 44400.0  # thrust.dml: throttle x 2 x 22,200 lbf
+    from mdao.fly.session import aircraft_simulation
+    from mdao.studies.simulate import run_trim
+
+    glide = run_trim(aircraft_simulation(CONFIGS / "tbw"))
+    vn, _, vd = glide.initial.velocity_ned
+    weight_lbf = load_aircraft(CONFIGS / "tbw").config.mass.mass * 32.174  # slug -> lbf
+    assert thrust_lbf / weight_lbf == pytest.approx(vd / vn, rel=0.02)
