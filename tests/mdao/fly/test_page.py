@@ -65,6 +65,16 @@ def test_cockpit_page_flies_records_and_replays(browser, cockpit, tmp_path):
     energy = np.array([f["altitude"] + f["tas"] ** 2 / (2 * 9.80665) for f in cockpit.session.flight.frames])
     assert np.max(np.diff(energy)) < 1e-3  # a glider: drag only takes energy away
 
+    # right pedal held (key X): the rudder moves to its trailing-edge sense for nose right, and back on release
+    ActionChains(browser).move_to_element_with_offset(view, 0, 0).key_down("x").perform()
+    wait.until(lambda d: d.execute_script("return window.mdaoFly.input.yaw") > 0.9)
+    t2 = flight_time(cockpit)
+    wait.until(lambda d: flight_time(cockpit) > t2 + 0.5)
+    rudder = cockpit.session.levers["yaw"]
+    assert cockpit.session.flight.frames[-1]["controls"]["yaw"] == pytest.approx(rudder.value(1.0), abs=0.5)
+    ActionChains(browser).key_up("x").perform()
+    wait.until(lambda d: d.execute_script("return window.mdaoFly.input.yaw") < 0.05)
+
     # a new flight (key R) records this one; it replays on the page
     browser.find_element("tag name", "body").send_keys("r")
     wait.until(lambda d: cockpit.session.flight.number == 2)
@@ -90,3 +100,79 @@ def test_cockpit_page_flies_records_and_replays(browser, cockpit, tmp_path):
     green = ((ground[:, 1] > ground[:, 0]) & (ground[:, 1] > ground[:, 2])).mean()
     assert sky_blue > 0.5 or green > 0.5  # the chase view is drawn (which part is sky depends on the attitude)
     assert float(np.std(image)) > 0.05
+
+
+def test_throttle_keys_on_a_powered_vehicle(browser, tmp_path):
+    """The F-16 (configs/sim/f16_fly.yaml, the compiled loop): the up-arrow key held opens the throttle
+    from its trimmed setting, the power lever follows, and the F-16 accelerates."""
+    from selenium.webdriver.common.action_chains import ActionChains
+    from selenium.webdriver.support.ui import WebDriverWait
+
+    cockpit = Cockpit(FlightSession(load_simulation(CONFIGS / "sim" / "f16_fly.yaml"), tmp_path / "flights"))
+    server = serve(cockpit, port=0)
+    threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.05}, daemon=True).start()
+    try:
+        browser.get(f"http://127.0.0.1:{server.server_address[1]}/")
+        wait = WebDriverWait(browser, WAIT, poll_frequency=0.05)
+        wait.until(lambda d: d.execute_script("return window.mdaoFly && window.mdaoFly.requests > 5"))
+        lever = cockpit.session.levers["throttle"]
+        start = cockpit.session.flight.frames[-1]
+        assert start["controls"]["throttle"] == pytest.approx(lever.neutral)
+        view = browser.find_element("id", "view")
+        ActionChains(browser).move_to_element_with_offset(view, 0, 0).key_down("\ue013").perform()  # arrow up
+        wait.until(lambda d: d.execute_script("return window.mdaoFly.input.throttle") > 0.95)
+        ActionChains(browser).key_up("\ue013").perform()
+        t0 = cockpit.session.flight.time
+        wait.until(lambda d: cockpit.session.flight.time > t0 + 2.0)
+        end = cockpit.session.flight.frames[-1]
+        assert end["controls"]["throttle"] >= lever.lower + 0.95 * (lever.upper - lever.lower)
+        assert end["tas"] > start["tas"] + 1.0
+        assert browser.execute_script("return window.mdaoFly.errors") == []
+    finally:
+        server.shutdown()
+        server.server_close()
+        cockpit.close()
+
+
+def test_the_server_refuses_bad_requests(tmp_path):
+    """The cockpit's HTTP routes, without a browser: a body that is not a JSON object (400), one too large
+    (413), an unknown route or flight (404), non-finite inputs (centred, never flown as NaN), and a path
+    that tries to leave the flights folder (404)."""
+    import json
+    import urllib.error
+    import urllib.request
+
+    cockpit = Cockpit(FlightSession(load_simulation(CONFIGS / "asw24" / "glide.yaml"), tmp_path / "flights"))
+    server = serve(cockpit, port=0)
+    threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.05}, daemon=True).start()
+    url = f"http://127.0.0.1:{server.server_address[1]}"
+
+    def post(path, body: bytes):
+        request = urllib.request.Request(url + path, data=body, headers={"Content-Type": "application/json"})
+        try:
+            with urllib.request.urlopen(request, timeout=30) as response:
+                return response.status, json.loads(response.read())
+        except urllib.error.HTTPError as err:
+            return err.code, json.loads(err.read())
+
+    def get(path):
+        try:
+            with urllib.request.urlopen(url + path, timeout=30) as response:
+                return response.status
+        except urllib.error.HTTPError as err:
+            return err.code
+
+    try:
+        assert post("/api/step", b"[1, 2]")[0] == 400
+        assert post("/api/step", b"{not json")[0] == 400
+        assert post("/api/step", b"{" + b" " * 5000 + b"}")[0] == 413
+        assert post("/api/nowhere", b"{}")[0] == 404
+        status, frame = post("/api/step", b'{"pitch": NaN, "roll": Infinity}')
+        assert status == 200 and frame["controls"]["pitch"] == pytest.approx(cockpit.session.levers["pitch"].neutral)
+        assert frame["controls"]["roll"] == 0.0
+        assert get("/api/flights/flight-999") == 404 and get("/api/flights/..%2F..%2Fetc") == 404
+        assert get("/nowhere") == 404 and get("/") == 200
+    finally:
+        server.shutdown()
+        server.server_close()
+        cockpit.close()
