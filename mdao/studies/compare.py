@@ -78,12 +78,13 @@ def run_compare(configs: list[LoadedAircraft], alphas: list[float], machs: list[
 def config_modes(ac: LoadedAircraft) -> dict:
     """The modes of a configuration's deck about a steady glide at its flight speed and altitude (`mdao modes
     CONFIG`: mdao.fly.session.aircraft_simulation, mdao.studies.simulate.run_modes), or {"error": why}."""
+    from ..config.loader import ConfigError
     from ..fly.session import aircraft_simulation
     from .simulate import run_modes
 
     try:
         return run_modes(aircraft_simulation(ac.path))
-    except ValueError as exc:  # no mass block, no pitch control, no trim: said in the report, not hidden
+    except (ConfigError, ValueError) as exc:  # no mass block, no pitch control, no trim: said in the report
         return {"error": str(exc).splitlines()[0]}
 
 

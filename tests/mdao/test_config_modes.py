@@ -66,3 +66,16 @@ def test_tbw_holds_level_flight_for_60_s_hands_off():
     vn, _, vd = glide.initial.velocity_ned
     weight_lbf = load_aircraft(CONFIGS / "tbw").config.mass.mass * 32.174  # slug -> lbf
     assert thrust_lbf / weight_lbf == pytest.approx(vd / vn, rel=0.02)
+
+
+def test_compare_modes_says_why_a_configuration_has_none(tmp_path, capsys):
+    """A configuration the modes cannot be had for (here the ASW-24 without its mass block, as an imported
+    OpenVSP model comes) is a row saying why in the report, and the comparison still completes."""
+    text = (CONFIGS / "asw24" / "aircraft.yaml").read_text().replace("../airfoils", str(CONFIGS / "airfoils"))
+    start, end = text.index("\nmass:"), text.index("\nflight:")
+    (tmp_path / "massless").mkdir()
+    (tmp_path / "massless" / "aircraft.yaml").write_text(text[:start] + text[end:])
+    assert main(["compare", str(tmp_path / "massless"), "--alpha", "2", "--modes", "--out", str(tmp_path / "out")]) == 0
+    capsys.readouterr()
+    report = (tmp_path / "out" / "compare.md").read_text()
+    assert "the configuration has no mass block" in report
