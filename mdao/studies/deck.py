@@ -59,7 +59,7 @@ BETAS = np.array([-20.0, -10.0, -5.0, 0.0, 5.0, 10.0, 20.0])
 DEFLECTIONS = np.array([-20.0, -15.0, -10.0, -7.5, -5.0, -2.5, 0.0, 2.5, 5.0, 7.5, 10.0, 15.0, 20.0])
 RATES = ("p_hat", "q_hat", "r_hat")
 LAG = "alphadot_hat"  # its own alpha range: the downwash lag needs solves at alpha +- 0.25 deg
-DECK_VERSION = 13
+DECK_VERSION = 12
 
 
 class DeckError(ValueError):
@@ -239,49 +239,27 @@ def _reach(values, solved) -> float:
     return max((abs(v) for v in values if abs(v) < bad), default=0.0)
 
 
-SUBSTEP = 1.0  # deg: the finest continuation step between two grid values (beta or a deflection)
-
-
 def _continued(model, alpha: float, values, condition_of) -> list:
     """Coefficients over one more variable (beta or a deflection) at an alpha, each solve starting from
-    its neighbour's circulation outwards from zero on the lifting line (as the alpha sweep does). Where a
-    grid step fails, it is walked again in steps of at most SUBSTEP from the last solved value, each
-    solve a guess for the next (past stall the line's solutions branch: a 5 deg step of sideslip at 24
-    deg alpha on the ASW-24 lands on no solution, 1 deg steps reach 20 deg)."""
+    its neighbour's circulation outwards from zero on the lifting line (as the alpha sweep does)."""
     base = getattr(model.base, "branch", None)  # the lifting line's continuation guesses (None: the lattice)
     values = np.asarray(values, float)
     out = [None] * len(values)
     start = int(np.argmin(np.abs(values)))
     key = round(alpha, 9)
     saved = None if base is None else base.get(key)
-
-    def solve(value):
-        result = model.coefficients(condition_of(value))
-        if base is not None:
-            base[key] = model.base._last[1].gamma
-        return result
-
     for order in (range(start, len(values)), range(start, -1, -1)):
         if base is not None and saved is not None:
             base[key] = saved
-        previous = None
         for i in order:
             if out[i] is not None:
-                previous = values[i]
                 continue
             try:
-                out[i] = solve(values[i])
+                out[i] = model.coefficients(condition_of(values[i]))
             except AeroModelError:
-                if base is None or previous is None:
-                    break
-                steps = int(np.ceil(abs(values[i] - previous) / SUBSTEP))
-                try:
-                    for value in np.linspace(previous, values[i], steps + 1)[1:]:
-                        out[i] = solve(value)
-                except AeroModelError:
-                    out[i] = None
-                    break  # the values beyond stay unsolved (None): continuation does not jump a failure
-            previous = values[i]
+                break  # the values beyond stay unsolved (None): continuation does not jump a failure
+            if base is not None:
+                base[key] = model.base._last[1].gamma
     if base is not None and saved is not None:
         base[key] = saved
     return out
