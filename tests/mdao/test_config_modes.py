@@ -19,8 +19,8 @@ G0 = 9.80665
 def test_tbw_modes_in_the_comparison_report(tmp_path, capsys):
     """`mdao compare configs/tbw --modes`: the report lists the TBW-I's five modes beside its derivatives,
     equal to `mdao modes configs/tbw`. The trim is at the configured density's ISA altitude (0.0006
-    slug/ft^3 = 0.3092 kg/m^3: 12.03 km) and speed (787.73 ft/s). Measured: glide -3.48 deg (L/D 16.4), phugoid 0.0553 rad/s
-    against Lanchester's 0.0578 (-4 %), damping 0.055 against 0.043; short period 2.2 rad/s, Dutch roll
+    slug/ft^3 = 0.3092 kg/m^3: 12.03 km) and speed (787.73 ft/s). Measured: glide -3.48 deg (L/D 16.4), phugoid 0.0546 rad/s
+    against Lanchester's 0.0578 (-5.5 %), damping 0.060 against 0.043; short period 2.2 rad/s, Dutch roll
     1.0 rad/s with damping 0.10, a stable spiral."""
     ac = load_aircraft(CONFIGS / "tbw")
     assert configured_altitude(ac) == pytest.approx(12.03e3, abs=10.0)  # ISA 1976: 0.3108 kg/m^3 at 12 km
