@@ -53,6 +53,7 @@ def jsbsim_c172() -> float | None:
         fdm = jsbsim.FGFDMExec(None)
         fdm.set_debug_level(0)
         fdm.load_model("c172x")
+    fdm.disable_output()  # the c172x's own output directive writes JSBout172B.csv into the working folder
     fdm.set_dt(1.0 / 120.0)
     fdm["ic/h-sl-ft"] = 5000.0
     fdm["ic/vc-kts"] = 100.0
