@@ -9,6 +9,7 @@ from __future__ import annotations
 import contextlib
 import os
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -49,19 +50,21 @@ def jsbsim_c172() -> float | None:
         import jsbsim
     except ImportError:
         return None
-    with _quiet_stdout():  # JSBSim's C++ banner goes to file descriptor 1, past sys.stdout
-        fdm = jsbsim.FGFDMExec(None)
-        fdm.set_debug_level(0)
-        fdm.load_model("c172x")
-    fdm.disable_output()  # the c172x's own output directive writes JSBout172B.csv into the working folder
-    fdm.set_dt(1.0 / 120.0)
-    fdm["ic/h-sl-ft"] = 5000.0
-    fdm["ic/vc-kts"] = 100.0
-    fdm.run_ic()
-    start = time.perf_counter()
-    for _ in range(60 * 120):
-        fdm.run()
-    return time.perf_counter() - start
+    # the c172x's own output directive writes JSBout172B.csv into the working folder: a temporary one
+    with tempfile.TemporaryDirectory() as folder, contextlib.chdir(folder):
+        with _quiet_stdout():  # JSBSim's C++ banner goes to file descriptor 1, past sys.stdout
+            fdm = jsbsim.FGFDMExec(None)
+            fdm.set_debug_level(0)
+            fdm.load_model("c172x")
+        fdm.disable_output()
+        fdm.set_dt(1.0 / 120.0)
+        fdm["ic/h-sl-ft"] = 5000.0
+        fdm["ic/vc-kts"] = 100.0
+        fdm.run_ic()
+        start = time.perf_counter()
+        for _ in range(60 * 120):
+            fdm.run()
+        return time.perf_counter() - start
 
 
 if __name__ == "__main__":
