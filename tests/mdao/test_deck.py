@@ -250,3 +250,46 @@ def test_p92j_stall_minimum_speed(deck):
                                     fixed_deflections=()))["stall"]
     v_stall = np.sqrt(2 * 450 * 9.80665 / (isa(1000.0).density * ac.si.reference.area * stall["CL_max_trimmed"]))
     assert speed[t < 16.0].min() == pytest.approx(v_stall, rel=0.03)
+
+
+def test_p92j_three_consecutive_stalls(deck):
+    """configs/p92j/three_stalls.yaml: three power-off stalls in a row from the 90 km/h glide at 1000 m, driven by
+    the stabilator history three_stalls.csv (made by a scripted pilot, three_stalls_pilot.py; the seed's own
+    flight-test history is not public). Per stall, reported: the minimum speed, the g-break (the lift
+    coefficient's peak, from the deck's forces, and the load factor's fall after it) and the altitude lost
+    from the break until the flight path is back at the glide's. Measured: 18.17 / 18.17 / 18.13 m/s (the
+    trimmed CL_max's quasi-static stall speed at 1000 m: 19.25 m/s; the pull's pitch rate adds lift), peak CL
+    1.81 / 1.80 / 1.74 at the break, 28.6 / 28.8 / 28.7 m lost. Asserted: three stalls, each past the trimmed
+    CL_max's 19 deg of alpha, the load factor falling within 0.25 s after the CL peak, and each minimum speed
+    within 0.5 % of the first (the recovery returns the aircraft to the same glide)."""
+    from components.atmosphere import isa
+    from components.dynamics.units import FT, LBF
+    from mdao.config import load_simulation
+    from mdao.studies.simulate import run_simulation
+
+    out = run_simulation(load_simulation(CONFIGS / "p92j" / "three_stalls.yaml"))["result"].outputs
+    t = np.asarray(out["time"])
+    speed = np.asarray(out["trueAirspeed_nmi_h"]) * 1852.0 / 3600.0
+    altitude = np.asarray(out["altitudeMsl_ft"]) * FT
+    alpha = np.radians(np.asarray(out["angleOfAttack_deg"]))
+    ac = load_aircraft(CONFIGS / "p92j")
+    weight, area = ac.si.mass.mass * 9.80665, ac.si.reference.area
+    fx, fz = (np.asarray(out[f"aero_bodyForce_lbf_{a}"]) * LBF for a in "XZ")
+    density = np.array([isa(h).density for h in altitude])
+    lift = (fx * np.sin(alpha) - fz * np.cos(alpha)) / (0.5 * density * speed**2 * area)
+    load = -fz / weight
+    gamma = np.arcsin(np.asarray(out["altitudeRateWrtMsl_ft_min"]) * FT / 60.0 / speed)
+    slow = np.flatnonzero(np.diff((speed < 20.0).astype(int)))  # in and out of each stall's slow part
+    assert len(slow) == 6
+    minima, report = [], []
+    for enter, leave in zip(slow[::2] + 1, slow[1::2] + 1):
+        window = slice(enter - 80, leave)
+        peak = window.start + int(np.argmax(lift[window]))
+        falling = peak + int(np.argmin(np.gradient(load, t)[peak:peak + 20]))
+        recovered = np.flatnonzero((t > t[peak] + 1.0) & (gamma > gamma[0]))[0]
+        minima.append(speed[enter:leave].min())
+        report.append((minima[-1], lift[peak], altitude[peak] - altitude[recovered]))
+        assert np.degrees(alpha[window]).max() > 19.0
+        assert t[falling] - t[peak] <= 0.25
+        assert altitude[peak] - altitude[recovered] > 0.0
+    assert np.allclose(minima, minima[0], rtol=5e-3), report
