@@ -787,9 +787,7 @@ def fly_target(target: str, speed: float | None, altitude: float | None, clearan
 
 def cmd_fly(args) -> int:
     from .fly.server import Cockpit, serve
-    from .fly.session import FlightSession
-
-    from .fly.session import DEFAULT_ALTITUDE
+    from .fly.session import DEFAULT_ALTITUDE, FlightSession
 
     loaded = fly_target(args.target, args.speed, args.altitude, clearance=DEFAULT_ALTITUDE)
     folder = Path(args.out) if args.out else Path("results") / "fly" / loaded.simulation.name
