@@ -7,7 +7,8 @@ page that stalls slows the flight down instead of jumping it), and nothing flies
 or while paused. Routes (JSON unless said):
 - GET / : the page (mdao/fly/page.html);
 - GET /api/info : the vehicle, its levers, the trim, the aircraft's outline in body axes (m);
-- POST /api/step {pitch, roll, yaw, throttle, paused}: fly, return the instruments' frame;
+- POST /api/step {pitch, roll, yaw, throttle, <a control with no axis>: its value, paused}: fly, return
+  the instruments' frame;
 - POST /api/reset : record the flight (in the background) and start a new one from the trim;
 - POST /api/save : record the flight under way now;
 - GET /api/flights : the recorded flights; GET /api/flights/NAME : one flight's frames, for replay.
@@ -25,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .session import FlightSession, FlyError, recorded_flights
+from .session import RECORD_STEP, FlightSession, FlyError, recorded_flights
 
 PAGE = Path(__file__).with_name("page.html")
 MAX_BODY = 4096  # bytes: a step request is well under 200
@@ -75,7 +76,7 @@ class Cockpit:
             trim = trim_summary(s.trim)
         return {"name": s.source.simulation.name, "file": str(s.source.path), "levers": {a: lv.as_dict() for a, lv in
                                                                                        s.levers.items()},
-                "notes": s.notes, "trim": trim, "outline": self.outline, "record_step": 0.05,
+                "notes": s.notes, "trim": trim, "outline": self.outline, "record_step": RECORD_STEP,
                 "frame": s.flight.frames[0], "results": str(s.folder)}
 
     def step(self, body: dict) -> dict:
