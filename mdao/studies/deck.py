@@ -20,11 +20,14 @@ Each table has its own alpha range, outwards from zero: the base's and the rates
 converges (the continuation sweep); the beta table's and each control's grid is the widest (never
 below +-5 deg) whose solves converge over -10 to 20 deg alpha, and its range runs as far as they do.
 Beyond its range the simulator holds a table's end values (the DAVE-ML files say so, and the simulator
-logs each clamp). Nothing is interpolated across a gap. All of it is listed in the deck's header. On the
-ASW-24 the sideslip table stops near 23 deg alpha and the rudder's near 35 (the aileron's reaches 90
-since the section polars cover +/-180 deg): past stall those asymmetric solves have no converged
-solution yet, while the symmetric line goes on. The alpha-dot
-derivatives are in the deck since version 12.
+logs each clamp). Nothing is interpolated across a gap. All of it is listed in the deck's header. A grid
+step that fails is walked again in 1 deg substeps (since version 13): on the ASW-24 the sideslip and
+rudder tables reach 35 deg alpha (the sideslip's stopped near 23 before), the aileron's 90 since the
+section polars cover +/-180 deg; beyond, those asymmetric solves have no converged solution yet, while
+the symmetric line goes on. The alpha-dot derivatives are in the deck since version 12. On the lifting
+line, beta and the first control are walked by a second process (a fresh interpreter, `python -m
+mdao.studies.deck`) while this one walks the rest: the same tables, the ASW-24's built cold in 23 s
+instead of 38 s on this 2-core machine.
 The deck is cached on disk (MDAO_AERO_CACHE/decks, default ~/.cache/mdao-aero/decks), keyed by the
 configuration's validated content, the files it reads and the deck settings.
 """
@@ -59,7 +62,7 @@ BETAS = np.array([-20.0, -10.0, -5.0, 0.0, 5.0, 10.0, 20.0])
 DEFLECTIONS = np.array([-20.0, -15.0, -10.0, -7.5, -5.0, -2.5, 0.0, 2.5, 5.0, 7.5, 10.0, 15.0, 20.0])
 RATES = ("p_hat", "q_hat", "r_hat")
 LAG = "alphadot_hat"  # its own alpha range: the downwash lag needs solves at alpha +- 0.25 deg
-DECK_VERSION = 12
+DECK_VERSION = 13
 
 
 class DeckError(ValueError):
@@ -123,45 +126,18 @@ def build_deck(ac: LoadedAircraft, method: str | None = None, alphas=None, betas
                      for r in sweep if not r.converged]
     controls = tuple(model.controls)
     grids = {"beta": np.asarray(betas, float), **{c: np.asarray(deflections, float) for c in controls}}
-    per_alpha = {}  # alpha -> (zero, rate columns, {grid: [coefficients or None per value]})
-    narrowed = {}
-    start = int(np.argmin(np.abs(alphas)))
-    # Outwards from zero. The base (alpha-only) coefficients and the rates go as far as the line converges;
-    # each grid (beta, each control) as far as it still reaches +-MIN_HALF_RANGE: its table ends there
-    # (the simulator clamps its alpha beyond, as the header says), never bridging a gap.
-    lag_alphas = set()
-    for order in (range(start, len(alphas)), range(start - 1, -1, -1)):
-        active, lag_on = set(grids), True
-        for i in order:
-            a = float(alphas[i])
-            if any(abs(a - x) < 1e-9 for x, _ in left_out):
-                break
-            try:
-                zero = model.coefficients(Condition(alpha=a))
-                columns = {r: derivative_column(model, Condition(alpha=a), r) for r in RATES}
-            except AeroModelError as err:
-                left_out.append((a, str(err)))
-                break
-            if lag_on:
-                try:
-                    columns[LAG] = derivative_column(model, Condition(alpha=a), LAG)
-                    lag_alphas.add(a)
-                except AeroModelError as err:
-                    lag_on = False
-                    narrowed[f"{LAG} alphas"] = (f"stops before {a:g} deg ({err}); beyond, the simulator holds its "
-                                                 "end values")
-            solved = {}
-            for name in sorted(active):
-                if name == "beta":
-                    solved[name] = _continued(model, a, grids[name], lambda b, a=a: Condition(alpha=a, beta=float(b)))
-                else:
-                    solved[name] = _continued(model, a, grids[name],
-                                              lambda d, c=name, a=a: Condition(alpha=a, deflections={c: float(d)}))
-            for name in list(solved):
-                if _reach(grids[name], solved[name]) < min(MIN_HALF_RANGE, max(abs(grids[name]))):
-                    active.discard(name)  # no table of this grid can reach this alpha: stop solving it
-                    del solved[name]
-            per_alpha[a] = (zero, columns, solved)
+    # the grids are independent of one another (each walk starts from the sweep's branch), so on the lifting
+    # line half of them are walked by a second process while this one walks the rest: the same tables
+    other = _second_half(grids) if method == "lifting_line" and (os.cpu_count() or 1) > 1 else []
+    pending = _start_walk(ac, method, alphas, betas, deflections, other) if other else None
+    here = [name for name in grids if pending is None or name not in other]
+    per_alpha, left_out, narrowed, lag_alphas = _walk(model, alphas, left_out, grids, here, with_rates=True)
+    if pending is not None:
+        theirs = pending.result()
+        if theirs is None or sorted(theirs) != sorted(per_alpha):  # walk them here after all: the same tables
+            theirs = {a: solved for a, (_, _, solved) in _walk(model, alphas, left_out, grids, other, False)[0].items()}
+        for a, solved in theirs.items():
+            per_alpha[a][2].update(solved)
     kept = sorted(per_alpha)
     if len(kept) < 2:
         raise DeckError(f"{ac.path}: fewer than two alphas converged for the deck: "
@@ -203,6 +179,113 @@ def build_deck(ac: LoadedAircraft, method: str | None = None, alphas=None, betas
                 sideslip=sideslip)
 
 
+def _walk(model, alphas, left_out: list, grids: dict, names: list, with_rates: bool):
+    """Outwards from zero alpha: the base (alpha-only) coefficients and, with_rates, the rate and alpha-dot
+    derivatives go as far as the line converges; each grid of `names` (beta, a control) as far as it still
+    reaches +-MIN_HALF_RANGE: its table ends there (the simulator clamps its alpha beyond, as the header
+    says), never bridging a gap. Returns (alpha -> (zero, rate columns, {grid: solved}), left_out,
+    narrowed, alpha-dot alphas)."""
+    per_alpha, narrowed, lag_alphas = {}, {}, set()
+    left_out = list(left_out)
+    start = int(np.argmin(np.abs(alphas)))
+    for order in (range(start, len(alphas)), range(start - 1, -1, -1)):
+        active, lag_on = set(names), with_rates
+        for i in order:
+            a = float(alphas[i])
+            if any(abs(a - x) < 1e-9 for x, _ in left_out):
+                break
+            try:
+                zero = model.coefficients(Condition(alpha=a))
+                columns = {r: derivative_column(model, Condition(alpha=a), r) for r in RATES} if with_rates else {}
+            except AeroModelError as err:
+                left_out.append((a, str(err)))
+                break
+            if lag_on:
+                try:
+                    columns[LAG] = derivative_column(model, Condition(alpha=a), LAG)
+                    lag_alphas.add(a)
+                except AeroModelError as err:
+                    lag_on = False
+                    narrowed[f"{LAG} alphas"] = (f"stops before {a:g} deg ({err}); beyond, the simulator holds its "
+                                                 "end values")
+            solved = {}
+            for name in sorted(active):
+                if name == "beta":
+                    solved[name] = _continued(model, a, grids[name], lambda b, a=a: Condition(alpha=a, beta=float(b)))
+                else:
+                    solved[name] = _continued(model, a, grids[name],
+                                              lambda d, c=name, a=a: Condition(alpha=a, deflections={c: float(d)}))
+            for name in list(solved):
+                if _reach(grids[name], solved[name]) < min(MIN_HALF_RANGE, max(abs(grids[name]))):
+                    active.discard(name)  # no table of this grid can reach this alpha: stop solving it
+                    solved[name] = None
+            per_alpha[a] = (zero, columns, {k: v for k, v in solved.items() if v is not None})
+    return per_alpha, left_out, narrowed, lag_alphas
+
+
+def _second_half(grids: dict) -> list:
+    """The grids the second process walks: beta and the first control, against the other controls, the base
+    and the rates here (measured on the ASW-24's line, -20 to 25 deg: beta 4.6 s, aileron 2.1 s, elevator
+    1.2 s, rudder 5.7 s, the base and rates about 3 s, and the second process's start-up about 3.5 s)."""
+    names = list(grids)
+    return names[:2] if len(names) >= 3 else []
+
+
+class _Walk:
+    """The second process's walk: a fresh interpreter (`python -m mdao.studies.deck IN OUT`, not a fork of
+    this one, and never a re-run of the caller's script) reading its arguments from a pickle file and
+    writing its result to another."""
+
+    def __init__(self, arguments: tuple):
+        import pickle
+        import subprocess
+        import sys
+        import tempfile
+
+        self.folder = tempfile.TemporaryDirectory(prefix="mdao-deck-")
+        self.inputs, self.outputs = Path(self.folder.name) / "in.pickle", Path(self.folder.name) / "out.pickle"
+        self.inputs.write_bytes(pickle.dumps(arguments))
+        self.process = subprocess.Popen([sys.executable, "-m", "mdao.studies.deck", str(self.inputs), str(self.outputs)],
+                                        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+
+    def result(self) -> dict | None:
+        """{alpha: {grid: solved}}, or None if the process failed (the caller then walks those grids itself)."""
+        import pickle
+
+        _, err = self.process.communicate()
+        try:
+            return pickle.loads(self.outputs.read_bytes()) if self.process.returncode == 0 else None
+        except (OSError, pickle.UnpicklingError):
+            return None
+        finally:
+            self.error = err.decode(errors="replace").strip()
+            self.folder.cleanup()
+
+
+def _start_walk(ac, method, alphas, betas, deflections, names):
+    """The second process walking `names`, or None where none can be started."""
+    try:
+        return _Walk((ac, method, np.asarray(alphas, float), np.asarray(betas, float), np.asarray(deflections, float),
+                      list(names)))
+    except (OSError, TypeError, AttributeError):  # no interpreter to start, or a configuration that does not pickle
+        return None
+
+
+def _walk_elsewhere(ac, method, alphas, betas, deflections, names) -> dict:
+    """In the second process: the same model and continuation sweep (deterministic: the same branch), then the
+    walk of `names`; alpha -> {grid: solved}."""
+    from .aircraft import aircraft_model
+
+    model = aircraft_model(ac, flight_state_of(ac, ac.si.flight.mach), method)
+    sweep = model.base.line.sweep(alphas)
+    model.base.branch = {round(float(r.alpha), 9): r.gamma for r in sweep if r.converged}
+    left_out = [(float(r.alpha), "") for r in sweep if not r.converged]
+    controls = tuple(model.controls)
+    grids = {"beta": betas, **{c: deflections for c in controls}}
+    per_alpha, _, _, _ = _walk(model, alphas, left_out, grids, names, with_rates=False)
+    return {a: solved for a, (_, _, solved) in per_alpha.items()}
+
+
 MIN_HALF_RANGE = 5.0  # deg: a beta or deflection grid is never narrowed below +-5 deg
 TABLE_ALPHA_TARGET = (-10.0, 20.0)  # deg: each table's grid is the widest that still covers these alphas
 
@@ -239,27 +322,49 @@ def _reach(values, solved) -> float:
     return max((abs(v) for v in values if abs(v) < bad), default=0.0)
 
 
+SUBSTEP = 1.0  # deg: the finest continuation step between two grid values (beta or a deflection)
+
+
 def _continued(model, alpha: float, values, condition_of) -> list:
     """Coefficients over one more variable (beta or a deflection) at an alpha, each solve starting from
-    its neighbour's circulation outwards from zero on the lifting line (as the alpha sweep does)."""
+    its neighbour's circulation outwards from zero on the lifting line (as the alpha sweep does). Where a
+    grid step fails, it is walked again in steps of at most SUBSTEP from the last solved value, each
+    solve a guess for the next (past stall the line's solutions branch: a 5 deg step of sideslip at 24
+    deg alpha on the ASW-24 lands on no solution, 1 deg steps reach 20 deg)."""
     base = getattr(model.base, "branch", None)  # the lifting line's continuation guesses (None: the lattice)
     values = np.asarray(values, float)
     out = [None] * len(values)
     start = int(np.argmin(np.abs(values)))
     key = round(alpha, 9)
     saved = None if base is None else base.get(key)
+
+    def solve(value):
+        result = model.coefficients(condition_of(value))
+        if base is not None:
+            base[key] = model.base._last[1].gamma
+        return result
+
     for order in (range(start, len(values)), range(start, -1, -1)):
         if base is not None and saved is not None:
             base[key] = saved
+        previous = None
         for i in order:
             if out[i] is not None:
+                previous = values[i]
                 continue
             try:
-                out[i] = model.coefficients(condition_of(values[i]))
+                out[i] = solve(values[i])
             except AeroModelError:
-                break  # the values beyond stay unsolved (None): continuation does not jump a failure
-            if base is not None:
-                base[key] = model.base._last[1].gamma
+                if base is None or previous is None:
+                    break
+                steps = int(np.ceil(abs(values[i] - previous) / SUBSTEP))
+                try:
+                    for value in np.linspace(previous, values[i], steps + 1)[1:]:
+                        out[i] = solve(value)
+                except AeroModelError:
+                    out[i] = None
+                    break  # the values beyond stay unsolved (None): continuation does not jump a failure
+            previous = values[i]
     if base is not None and saved is not None:
         base[key] = saved
     return out
@@ -280,3 +385,11 @@ def deck_file(ac: LoadedAircraft, method: str | None = None) -> Path:
         write_deck(deck, tmp)
         tmp.replace(path)  # whole or absent: a killed build never leaves half a deck in the cache
     return path
+
+
+if __name__ == "__main__":  # the second process of build_deck (_Walk)
+    import pickle
+    import sys
+
+    arguments = pickle.loads(Path(sys.argv[1]).read_bytes())
+    Path(sys.argv[2]).write_bytes(pickle.dumps(_walk_elsewhere(*arguments)))

@@ -160,9 +160,9 @@ def test_asw24_gliding_turn_at_45_deg_bank(deck, capsys):
 
 
 def test_a_flight_beyond_the_deck_stops_where_declared(deck, tmp_path, capsys):
-    """Full up elevator from a glide: alpha passes the end of the deck's first table to end (the ailerons'
-    near 20 deg); with outside_tables: stop the run ends there and names the variable and the limit; a
-    configuration without mass is refused, naming the field."""
+    """Full up elevator from a glide: alpha passes the end of the deck's first table to end (the sideslip's
+    and the rudder's, 35 deg); with outside_tables: stop the run ends there and names the variable and the
+    limit; a configuration without mass is refused, naming the field."""
     sim = tmp_path / "pitch_up.yaml"
     sim.write_text(f"""name: asw24_pitch_up
 units: m
@@ -180,7 +180,7 @@ outside_tables: stop
 
     assert "left a model's range at t = " in out
     ends = re.search(r"angleOfAttack above the table range ([0-9.]+)", out)
-    assert ends and 15.0 <= float(ends.group(1)) <= 25.0  # the first table to end (the ailerons' near 20 deg)
+    assert ends and 30.0 <= float(ends.group(1)) <= 40.0  # the first table to end (sideslip and rudder, 35 deg)
     text = (CONFIGS / "asw24" / "aircraft.yaml").read_text().replace("../airfoils", str(CONFIGS / "airfoils"))
     start, end = text.index("\nmass:"), text.index("\nflight:")
     (tmp_path / "aircraft.yaml").write_text(text[:start] + text[end:])
@@ -293,3 +293,38 @@ def test_p92j_three_consecutive_stalls(deck):
         assert t[falling] - t[peak] <= 0.25
         assert altitude[peak] - altitude[recovered] > 0.0
     assert np.allclose(minima, minima[0], rtol=5e-3), report
+
+
+def test_deck_built_on_two_processes_equals_one(monkeypatch):
+    """On the lifting line the deck walks beta and the first control in a second process (a fresh
+    interpreter) while this one walks the others: every table equals the one-process build exactly, also
+    past stall (24 deg), and where the second process fails its grids are walked here instead."""
+    import os
+
+    import mdao.studies.deck as deck_module
+
+    ac = load_aircraft(CONFIGS / "asw24")
+    alphas = [-4.0, 0.0, 4.0, 22.0, 24.0]
+
+    def tables(d):
+        return (d.alphas.tolist(), {k: v.tolist() for k, v in d.base.items()}, {k: v.tolist() for k, v in d.sideslip.items()},
+                {c: {k: v.tolist() for k, v in inc.items()} for c, inc in d.increments.items()},
+                {r: {k: v.tolist() for k, v in col.items()} for r, col in d.rates.items()},
+                {k: np.asarray(v).tolist() for k, v in d.table_alphas.items()}, d.sources)
+
+    started = []
+    real_start = deck_module._start_walk
+    monkeypatch.setattr(deck_module, "_start_walk", lambda *a: started.append(a[-1]) or real_start(*a))
+    monkeypatch.setattr(os, "cpu_count", lambda: 2)
+    two = tables(deck_module.build_deck(ac, alphas=alphas))
+    assert started == [["beta", "aileron"]]
+
+    class Failed:
+        def result(self):
+            return None
+
+    monkeypatch.setattr(deck_module, "_start_walk", lambda *a: Failed())
+    fallback = tables(deck_module.build_deck(ac, alphas=alphas))
+    monkeypatch.setattr(os, "cpu_count", lambda: 1)
+    one = tables(deck_module.build_deck(ac, alphas=alphas))
+    assert two == one and fallback == one
