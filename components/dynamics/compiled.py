@@ -94,13 +94,24 @@ def sample_controls(schedule, times: np.ndarray, h: float):
     start, size, _ = rk4_steps(times, h)
     samples = [[schedule(t), schedule(t + 0.5 * dt), schedule(t + dt)] for t, dt in zip(start, size)]
     names = sorted({name for stages in samples for values in stages for name in values})
-    controls = np.full((start.size, 3, len(names)), np.nan)
+    return names, _stage_array(samples, names)
+
+
+def stage_controls(schedule, start: np.ndarray, size: np.ndarray, names: list[str]) -> np.ndarray:
+    """The controls of given steps (start, size) at their three stage times, laid out as sample_controls
+    lays them out (a run flown in pieces, mdao fly, samples each piece so)."""
+    return _stage_array([[schedule(t), schedule(t + 0.5 * dt), schedule(t + dt)] for t, dt in zip(start, size)],
+                        names)
+
+
+def _stage_array(samples: list, names: list[str]) -> np.ndarray:
+    controls = np.full((len(samples), 3, len(names)), np.nan)
     for s, stages in enumerate(samples):
         for stage, values in enumerate(stages):
             for k, name in enumerate(names):
                 if name in values:
                     controls[s, stage, k] = values[name]
-    return names, controls
+    return controls
 
 
 def plan(vehicle, earth, wind, control_names: list[str]):

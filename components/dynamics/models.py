@@ -243,10 +243,16 @@ def model_warnings(model) -> list[str]:
     return own + (model_warnings(model.plant) if hasattr(model, "plant") else [])
 
 
-def limit_logs(model) -> list[LimitLog]:
-    """The limit logs of a force model and of everything inside it (parts of a combination, the plant
-    under a controller)."""
-    logs = [model.warnings] if isinstance(getattr(model, "warnings", None), LimitLog) else []
+def force_models(model) -> list:
+    """A force model and everything inside it (parts of a combination, the plant under a controller)."""
+    if model is None:
+        return []
+    found = [model]
     for inner in list(getattr(model, "parts", ())) + ([model.plant] if hasattr(model, "plant") else []):
-        logs += limit_logs(inner)
-    return logs
+        found += force_models(inner)
+    return found
+
+
+def limit_logs(model) -> list[LimitLog]:
+    """The limit logs of a force model and of everything inside it."""
+    return [m.warnings for m in force_models(model) if isinstance(getattr(m, "warnings", None), LimitLog)]

@@ -254,6 +254,16 @@ def _leaving_tables(vehicle, earth, schedule, wind):
     return leaving
 
 
+def rk4_step(rhs, t: float, x: np.ndarray, dt: float) -> np.ndarray:
+    """One classical Runge-Kutta step of dx/dt = rhs(t, x): the one formula of every fixed-step run in
+    Python (simulate's, and the live flight's, which its recording must reproduce to the last bit)."""
+    k1 = rhs(t, x)
+    k2 = rhs(t + 0.5 * dt, x + 0.5 * dt * k1)
+    k3 = rhs(t + 0.5 * dt, x + 0.5 * dt * k2)
+    k4 = rhs(t + dt, x + dt * k3)
+    return x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+
+
 def _rk4(rhs, x0, times, h, leaving=None):
     """Classical fixed-step Runge-Kutta over rk4_steps; with `leaving`, the run ends after the first
     step that ends outside a model's range (the result keeps the output times before it, as
@@ -261,11 +271,7 @@ def _rk4(rhs, x0, times, h, leaving=None):
     states = [x0]
     x = x0.copy()
     for t, dt, at_output in zip(*rk4_steps(times, h)):
-        k1 = rhs(t, x)
-        k2 = rhs(t + 0.5 * dt, x + 0.5 * dt * k1)
-        k3 = rhs(t + 0.5 * dt, x + 0.5 * dt * k2)
-        k4 = rhs(t + dt, x + dt * k3)
-        x = x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        x = rk4_step(rhs, t, x, dt)
         outside = leaving(t + dt, x) if leaving is not None else ""
         if outside:
             return np.array(states), f"left a model's range at t = {t + dt:.3f} s: {outside}"
@@ -334,4 +340,4 @@ def outputs(vehicle: Vehicle, earth, times: np.ndarray, states: np.ndarray, sche
 
 
 __all__ = ["AirData", "FlatEarth", "InitialState", "Result", "RotatingEarth", "SimulationError", "Vehicle",
-           "air_data", "derivatives_and_air", "initial_vector", "outputs", "simulate"]
+           "air_data", "derivatives_and_air", "rk4_step", "initial_vector", "outputs", "simulate"]

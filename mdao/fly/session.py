@@ -37,9 +37,9 @@ import yaml
 
 from components.dynamics.daveml import DaveModel
 from components.dynamics.earth import FlatEarth
-from components.dynamics.models import DavePropulsion
-from components.dynamics.simulate import (SimulationError, air_data, derivatives_and_air, initial_vector, rk4_steps,
-                                          state_derivatives)
+from components.dynamics.models import DavePropulsion, force_models
+from components.dynamics.simulate import (SimulationError, air_data, derivatives_and_air, initial_vector, rk4_step,
+                                          rk4_steps, state_derivatives)
 from components.dynamics.units import DEG
 
 from ..config.loader import LoadedSimulation
@@ -97,12 +97,8 @@ class Lever:
 
 def models_of(forces) -> list[tuple[DaveModel, object]]:
     """Every DAVE-ML model in a force model, with the object that holds it (aero, propulsion, law)."""
-    if forces is None:
-        return []
-    found = [(getattr(forces, a), forces) for a in ("model", "law") if isinstance(getattr(forces, a, None), DaveModel)]
-    for inner in list(getattr(forces, "parts", ())) + ([forces.plant] if hasattr(forces, "plant") else []):
-        found += models_of(inner)
-    return found
+    return [(getattr(m, a), m) for m in force_models(forces) for a in ("model", "law")
+            if isinstance(getattr(m, a, None), DaveModel)]
 
 
 def control_range(forces, name: str) -> tuple[float, float, str] | None:
@@ -403,11 +399,7 @@ class FlightSession:
         if self._compiled is not None:
             from components.dynamics import compiled
 
-            controls = np.empty((start.size, 3, len(self.control_names)))
-            for s, (t, dt) in enumerate(zip(start, size)):
-                for stage, when in enumerate((t, t + 0.5 * dt, t + dt)):
-                    values = self.schedule(when)
-                    controls[s, stage] = [values[n] for n in self.control_names]
+            controls = compiled.stage_controls(self.schedule, start, size, self.control_names)
             states, status, when = compiled.fly_steps(self.vehicle, self.earth, x0, start, size,
                                                       np.ones(start.size, dtype=bool), controls, self._compiled)
             if status == compiled.NON_FINITE:
@@ -416,16 +408,13 @@ class FlightSession:
                 raise SimulationError(f"t = {when:.2f} s: altitude outside the ISA model's range")
             return states[1:]
         inverse = self.vehicle.mass.inverse
+
+        def rhs(t, x):
+            return state_derivatives(self.vehicle, self.earth, t, x, self.schedule(t), inverse)
+
         out, x = [], x0.copy()
         for t, dt in zip(start, size):
-            def rhs(tt, xx):
-                return state_derivatives(self.vehicle, self.earth, tt, xx, self.schedule(tt), inverse)
-
-            k1 = rhs(t, x)
-            k2 = rhs(t + 0.5 * dt, x + 0.5 * dt * k1)
-            k3 = rhs(t + 0.5 * dt, x + 0.5 * dt * k2)
-            k4 = rhs(t + dt, x + dt * k3)
-            x = x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+            x = rk4_step(rhs, t, x, dt)
             out.append(x)
         return np.array(out)
 

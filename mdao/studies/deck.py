@@ -110,20 +110,10 @@ def _cache_dir() -> Path:
 def build_deck(ac: LoadedAircraft, method: str | None = None, alphas=None, betas=BETAS,
                deflections=DEFLECTIONS) -> Deck:
     """Tabulate the configuration's complete model at its configured flight state (see module docstring)."""
-    from .aircraft import aircraft_model
-
     method = method or ac.config.fidelity.aero.method
-    f = ac.si.flight
-    state = flight_state_of(ac, f.mach)
-    model = aircraft_model(ac, state, method)
     alphas = np.asarray(alphas if alphas is not None else
                         (ALPHA_LIFTING_LINE if method == "lifting_line" else ALPHA_LATTICE), float)
-    left_out = []
-    if method == "lifting_line":
-        sweep = model.base.line.sweep(alphas)
-        model.base.branch = {round(float(r.alpha), 9): r.gamma for r in sweep if r.converged}
-        left_out += [(float(r.alpha), f"the continuation sweep did not converge (residual {r.residual:.1e})")
-                     for r in sweep if not r.converged]
+    model, left_out = _model_on_branch(ac, method, alphas)
     controls = tuple(model.controls)
     grids = {"beta": np.asarray(betas, float), **{c: np.asarray(deflections, float) for c in controls}}
     # the grids are independent of one another (each walk starts from the sweep's branch), so on the lifting
@@ -271,15 +261,24 @@ def _start_walk(ac, method, alphas, betas, deflections, names):
         return None
 
 
-def _walk_elsewhere(ac, method, alphas, betas, deflections, names) -> dict:
-    """In the second process: the same model and continuation sweep (deterministic: the same branch), then the
-    walk of `names`; alpha -> {grid: solved}."""
+def _model_on_branch(ac, method: str, alphas) -> tuple:
+    """(the complete model at the configured flight state, the alphas its continuation sweep left out):
+    on the lifting line every later solve at an alpha starts from that sweep's circulation."""
     from .aircraft import aircraft_model
 
     model = aircraft_model(ac, flight_state_of(ac, ac.si.flight.mach), method)
+    if method != "lifting_line":
+        return model, []
     sweep = model.base.line.sweep(alphas)
     model.base.branch = {round(float(r.alpha), 9): r.gamma for r in sweep if r.converged}
-    left_out = [(float(r.alpha), "") for r in sweep if not r.converged]
+    return model, [(float(r.alpha), f"the continuation sweep did not converge (residual {r.residual:.1e})")
+                   for r in sweep if not r.converged]
+
+
+def _walk_elsewhere(ac, method, alphas, betas, deflections, names) -> dict:
+    """In the second process: the same model and continuation sweep (deterministic: the same branch), then the
+    walk of `names`; alpha -> {grid: solved}."""
+    model, left_out = _model_on_branch(ac, method, alphas)
     controls = tuple(model.controls)
     grids = {"beta": betas, **{c: deflections for c in controls}}
     per_alpha, _, _, _ = _walk(model, alphas, left_out, grids, names, with_rates=False)
